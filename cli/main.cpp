@@ -1,0 +1,164 @@
+// The `nanoplan` command: plan, verify, render, generate, assign (FORMATS.md). Every error of
+// the user's making is one line on stderr and exit 1, with nothing written.
+#include "commands.hpp"
+
+#include <nanoplan/io/json.hpp>
+#include <nanoplan/io/svg.hpp>
+#include <nanoplan/planner/generate.hpp>
+#include <nanoplan/planner/planner.hpp>
+#include <nanoplan/verify/verify.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+#include <map>
+
+namespace {
+
+using namespace nanoplan;
+
+const char* const kPlannerOptions[] = {"max_arc_angle_deg", "assignment", "path_finder", "seed",
+                                       "prm_max_samples", "prm_growth", "repair_rounds", "resolve_cycles"};
+
+int run_plan(const std::string& scene_path, const std::string& out, const std::string& svg,
+             const std::map<std::string, std::string>& overrides, bool progress) {
+  Scene scene = io::read_scene_file(scene_path);
+  PlannerOptions options = scene.options;
+  for (const auto& [name, value] : overrides) io::apply_option(options, name, value, "<command line>", "--" + name);
+  scene.options = options;
+  ProgressFn say;
+  if (progress) say = [](const std::string& m) { std::cerr << "nanoplan: " << m << "\n"; };
+  Plan plan = plan_scene(scene, options, say);
+  std::string text = io::write_plan(plan);
+  std::string picture;
+  if (!svg.empty()) {
+    std::vector<geometry::Region> regions;
+    geometry::CSpaceOptions co = geometry::default_cspace_options();
+    co.max_arc_angle_deg = options.max_arc_angle_deg;
+    if (scene.workspace) co.workspace = geometry::Box{scene.workspace->min, scene.workspace->max};
+    picture = io::render_svg(scene, geometry::CSpace(obstacle_shapes(scene), co).regions(), &plan);
+  }
+  // Written only once everything succeeded.
+  if (!svg.empty()) io::write_text_file_atomically(svg, picture);
+  if (out.empty()) std::cout << text;
+  else io::write_text_file_atomically(out, text);
+  return plan.status == PlanStatus::Ok ? 0 : 2;
+}
+
+int run_verify(const std::string& scene_path, const std::string& plan_path, double tolerance) {
+  Scene scene = io::read_scene_file(scene_path);
+  Plan plan = io::read_plan_file(plan_path);
+  verify::VerifyOptions vo = verify::default_verify_options();
+  vo.tolerance = tolerance;
+  verify::Report r = verify::verify_plan(scene, plan, vo);
+  for (const auto& v : r.violations) std::cout << v << "\n";
+  if (r.valid)
+    std::cout << "valid: " << plan.steps.size() << " steps, status " << to_string(plan.status)
+              << (tolerance > 0 ? ", tolerance " + std::to_string(tolerance) : std::string(", exact")) << "\n";
+  return r.valid ? 0 : 3;
+}
+
+int run_render(const std::string& scene_path, const std::string& plan_path, const std::string& out,
+               const std::string& stage) {
+  Scene scene = io::read_scene_file(scene_path);
+  std::string picture;
+  if (!stage.empty()) {
+    picture = io::render_stages_svg(scene, io::parse_stage(stage));
+  } else {
+    geometry::CSpaceOptions co = geometry::default_cspace_options();
+    co.max_arc_angle_deg = scene.options.max_arc_angle_deg;
+    if (scene.workspace) co.workspace = geometry::Box{scene.workspace->min, scene.workspace->max};
+    std::optional<Plan> plan;
+    if (!plan_path.empty()) plan = io::read_plan_file(plan_path);
+    picture = io::render_svg(scene, geometry::CSpace(obstacle_shapes(scene), co).regions(), plan ? &*plan : nullptr);
+  }
+  io::write_text_file_atomically(out, picture);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"nanoplan: plans the assembly of 2-D particle patterns by pushing", "nanoplan"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "nanoplan 0.1.0");
+
+  std::string scene, plan_file, out, svg, stage, layout_out;
+  std::map<std::string, std::string> overrides;
+  bool progress = false;
+  auto* plan = app.add_subcommand("plan", "Plan a scene; writes the plan JSON (exit 0 ok, 2 infeasible, 1 bad input)");
+  plan->add_option("scene", scene, "Scene JSON (nanoplan-scene/1)")->required();
+  plan->add_option("-o,--output", out, "Plan JSON to write (default: standard output)");
+  plan->add_option("--svg", svg, "Also draw the plan as SVG");
+  plan->add_flag("--progress", progress, "Report stages on standard error");
+  for (const char* name : kPlannerOptions) {
+    std::string n = name;
+    plan->add_option_function<std::string>("--" + n, [n, &overrides](const std::string& v) { overrides[n] = v; },
+                                           "Planner option " + n + " (see FORMATS.md)");
+  }
+
+  double tolerance = 0;
+  auto* verify = app.add_subcommand("verify", "Check a plan against a scene, exactly (exit 0 valid, 3 invalid, 1 bad input)");
+  verify->add_option("scene", scene, "Scene JSON")->required();
+  verify->add_option("plan", plan_file, "Plan JSON")->required();
+  verify->add_option("--tolerance", tolerance, "Accept positions within T and distances short by T")->check(CLI::NonNegativeNumber);
+
+  auto* render = app.add_subcommand("render", "Draw a scene and optionally its plan as SVG");
+  render->add_option("scene", scene, "Scene JSON")->required();
+  render->add_option("plan", plan_file, "Plan JSON");
+  render->add_option("-o,--output", out, "SVG file to write")->required();
+  render->add_option("--stage", stage, "Run the planner and draw a stage: initial, direct, extended, final or all");
+
+  GenerateOptions go = default_generate_options();
+  auto* generate = app.add_subcommand("generate", "Make a reproducible random scene");
+  generate->add_option("--objects", go.objects, "Number of objects");
+  generate->add_option("--destinations", go.destinations, "Number of destinations (default: as many as objects)");
+  generate->add_option("--obstacles", go.obstacles, "Number of obstacles (default: the layout's)");
+  generate->add_option("--layout", go.layout, "uniform, lattice, cups, corridor, wires or discs");
+  generate->add_option("--seed", go.seed, "Random seed");
+  generate->add_option("--size", go.size, "Side of the square scene (default: from the counts)");
+  generate->add_option("--radius", go.radius, "Object radius");
+  generate->add_option("--clearance-min", go.clearance_min, "Smallest obstacle clearance");
+  generate->add_option("--clearance-max", go.clearance_max, "Largest obstacle clearance");
+  generate->add_option("--density", go.density, "discs layout: fraction of the workspace covered");
+  generate->add_option("-o,--output", layout_out, "Scene JSON to write (default: standard output)");
+
+  std::string matrix;
+  auto* assign = app.add_subcommand("assign", "Solve a rectangular assignment problem (exit 0 ok, 2 infeasible)");
+  assign->add_option("matrix", matrix, "First line 'rows cols', then the rows; inf = forbidden")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::string what = e.what();
+    for (char& c : what)
+      if (c == '\n') c = ' ';
+    std::cerr << "nanoplan: " << what << " (see nanoplan --help)\n";
+    return 1;
+  }
+  try {
+    if (*plan) return run_plan(scene, out, svg, overrides, progress);
+    if (*verify) return run_verify(scene, plan_file, tolerance);
+    if (*render) return run_render(scene, plan_file, out, stage);
+    if (*generate) {
+      std::string text = io::write_scene(generate_scene(go));
+      if (layout_out.empty()) std::cout << text;
+      else io::write_text_file_atomically(layout_out, text);
+      return 0;
+    }
+    if (*assign) return nanoplan::cli::run_assign(matrix);
+  } catch (const InputError& e) {
+    std::cerr << "nanoplan: " << e.what() << "\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "nanoplan: out of memory\n";
+    return 1;
+  }
+  return 1;
+}

@@ -1,0 +1,22 @@
+# nanoplan_library(NAME module SOURCES ... ) declares nanoplan_<module> with its public include
+# folder, the project's warning flags, and the alias/export name nanoplan::<module>.
+function(nanoplan_library module)
+  cmake_parse_arguments(ARG "" "" "SOURCES" ${ARGN})
+  set(target nanoplan_${module})
+  add_library(${target} STATIC ${ARG_SOURCES})
+  add_library(nanoplan::${module} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${module} OUTPUT_NAME nanoplan_${module})
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(${target} PUBLIC cxx_std_17)
+  nanoplan_warnings(${target})
+endfunction()
+
+function(nanoplan_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
+  if(NANOPLAN_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=${NANOPLAN_SANITIZE} -fno-omit-frame-pointer)
+    target_link_options(${target} PUBLIC -fsanitize=${NANOPLAN_SANITIZE})
+  endif()
+endfunction()

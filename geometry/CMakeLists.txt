@@ -1,0 +1,6 @@
+# CGAL stays inside this module and inside few translation units (each costs 10-30 s to build).
+nanoplan_library(geometry SOURCES
+  src/cspace.cpp
+  src/query.cpp
+  src/paths.cpp)
+target_link_libraries(nanoplan_geometry PRIVATE CGAL::CGAL)

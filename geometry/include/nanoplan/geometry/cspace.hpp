@@ -1,0 +1,81 @@
+#pragma once
+/// \file The configuration space: one closed polygonal region per obstacle (its offset by the
+/// clearance, corners replaced by tangent segments), and exact queries against it.
+
+#include <nanoplan/geometry/types.hpp>
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace nanoplan::geometry {
+
+/// Options of the C-space construction; get defaults from default_cspace_options().
+struct CSpaceOptions {
+  double max_arc_angle_deg;      ///< in (0, 180]: largest arc spanned by one tangent segment
+  std::optional<Box> workspace;  ///< closed rectangle every free point lies in, if any
+};
+
+/// The documented defaults: 22.5 degree tangent segments, no workspace.
+inline CSpaceOptions default_cspace_options() { return CSpaceOptions{22.5, std::nullopt}; }
+
+/// One connected piece of an obstacle's C-space region: a polygon with holes whose double
+/// vertices are exact. The outer ring runs counter-clockwise and holes clockwise, so the
+/// region's interior is always on the left of an edge.
+struct Region {
+  std::vector<Point> outer;               ///< outer boundary, counter-clockwise
+  std::vector<std::vector<Point>> holes;  ///< holes, clockwise
+  int obstacle = -1;                      ///< index of the obstacle it belongs to
+};
+
+/// Builds and queries the C-space of a set of obstacles. Immutable once built; queries are
+/// const and may run from several threads.
+class CSpace {
+ public:
+  /// Builds the regions. \pre every shape passed the scene reader's rules (simple, CCW polygon;
+  /// clearance > 0 for points and segments; finite coordinates below 1e15 in magnitude).
+  CSpace(const std::vector<ObstacleShape>& obstacles, const CSpaceOptions& options);
+  ~CSpace();
+  CSpace(CSpace&&) noexcept;
+  CSpace& operator=(CSpace&&) noexcept;
+
+  /// The regions, obstacle by obstacle.
+  const std::vector<Region>& regions() const;
+  /// The workspace the C-space was built with.
+  const std::optional<Box>& workspace() const;
+
+  /// True when no point of the closed segment pq enters the interior of a region or leaves the
+  /// workspace: exact orientation predicates, candidate edges from a uniform grid.
+  bool segment_is_safe(const Point& p, const Point& q) const;
+  /// The same answer from every edge of every region, without the index (the test oracle).
+  bool segment_is_safe_brute_force(const Point& p, const Point& q) const;
+  /// True when every segment of the polyline is safe.
+  bool path_is_safe(const Polyline& path) const;
+  /// True when the point is in no region's interior and inside the workspace.
+  bool point_is_free(const Point& p) const;
+
+  /// A copy of this C-space with `extra` obstacles added (their regions numbered after the
+  /// existing obstacles); the existing regions are reused, not rebuilt.
+  CSpace with_extra_obstacles(const std::vector<ObstacleShape>& extra) const;
+
+  /// Number of region boundary edges (for statistics).
+  std::size_t edge_count() const;
+
+  struct Impl;  ///< private; defined in the geometry sources
+
+ private:
+  explicit CSpace(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Exactly: does `o` lie closer to `path` than min(`limit`, |o - path.front()|)? This is the
+/// contract's rule 3 (a resting object disturbed by a push). \pre path is not empty.
+bool disturbs(const Point& o, const Polyline& path, double limit);
+
+/// Exactly: is the distance from `o` to `path` strictly less than `limit`?
+bool closer_than(const Point& o, const Polyline& path, double limit);
+
+/// Euclidean length of a polyline (double arithmetic).
+double path_length(const Polyline& path);
+
+}  // namespace nanoplan::geometry

@@ -1,0 +1,72 @@
+#pragma once
+/// \file Paths around obstacles: the reduced visibility graph with Dijkstra (the paper's
+/// FindPaths) and the paper's probabilistic-roadmap alternative.
+
+#include <nanoplan/geometry/cspace.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace nanoplan::geometry {
+
+/// A shortest path found from one source to one target.
+struct FoundPath {
+  int target = -1;  ///< index into the targets given
+  Polyline path;    ///< from the target to the source, every segment exactly safe
+  double length = 0;  ///< Euclidean length of `path`
+};
+
+/// The reduced visibility graph of a C-space: nodes are the free convex region vertices; a
+/// segment is only used when it is tangent to the regions at both ends. Edges are found lazily
+/// during a search, so building it is cheap and only the part a search reaches is tested.
+class VisibilityGraph {
+ public:
+  /// Collects the nodes. \pre `cspace` outlives the graph.
+  explicit VisibilityGraph(const CSpace& cspace);
+  ~VisibilityGraph();
+  VisibilityGraph(VisibilityGraph&&) noexcept;
+
+  /// Number of nodes (free convex region vertices).
+  std::size_t node_count() const;
+  /// Node positions.
+  const std::vector<Point>& nodes() const;
+
+  /// Shortest safe paths from `source` to each of `targets` (Dijkstra, the paper's FindPaths);
+  /// `std::nullopt` for a target it cannot reach. Stops once `max_targets` targets are settled.
+  std::vector<std::optional<FoundPath>> shortest_paths(const Point& source,
+                                                       const std::vector<Point>& targets,
+                                                       std::size_t max_targets = SIZE_MAX) const;
+
+  /// All edges between nodes (eager construction of the whole reduced graph, for benchmarks and
+  /// tests); each pair of node indices once, i < j.
+  std::vector<std::pair<int, int>> all_edges() const;
+
+  struct Impl;  ///< private
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The naive shortest path: every region vertex is a node and every pair is tested (the oracle
+/// for the reduced graph). Quadratic; for small scenes.
+std::optional<Polyline> naive_shortest_path(const CSpace& cspace, const Point& from, const Point& to);
+
+/// Options of the probabilistic roadmap path finder.
+struct PrmOptions {
+  std::uint64_t seed;  ///< random seed
+  int max_samples;     ///< samples before giving up
+  double growth;       ///< factor by which the sampling radius grows each round
+  double initial_radius;  ///< first sampling radius (0: a tenth of the distance to the nearest target)
+};
+
+/// The documented PRM defaults.
+inline PrmOptions default_prm_options() { return PrmOptions{1, 4000, 1.6, 0}; }
+
+/// PRM search from `source` to the nearest reachable target through random samples thrown in a
+/// disc around the source that grows until a chain of safe segments connects; reproducible for
+/// a seed. Not shortest. Returns no path when `max_samples` are used up.
+std::optional<FoundPath> prm_path(const CSpace& cspace, const Point& source,
+                                  const std::vector<Point>& targets, const PrmOptions& options);
+
+}  // namespace nanoplan::geometry

@@ -1,0 +1,69 @@
+#pragma once
+// Private: the flattened C-space every query runs over. No CGAL type here either, so that the
+// construction (CGAL Boolean operations) and the queries (filtered predicates) can live in
+// separate translation units.
+
+#include <nanoplan/geometry/cspace.hpp>
+
+#include <cmath>
+#include <cstdint>
+
+namespace nanoplan::geometry {
+
+/// Exact orientation of (a, b, c): +1 left turn, -1 right turn, 0 collinear.
+int orient(const Point& a, const Point& b, const Point& c);
+
+struct CSpace::Impl {
+  std::vector<Region> regions;
+  std::optional<Box> workspace;
+  double max_arc = 0;     // radians
+  double magnitude = 0;   // largest obstacle coordinate, for the rounding margin
+  int obstacle_count = 0;
+
+  // Every ring of every region flattened: vertex g belongs to ring ring_of[g]; edge g runs from
+  // vertex g to the next vertex of its ring. Interior is on the left of every edge.
+  struct Ring {
+    std::uint32_t begin = 0, count = 0;
+    int region = -1;
+  };
+  std::vector<Point> pts;
+  std::vector<Ring> rings;
+  std::vector<std::uint32_t> ring_of;
+  std::vector<std::vector<std::uint32_t>> region_rings;
+  std::vector<Box> region_box;
+
+  // Uniform grid: edges by the cells their bounding box overlaps, regions likewise (CSR).
+  double gx0 = 0, gy0 = 0, cell = 1;
+  int nx = 0, ny = 0;
+  std::vector<std::uint32_t> edge_cell_start, edge_cell_items;
+  std::vector<std::uint32_t> region_cell_start, region_cell_items;
+
+  std::uint32_t next(std::uint32_t g) const {
+    const Ring& r = rings[ring_of[g]];
+    return g + 1 == r.begin + r.count ? r.begin : g + 1;
+  }
+  std::uint32_t prev(std::uint32_t g) const {
+    const Ring& r = rings[ring_of[g]];
+    return g == r.begin ? r.begin + r.count - 1 : g - 1;
+  }
+
+  // Monotone in its argument, clamped in double before the conversion so nothing overflows.
+  static int to_cell(double v, int n) {
+    v = std::floor(v);
+    return v < 0 ? 0 : v >= n ? n - 1 : static_cast<int>(v);
+  }
+  int cell_x(double x) const { return to_cell((x - gx0) / cell, nx); }
+  int cell_y(double y) const { return to_cell((y - gy0) / cell, ny); }
+
+  void build_index();
+  bool point_strictly_inside(const Point& p, int region) const;
+  bool edge_blocks(std::uint32_t g, const Point& p, const Point& q) const;
+  bool inside_workspace(const Point& p) const {
+    return !workspace || (p.x >= workspace->min.x && p.x <= workspace->max.x &&
+                          p.y >= workspace->min.y && p.y <= workspace->max.y);
+  }
+  template <class F>
+  void for_each_cell_on_segment(const Point& p, const Point& q, F&& f) const;
+};
+
+}  // namespace nanoplan::geometry

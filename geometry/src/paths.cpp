@@ -1,0 +1,225 @@
+// Paths around obstacles: the reduced visibility graph searched lazily by Dijkstra, the naive
+// all-pairs graph kept as its oracle, and the paper's PRM alternative. Only exact predicates
+// (orientation, segment_is_safe) decide which segments exist; lengths are doubles.
+#include "cspace_impl.hpp"
+
+#include <nanoplan/geometry/paths.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <random>
+
+namespace nanoplan::geometry {
+namespace {
+
+double dist(const Point& a, const Point& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+using QueueItem = std::pair<double, int>;
+using MinQueue = std::priority_queue<QueueItem, std::vector<QueueItem>, std::greater<QueueItem>>;
+
+Polyline trace(const std::vector<int>& parent, const std::vector<Point>& pos, int from) {
+  Polyline path;
+  for (int x = from; x >= 0; x = parent[x]) path.push_back(pos[x]);
+  return path;
+}
+
+}  // namespace
+
+struct VisibilityGraph::Impl {
+  const CSpace* cspace = nullptr;
+  std::vector<Point> nodes, before, after;  // a node and its ring neighbours
+
+  // A line through node n toward x is tangent at n when both ring neighbours lie on one side.
+  bool tangent(int n, const Point& x) const {
+    return orient(x, nodes[n], before[n]) * orient(x, nodes[n], after[n]) >= 0;
+  }
+};
+
+VisibilityGraph::VisibilityGraph(const CSpace& cspace) : impl_(std::make_unique<Impl>()) {
+  impl_->cspace = &cspace;
+  for (const Region& r : cspace.regions()) {
+    auto add_ring = [&](const std::vector<Point>& ring) {
+      const size_t n = ring.size();
+      for (size_t i = 0; i < n; ++i) {
+        const Point &u = ring[(i + n - 1) % n], &v = ring[i], &w = ring[(i + 1) % n];
+        // Reflex vertices never carry a shortest path; neither do vertices inside another region.
+        if (orient(u, v, w) <= 0 || !cspace.point_is_free(v)) continue;
+        impl_->nodes.push_back(v), impl_->before.push_back(u), impl_->after.push_back(w);
+      }
+    };
+    add_ring(r.outer);
+    for (const auto& h : r.holes) add_ring(h);
+  }
+}
+
+VisibilityGraph::~VisibilityGraph() = default;
+VisibilityGraph::VisibilityGraph(VisibilityGraph&&) noexcept = default;
+std::size_t VisibilityGraph::node_count() const { return impl_->nodes.size(); }
+const std::vector<Point>& VisibilityGraph::nodes() const { return impl_->nodes; }
+
+std::vector<std::optional<FoundPath>> VisibilityGraph::shortest_paths(const Point& source,
+                                                                      const std::vector<Point>& targets,
+                                                                      std::size_t max_targets) const {
+  const Impl& g = *impl_;
+  const int nv = static_cast<int>(g.nodes.size()), nt = static_cast<int>(targets.size());
+  const int src = nv + nt;
+  std::vector<Point> pos(g.nodes);
+  pos.insert(pos.end(), targets.begin(), targets.end());
+  pos.push_back(source);
+  std::vector<double> d(pos.size(), INFINITY);
+  std::vector<int> parent(pos.size(), -1);
+  std::vector<char> settled(pos.size(), 0);
+  std::vector<std::optional<FoundPath>> result(targets.size());
+  if (!g.cspace->point_is_free(source)) return result;
+  MinQueue queue;
+  d[src] = 0;
+  queue.push({0.0, src});
+  std::size_t found = 0;
+  while (!queue.empty() && found < max_targets) {
+    auto [dx, x] = queue.top();
+    queue.pop();
+    if (settled[x]) continue;
+    settled[x] = 1;
+    if (x >= nv && x < src) {  // a target: record, never pass through it
+      result[x - nv] = FoundPath{x - nv, trace(parent, pos, x), dx};
+      ++found;
+      continue;
+    }
+    const Point& px = pos[x];
+    auto relax = [&](int y, bool needs_tangent_at_y) {
+      if (settled[y]) return;
+      double nd = dx + dist(px, pos[y]);
+      if (!(nd < d[y])) return;
+      if (needs_tangent_at_y && !g.tangent(y, px)) return;
+      if (x < nv && !g.tangent(x, pos[y])) return;
+      if (!g.cspace->segment_is_safe(px, pos[y])) return;
+      d[y] = nd, parent[y] = x;
+      queue.push({nd, y});
+    };
+    for (int t = nv; t < src; ++t) relax(t, false);
+    for (int v = 0; v < nv; ++v)
+      if (v != x) relax(v, true);
+  }
+  return result;
+}
+
+std::vector<std::pair<int, int>> VisibilityGraph::all_edges() const {
+  const Impl& g = *impl_;
+  std::vector<std::pair<int, int>> edges;
+  const int n = static_cast<int>(g.nodes.size());
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      if (g.nodes[i] != g.nodes[j] && g.tangent(i, g.nodes[j]) && g.tangent(j, g.nodes[i]) &&
+          g.cspace->segment_is_safe(g.nodes[i], g.nodes[j]))
+        edges.emplace_back(i, j);
+  return edges;
+}
+
+std::optional<Polyline> naive_shortest_path(const CSpace& cspace, const Point& from, const Point& to) {
+  std::vector<Point> pos{from, to};
+  for (const Region& r : cspace.regions()) {
+    for (const Point& p : r.outer)
+      if (cspace.point_is_free(p)) pos.push_back(p);
+    for (const auto& h : r.holes)
+      for (const Point& p : h)
+        if (cspace.point_is_free(p)) pos.push_back(p);
+  }
+  const int n = static_cast<int>(pos.size());
+  std::vector<double> d(n, INFINITY);
+  std::vector<int> parent(n, -1);
+  std::vector<char> settled(n, 0);
+  if (!cspace.point_is_free(from)) return std::nullopt;
+  MinQueue queue;
+  d[0] = 0;
+  queue.push({0.0, 0});
+  while (!queue.empty()) {
+    auto [dx, x] = queue.top();
+    queue.pop();
+    if (settled[x]) continue;
+    settled[x] = 1;
+    if (x == 1) break;
+    for (int y = 0; y < n; ++y) {
+      if (settled[y]) continue;
+      double nd = dx + dist(pos[x], pos[y]);
+      if (nd < d[y] && cspace.segment_is_safe_brute_force(pos[x], pos[y])) {
+        d[y] = nd, parent[y] = x;
+        queue.push({nd, y});
+      }
+    }
+  }
+  if (!settled[1]) return std::nullopt;
+  Polyline path = trace(parent, pos, 1);
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+std::optional<FoundPath> prm_path(const CSpace& cspace, const Point& source, const std::vector<Point>& targets,
+                                  const PrmOptions& options) {
+  if (targets.empty() || !cspace.point_is_free(source)) return std::nullopt;
+  std::mt19937_64 rng(options.seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  // Node 0 is the source, 1..T the targets, then the samples.
+  std::vector<Point> pos{source};
+  pos.insert(pos.end(), targets.begin(), targets.end());
+  const int nt = static_cast<int>(targets.size());
+  std::vector<std::vector<std::pair<int, double>>> adj(pos.size());
+  auto link = [&](int a, int b) {
+    double w = dist(pos[a], pos[b]);
+    adj[a].push_back({b, w}), adj[b].push_back({a, w});
+  };
+  double nearest = INFINITY;
+  for (int t = 1; t <= nt; ++t) {
+    nearest = std::min(nearest, dist(source, pos[t]));
+    if (cspace.segment_is_safe(source, pos[t])) link(0, t);
+  }
+  double radius = options.initial_radius > 0 ? options.initial_radius : std::max(nearest / 10, 1e-9);
+  auto search = [&]() -> std::optional<FoundPath> {
+    std::vector<double> d(pos.size(), INFINITY);
+    std::vector<int> parent(pos.size(), -1);
+    MinQueue queue;
+    d[0] = 0;
+    queue.push({0.0, 0});
+    while (!queue.empty()) {
+      auto [dx, x] = queue.top();
+      queue.pop();
+      if (dx > d[x]) continue;
+      if (x >= 1 && x <= nt) {
+        Polyline p = trace(parent, pos, x);
+        return FoundPath{x - 1, p, dx};
+      }
+      for (auto [y, w] : adj[x])
+        if (dx + w < d[y]) d[y] = dx + w, parent[y] = x, queue.push({d[y], y});
+    }
+    return std::nullopt;
+  };
+  if (auto p = search()) return p;
+  int samples = 0;
+  constexpr int kBatch = 16, kNeighbours = 24;
+  while (samples < options.max_samples) {
+    for (int b = 0; b < kBatch && samples < options.max_samples; ++b, ++samples) {
+      double ang = 2 * 3.14159265358979323846 * unit(rng), rr = radius * std::sqrt(unit(rng));
+      Point s{source.x + rr * std::cos(ang), source.y + rr * std::sin(ang)};
+      if (!cspace.point_is_free(s)) continue;
+      int id = static_cast<int>(pos.size());
+      pos.push_back(s);
+      adj.emplace_back();
+      std::vector<std::pair<double, int>> near;
+      for (int k = 0; k < id; ++k) {
+        double dk = dist(s, pos[k]);
+        if (dk <= radius || (k >= 1 && k <= nt)) near.push_back({dk, k});
+      }
+      std::sort(near.begin(), near.end());
+      int linked = 0;
+      for (auto [dk, k] : near) {
+        if (linked >= kNeighbours) break;
+        if (cspace.segment_is_safe(s, pos[k])) link(id, k), ++linked;
+      }
+    }
+    if (auto p = search()) return p;
+    radius *= options.growth;
+  }
+  return std::nullopt;
+}
+
+}  // namespace nanoplan::geometry

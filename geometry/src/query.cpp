@@ -1,0 +1,294 @@
+// Exact queries on the C-space: filtered orientation predicates on the double vertices, which
+// CGAL's Epick kernel evaluates exactly. No epsilon decides anything here.
+#include "cspace_impl.hpp"
+
+#include <nanoplan/geometry/polygon.hpp>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_2_algorithms.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace nanoplan::geometry {
+namespace {
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+K::Point_2 cg(const Point& p) { return K::Point_2(p.x, p.y); }
+
+// Is c within the closed bounding box of segment ab? With orient(a,b,c)==0 this means c lies on
+// the closed segment.
+bool in_box(const Point& a, const Point& b, const Point& c) {
+  return std::min(a.x, b.x) <= c.x && c.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= c.y &&
+         c.y <= std::max(a.y, b.y);
+}
+
+// Do the closed segments ab and cd share a point?
+bool segments_touch(const Point& a, const Point& b, const Point& c, const Point& d) {
+  int o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+  if (o1 * o2 < 0 && o3 * o4 < 0) return true;
+  return (o1 == 0 && in_box(a, b, c)) || (o2 == 0 && in_box(a, b, d)) ||
+         (o3 == 0 && in_box(c, d, a)) || (o4 == 0 && in_box(c, d, b));
+}
+
+// Direction from vertex v toward t points strictly into the interior wedge at v, where the ring
+// arrives from u and leaves toward w (interior on the left).
+bool enters_wedge(const Point& u, const Point& v, const Point& w, const Point& t) {
+  int turn = orient(u, v, w);
+  int l1 = orient(u, v, t), l2 = orient(v, w, t);
+  if (turn > 0) return l1 > 0 && l2 > 0;  // convex: intersection of the two left half-planes
+  if (turn < 0) return l1 > 0 || l2 > 0;  // reflex: their union
+  return l1 > 0;                          // straight: one half-plane
+}
+}  // namespace
+
+int orient(const Point& a, const Point& b, const Point& c) {
+  switch (CGAL::orientation(cg(a), cg(b), cg(c))) {
+    case CGAL::LEFT_TURN: return 1;
+    case CGAL::RIGHT_TURN: return -1;
+    default: return 0;
+  }
+}
+
+std::vector<Point> drop_repeated_vertices(const std::vector<Point>& polygon) {
+  std::vector<Point> out;
+  for (const Point& p : polygon)
+    if (out.empty() || out.back() != p) out.push_back(p);
+  while (out.size() > 1 && out.front() == out.back()) out.pop_back();
+  return out;
+}
+
+bool is_counter_clockwise(const std::vector<Point>& polygon) {
+  if (polygon.size() < 3) return true;
+  std::vector<K::Point_2> pts;
+  for (const Point& p : polygon) pts.push_back(cg(p));
+  return CGAL::orientation_2(pts.begin(), pts.end(), K()) == CGAL::COUNTERCLOCKWISE;
+}
+
+std::string polygon_simplicity_problem(const std::vector<Point>& poly) {
+  const size_t n = poly.size();
+  std::vector<K::Point_2> pts;
+  for (const Point& p : poly) pts.push_back(cg(p));
+  bool all_collinear = true;
+  for (size_t i = 2; i < n && all_collinear; ++i) all_collinear = orient(poly[0], poly[1], poly[i]) == 0;
+  if (all_collinear) return "all vertices are collinear (the boundary doubles back on itself)";
+  // Spikes: the boundary turns back along itself at a vertex.
+  for (size_t i = 0; i < n; ++i) {
+    const Point &u = poly[(i + n - 1) % n], &v = poly[i], &w = poly[(i + 1) % n];
+    if (orient(u, v, w) == 0 && (w.x - v.x) * (u.x - v.x) + (w.y - v.y) * (u.y - v.y) > 0)
+      return "spike at vertex " + std::to_string(i) + ": the boundary doubles back on itself";
+  }
+  if (CGAL::is_simple_2(pts.begin(), pts.end(), K())) return "";
+  if (n <= 4000) {
+    for (size_t i = 0; i < n; ++i)
+      for (size_t j = i + 2; j < n; ++j) {
+        if (i == 0 && j == n - 1) continue;  // adjacent through the closing edge
+        if (segments_touch(poly[i], poly[(i + 1) % n], poly[j], poly[(j + 1) % n]))
+          return "edge " + std::to_string(i) + " and edge " + std::to_string(j) + " touch or cross";
+      }
+  }
+  return "two non-adjacent edges touch or cross";
+}
+
+void CSpace::Impl::build_index() {
+  pts.clear(), rings.clear(), ring_of.clear(), region_rings.assign(regions.size(), {});
+  region_box.assign(regions.size(), Box{});
+  auto add_ring = [&](const std::vector<Point>& ring, int region) {
+    if (ring.size() < 3) return;
+    Ring r{static_cast<std::uint32_t>(pts.size()), static_cast<std::uint32_t>(ring.size()), region};
+    region_rings[region].push_back(static_cast<std::uint32_t>(rings.size()));
+    for (const Point& p : ring) {
+      pts.push_back(p);
+      ring_of.push_back(static_cast<std::uint32_t>(rings.size()));
+    }
+    rings.push_back(r);
+  };
+  for (size_t i = 0; i < regions.size(); ++i) {
+    add_ring(regions[i].outer, static_cast<int>(i));
+    for (const auto& h : regions[i].holes) add_ring(h, static_cast<int>(i));
+    Box b{{INFINITY, INFINITY}, {-INFINITY, -INFINITY}};
+    for (const Point& p : regions[i].outer) {
+      b.min.x = std::min(b.min.x, p.x), b.min.y = std::min(b.min.y, p.y);
+      b.max.x = std::max(b.max.x, p.x), b.max.y = std::max(b.max.y, p.y);
+    }
+    region_box[i] = b;
+  }
+  if (pts.empty()) {
+    nx = ny = 0;
+    return;
+  }
+  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+  for (const Point& p : pts) x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+  double w = std::max(x1 - x0, 1e-300), h = std::max(y1 - y0, 1e-300);
+  // About two edges per cell on average, at most 2^22 cells.
+  double target_cells = std::clamp<double>(pts.size() / 2.0, 1.0, 4194304.0);
+  cell = std::sqrt(w * h / target_cells);
+  if (!(cell > 0) || !std::isfinite(cell)) cell = std::max(w, h);
+  cell = std::max(cell, std::max(w, h) / 2048.0);
+  nx = std::max(1, static_cast<int>(std::ceil(w / cell)));
+  ny = std::max(1, static_cast<int>(std::ceil(h / cell)));
+  gx0 = x0, gy0 = y0;
+  auto fill = [&](auto&& boxes, size_t count, std::vector<std::uint32_t>& start, std::vector<std::uint32_t>& items) {
+    start.assign(static_cast<size_t>(nx) * ny + 1, 0);
+    for (int pass = 0; pass < 2; ++pass) {
+      for (size_t k = 0; k < count; ++k) {
+        Box b = boxes(k);
+        for (int cy = cell_y(b.min.y); cy <= cell_y(b.max.y); ++cy)
+          for (int cx = cell_x(b.min.x); cx <= cell_x(b.max.x); ++cx) {
+            size_t c = static_cast<size_t>(cy) * nx + cx;
+            if (pass == 0) ++start[c + 1];
+            else items[start[c]++] = static_cast<std::uint32_t>(k);
+          }
+      }
+      if (pass == 0) {
+        for (size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+        items.assign(start.back(), 0);
+      } else {
+        for (size_t c = start.size() - 1; c > 0; --c) start[c] = start[c - 1];
+        start[0] = 0;
+      }
+    }
+  };
+  fill([&](size_t g) {
+         const Point &a = pts[g], &b = pts[next(static_cast<std::uint32_t>(g))];
+         return Box{{std::min(a.x, b.x), std::min(a.y, b.y)}, {std::max(a.x, b.x), std::max(a.y, b.y)}};
+       },
+       pts.size(), edge_cell_start, edge_cell_items);
+  fill([&](size_t r) { return region_box[r]; }, regions.size(), region_cell_start, region_cell_items);
+}
+
+template <class F>
+void CSpace::Impl::for_each_cell_on_segment(const Point& p, const Point& q, F&& f) const {
+  if (nx == 0) return;
+  // Row by row, the cells the segment can touch, widened by one cell on each side so that
+  // rounding in this conservative walk can never drop a candidate.
+  double ylo = std::min(p.y, q.y), yhi = std::max(p.y, q.y);
+  int r0 = std::max(cell_y(ylo) - 1, 0), r1 = std::min(cell_y(yhi) + 1, ny - 1);
+  double dy = q.y - p.y, dx = q.x - p.x;
+  for (int r = r0; r <= r1; ++r) {
+    double xa, xb;
+    double ya = std::max(ylo, gy0 + r * cell), yb = std::min(yhi, gy0 + (r + 1) * cell);
+    if (dy == 0 || ya > yb) {
+      xa = std::min(p.x, q.x), xb = std::max(p.x, q.x);
+    } else {
+      double ta = (ya - p.y) / dy, tb = (yb - p.y) / dy;
+      xa = p.x + ta * dx, xb = p.x + tb * dx;
+      if (xa > xb) std::swap(xa, xb);
+    }
+    int c0 = std::max(0, cell_x(xa) - 1), c1 = std::min(nx - 1, cell_x(xb) + 1);
+    for (int c = c0; c <= c1; ++c) f(static_cast<size_t>(r) * nx + c);
+  }
+}
+
+bool CSpace::Impl::point_strictly_inside(const Point& p, int region) const {
+  const Box& b = region_box[region];
+  if (p.x < b.min.x || p.x > b.max.x || p.y < b.min.y || p.y > b.max.y) return false;
+  // Crossing parity of a rightward ray, half-open rule on the vertices; a point on any edge
+  // is on the boundary and so not strictly inside.
+  bool inside = false;
+  for (std::uint32_t ring : region_rings[region]) {
+    const Ring& rg = rings[ring];
+    for (std::uint32_t g = rg.begin; g < rg.begin + rg.count; ++g) {
+      const Point &a = pts[g], &c = pts[next(g)];
+      int o = orient(a, c, p);
+      if (o == 0 && in_box(a, c, p)) return false;
+      if ((a.y > p.y) != (c.y > p.y)) {
+        // The edge straddles the ray's line: p is left of the upward edge iff crossing right.
+        bool upward = c.y > a.y;
+        if ((upward && o > 0) || (!upward && o < 0)) inside = !inside;
+      }
+    }
+  }
+  return inside;
+}
+
+// Does edge g (from vertex g to its successor) witness that pq enters the region interior?
+bool CSpace::Impl::edge_blocks(std::uint32_t g, const Point& p, const Point& q) const {
+  const Point& a = pts[g];
+  const Point& b = pts[next(g)];
+  int o1 = orient(p, q, a), o2 = orient(p, q, b);
+  if (o1 * o2 < 0) {
+    int o3 = orient(a, b, p), o4 = orient(a, b, q);
+    if (o3 * o4 < 0) return true;  // proper crossing: one side of an edge is interior
+  }
+  if (o1 == 0 && in_box(p, q, a)) {  // vertex a on the closed segment
+    const Point& u = pts[prev(g)];
+    if (a != q && enters_wedge(u, a, b, q)) return true;
+    if (a != p && enters_wedge(u, a, b, p)) return true;
+  }
+  // An endpoint of pq in the relative interior of the edge, pq leaving to the interior side.
+  int op = orient(a, b, p), oq = orient(a, b, q);
+  if (op == 0 && p != a && p != b && in_box(a, b, p) && oq > 0) return true;
+  if (oq == 0 && q != a && q != b && in_box(a, b, q) && op > 0) return true;
+  return false;
+}
+
+CSpace::~CSpace() = default;
+CSpace::CSpace(CSpace&&) noexcept = default;
+CSpace& CSpace::operator=(CSpace&&) noexcept = default;
+
+const std::vector<Region>& CSpace::regions() const { return impl_->regions; }
+const std::optional<Box>& CSpace::workspace() const { return impl_->workspace; }
+std::size_t CSpace::edge_count() const { return impl_->pts.size(); }
+
+bool CSpace::point_is_free(const Point& p) const {
+  const Impl& m = *impl_;
+  if (!m.inside_workspace(p)) return false;
+  if (m.nx == 0) return true;
+  // Region boxes were binned with the same monotone cell function, so the one cell that holds p
+  // lists every region whose box contains p; outside the grid there is no region at all.
+  if (p.x < m.gx0 || p.y < m.gy0 || p.x > m.gx0 + m.nx * m.cell || p.y > m.gy0 + m.ny * m.cell)
+    return true;
+  size_t c = static_cast<size_t>(m.cell_y(p.y)) * m.nx + m.cell_x(p.x);
+  for (std::uint32_t k = m.region_cell_start[c]; k < m.region_cell_start[c + 1]; ++k)
+    if (m.point_strictly_inside(p, static_cast<int>(m.region_cell_items[k]))) return false;
+  return true;
+}
+
+bool CSpace::segment_is_safe(const Point& p, const Point& q) const {
+  const Impl& m = *impl_;
+  if (!m.inside_workspace(p) || !m.inside_workspace(q)) return false;
+  if (!point_is_free(p) || !point_is_free(q)) return false;
+  if (p == q || m.nx == 0) return true;
+  thread_local std::vector<std::uint32_t> stamp;
+  thread_local std::uint32_t epoch = 0;
+  if (stamp.size() < m.pts.size()) stamp.assign(m.pts.size(), 0), epoch = 0;
+  if (++epoch == 0) std::fill(stamp.begin(), stamp.end(), 0), epoch = 1;
+  bool blocked = false;
+  m.for_each_cell_on_segment(p, q, [&](size_t c) {
+    if (blocked) return;
+    for (std::uint32_t k = m.edge_cell_start[c]; k < m.edge_cell_start[c + 1] && !blocked; ++k) {
+      std::uint32_t g = m.edge_cell_items[k];
+      if (stamp[g] == epoch) continue;
+      stamp[g] = epoch;
+      blocked = m.edge_blocks(g, p, q);
+    }
+  });
+  return !blocked;
+}
+
+bool CSpace::segment_is_safe_brute_force(const Point& p, const Point& q) const {
+  const Impl& m = *impl_;
+  if (!m.inside_workspace(p) || !m.inside_workspace(q)) return false;
+  for (size_t r = 0; r < m.regions.size(); ++r)
+    if (m.point_strictly_inside(p, static_cast<int>(r)) || m.point_strictly_inside(q, static_cast<int>(r)))
+      return false;
+  if (p == q) return true;
+  for (std::uint32_t g = 0; g < m.pts.size(); ++g)
+    if (m.edge_blocks(g, p, q)) return false;
+  return true;
+}
+
+bool CSpace::path_is_safe(const Polyline& path) const {
+  if (path.size() == 1) return point_is_free(path[0]);
+  for (size_t i = 1; i < path.size(); ++i)
+    if (!segment_is_safe(path[i - 1], path[i])) return false;
+  return !path.empty();
+}
+
+double path_length(const Polyline& path) {
+  double s = 0;
+  for (size_t i = 1; i < path.size(); ++i) s += std::hypot(path[i].x - path[i - 1].x, path[i].y - path[i - 1].y);
+  return s;
+}
+
+}  // namespace nanoplan::geometry

@@ -1,0 +1,36 @@
+#pragma once
+/// \file Reading and writing the contract's JSON: scenes (`nanoplan-scene/1`) and plans
+/// (`nanoplan-plan/1`). Every rule of FORMATS.md is enforced; violations throw InputError.
+
+#include <nanoplan/planner/model.hpp>
+
+#include <string>
+
+namespace nanoplan::io {
+
+/// Parses a scene from JSON text; `file` names the source in error messages.
+Scene parse_scene(const std::string& text, const std::string& file = "");
+/// Reads and parses a scene file.
+Scene read_scene_file(const std::string& path);
+/// Serialises a scene (as `nanoplan generate` writes it).
+std::string write_scene(const Scene& scene);
+
+/// Parses a plan from JSON text; `file` names the source in error messages.
+Plan parse_plan(const std::string& text, const std::string& file = "");
+/// Reads and parses a plan file.
+Plan read_plan_file(const std::string& path);
+/// Serialises a plan; doubles are written so that they read back bit for bit.
+std::string write_plan(const Plan& plan);
+
+/// Reads a whole file or throws InputError naming it.
+std::string read_text_file(const std::string& path);
+/// Writes `content` to `path` through a temporary file and a rename, so that nothing is
+/// half-written; throws InputError when the file cannot be written.
+void write_text_file_atomically(const std::string& path, const std::string& content);
+
+/// Applies planner options given as JSON (`"options"` of a scene, or the command line), checking
+/// names and ranges; `path` prefixes error messages.
+void apply_option(PlannerOptions& options, const std::string& name, const std::string& value,
+                  const std::string& file, const std::string& path);
+
+}  // namespace nanoplan::io

@@ -1,0 +1,532 @@
+#include <nanoplan/geometry/polygon.hpp>
+#include <nanoplan/io/json.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <unordered_set>
+
+namespace nanoplan::io {
+namespace {
+
+using json = nlohmann::json;
+constexpr double kMaxMagnitude = 1e15;
+
+// Tracks where the parser is so that a duplicate key can be reported with its JSON path.
+struct Frame {
+  bool is_array = false;
+  long index = -1;
+  std::string key;
+  std::set<std::string> keys;
+};
+
+std::string frames_path(const std::vector<Frame>& frames) {
+  std::string p;
+  for (size_t i = 1; i < frames.size(); ++i) {  // frame 0 is the root, it has no name
+    const Frame& parent = frames[i - 1];
+    if (parent.is_array)
+      p += "[" + std::to_string(parent.index) + "]";
+    else
+      p += (p.empty() ? "" : ".") + parent.key;
+  }
+  return p;
+}
+
+// nlohmann accepts duplicate keys and keeps the last; the contract calls them bad input, so the
+// parser callback watches every key event.
+json parse_strict(const std::string& text, const std::string& file) {
+  std::vector<Frame> frames;
+  auto enter_value = [&frames]() {
+    if (!frames.empty() && frames.back().is_array) ++frames.back().index;
+  };
+  json::parser_callback_t cb = [&](int /*depth*/, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+        enter_value();
+        frames.push_back(Frame{});
+        break;
+      case json::parse_event_t::array_start:
+        enter_value();
+        frames.push_back(Frame{true, -1, {}, {}});
+        break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        frames.pop_back();
+        break;
+      case json::parse_event_t::key: {
+        std::string k = parsed.get<std::string>();
+        Frame& f = frames.back();
+        if (!f.keys.insert(k).second) {
+          std::string where = frames_path(frames);
+          throw InputError(file, where.empty() ? k : where + "." + k, "duplicate key \"" + k + "\"");
+        }
+        f.key = k;
+        break;
+      }
+      case json::parse_event_t::value:
+        enter_value();
+        break;
+    }
+    return true;
+  };
+  try {
+    return json::parse(text, cb, /*allow_exceptions=*/true, /*ignore_comments=*/false);
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    auto pos = what.find("] ");
+    if (pos != std::string::npos) what = what.substr(pos + 2);
+    throw InputError(file, "", "malformed JSON: " + what);
+  }
+}
+
+// Walks a parsed document with the JSON path of every value at hand for error messages.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& path, const std::string& problem) const {
+    throw InputError(file_, path, problem);
+  }
+
+  const char* type_name(const json& v) const {
+    switch (v.type()) {
+      case json::value_t::null: return "null";
+      case json::value_t::boolean: return "a boolean";
+      case json::value_t::string: return "a string";
+      case json::value_t::array: return "an array";
+      case json::value_t::object: return "an object";
+      case json::value_t::binary: return "binary";
+      case json::value_t::discarded: return "nothing";
+      default: return "a number";
+    }
+  }
+
+  void expect_object(const json& v, const std::string& path, std::initializer_list<const char*> allowed) const {
+    if (!v.is_object()) fail(path, std::string("expected an object, got ") + type_name(v));
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      if (it.key() == "extra") {
+        if (!it.value().is_object()) fail(join(path, "extra"), "expected an object");
+        continue;
+      }
+      bool ok = false;
+      for (const char* a : allowed) ok = ok || it.key() == a;
+      if (!ok) fail(join(path, it.key()), "unknown field \"" + it.key() + "\"");
+    }
+  }
+
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+  static std::string index(const std::string& path, size_t i) {
+    return path + "[" + std::to_string(i) + "]";
+  }
+
+  const json& require(const json& obj, const std::string& path, const char* key) const {
+    auto it = obj.find(key);
+    if (it == obj.end()) fail(join(path, key), std::string("missing required field \"") + key + "\"");
+    return *it;
+  }
+
+  double number(const json& v, const std::string& path) const {
+    if (!v.is_number()) fail(path, std::string("expected a number, got ") + type_name(v));
+    double d = v.get<double>();
+    if (!std::isfinite(d)) fail(path, "number is not finite");
+    if (std::fabs(d) > kMaxMagnitude) fail(path, "magnitude above 1e15");
+    return d == 0 ? 0.0 : d;  // -0 and 0 are the same coordinate
+  }
+
+  std::string string(const json& v, const std::string& path) const {
+    if (!v.is_string()) fail(path, std::string("expected a string, got ") + type_name(v));
+    return v.get<std::string>();
+  }
+
+  Point point(const json& v, const std::string& path) const {
+    if (!v.is_array() || v.size() != 2) fail(path, "expected a point [x, y]");
+    return Point{number(v[0], index(path, 0)), number(v[1], index(path, 1))};
+  }
+
+  const json& array(const json& v, const std::string& path) const {
+    if (!v.is_array()) fail(path, std::string("expected an array, got ") + type_name(v));
+    return v;
+  }
+
+  std::string file_;
+};
+
+std::string format_number(double v) {
+  json j = v;
+  return j.dump();
+}
+
+template <class Item>
+void check_unique_ids(const Reader& r, const std::vector<Item>& items, const std::string& field) {
+  std::unordered_set<std::string> seen;
+  for (size_t i = 0; i < items.size(); ++i)
+    if (!seen.insert(items[i].id).second)
+      r.fail(Reader::index(field, i) + ".id", "duplicate id \"" + items[i].id + "\"");
+}
+
+}  // namespace
+
+void apply_option(PlannerOptions& o, const std::string& name, const std::string& value,
+                  const std::string& file, const std::string& path) {
+  auto bad = [&](const std::string& why) { throw InputError(file, path, why); };
+  auto to_double = [&](double lo_exclusive, double hi) {
+    char* end = nullptr;
+    double d = std::strtod(value.c_str(), &end);
+    if (value.empty() || *end != '\0' || !std::isfinite(d)) bad("expected a number, got \"" + value + "\"");
+    if (!(d > lo_exclusive && d <= hi))
+      bad(name + " must be in (" + format_number(lo_exclusive) + ", " + format_number(hi) + "]");
+    return d;
+  };
+  auto to_int = [&](long long lo, long long hi) {
+    char* end = nullptr;
+    long long v = std::strtoll(value.c_str(), &end, 10);
+    if (value.empty() || *end != '\0') bad("expected an integer, got \"" + value + "\"");
+    if (v < lo || v > hi) bad(name + " out of range");
+    return v;
+  };
+  if (name == "max_arc_angle_deg") {
+    o.max_arc_angle_deg = to_double(0, 180);
+  } else if (name == "assignment") {
+    if (value == "paper") o.assignment = AssignmentMode::Paper;
+    else if (value == "geodesic") o.assignment = AssignmentMode::Geodesic;
+    else bad("assignment must be \"paper\" or \"geodesic\", got \"" + value + "\"");
+  } else if (name == "path_finder") {
+    if (value == "visibility") o.path_finder = PathFinderKind::Visibility;
+    else if (value == "prm") o.path_finder = PathFinderKind::Prm;
+    else bad("path_finder must be \"visibility\" or \"prm\", got \"" + value + "\"");
+  } else if (name == "seed") {
+    o.seed = static_cast<std::uint64_t>(to_int(0, std::numeric_limits<long long>::max()));
+  } else if (name == "prm_max_samples") {
+    o.prm_max_samples = static_cast<int>(to_int(1, 10'000'000));
+  } else if (name == "prm_growth") {
+    o.prm_growth = to_double(1, 100);
+  } else if (name == "repair_rounds") {
+    o.repair_rounds = static_cast<int>(to_int(0, 1000));
+  } else if (name == "resolve_cycles") {
+    if (value == "true") o.resolve_cycles = true;
+    else if (value == "false") o.resolve_cycles = false;
+    else bad("resolve_cycles must be true or false");
+  } else {
+    bad("unknown option \"" + name + "\"");
+  }
+}
+
+Scene parse_scene(const std::string& text, const std::string& file) {
+  Reader r(file);
+  json doc = parse_strict(text, file);
+  r.expect_object(doc, "", {"format", "units", "object_radius", "interference", "types", "objects",
+                            "destinations", "obstacles", "robot", "workspace", "options"});
+  Scene s;
+  if (auto it = doc.find("format"); it != doc.end()) {
+    if (r.string(*it, "format") != "nanoplan-scene/1")
+      r.fail("format", "expected \"nanoplan-scene/1\"");
+  }
+  if (auto it = doc.find("units"); it != doc.end()) s.units = r.string(*it, "units");
+  if (auto it = doc.find("object_radius"); it != doc.end()) {
+    s.object_radius = r.number(*it, "object_radius");
+    if (!(s.object_radius > 0)) r.fail("object_radius", "must be > 0");
+  }
+  if (auto it = doc.find("interference"); it != doc.end()) {
+    double v = r.number(*it, "interference");
+    if (v < 0) r.fail("interference", "must be >= 0");
+    s.interference = v;
+  }
+  if (auto it = doc.find("types"); it != doc.end()) {
+    const json& a = r.array(*it, "types");
+    std::unordered_set<std::string> names;
+    for (size_t i = 0; i < a.size(); ++i) {
+      std::string p = Reader::index("types", i);
+      r.expect_object(a[i], p, {"name", "radius"});
+      ObjectType t;
+      t.name = r.string(r.require(a[i], p, "name"), p + ".name");
+      if (t.name.empty()) r.fail(p + ".name", "must not be empty");
+      if (!names.insert(t.name).second) r.fail(p + ".name", "duplicate type \"" + t.name + "\"");
+      t.radius = s.object_radius;
+      if (auto rit = a[i].find("radius"); rit != a[i].end()) {
+        t.radius = r.number(*rit, p + ".radius");
+        if (!(t.radius > 0)) r.fail(p + ".radius", "must be > 0");
+      }
+      s.types.push_back(t);
+    }
+  }
+  // A type without a radius of its own takes object_radius, whichever order the fields came in.
+  if (auto it = doc.find("types"); it != doc.end())
+    for (size_t i = 0; i < s.types.size(); ++i)
+      if (!(*it)[i].contains("radius")) s.types[i].radius = s.object_radius;
+
+  auto type_known = [&](const std::string& t) {
+    if (t == "default") return true;
+    for (const auto& d : s.types)
+      if (d.name == t) return true;
+    return false;
+  };
+  auto read_placed = [&](const char* field, auto& out) {
+    const json& a = r.array(r.require(doc, "", field), field);
+    for (size_t i = 0; i < a.size(); ++i) {
+      std::string p = Reader::index(field, i);
+      r.expect_object(a[i], p, {"id", "at", "type"});
+      typename std::decay_t<decltype(out)>::value_type item;
+      item.id = r.string(r.require(a[i], p, "id"), p + ".id");
+      item.at = r.point(r.require(a[i], p, "at"), p + ".at");
+      if (auto t = a[i].find("type"); t != a[i].end()) item.type = r.string(*t, p + ".type");
+      if (!type_known(item.type)) r.fail(p + ".type", "type \"" + item.type + "\" is not declared");
+      out.push_back(item);
+    }
+  };
+  read_placed("objects", s.objects);
+  read_placed("destinations", s.destinations);
+  check_unique_ids(r, s.objects, "objects");
+  check_unique_ids(r, s.destinations, "destinations");
+
+  if (auto it = doc.find("obstacles"); it != doc.end()) {
+    const json& a = r.array(*it, "obstacles");
+    for (size_t i = 0; i < a.size(); ++i) {
+      std::string p = Reader::index("obstacles", i);
+      r.expect_object(a[i], p, {"id", "clearance", "polygon"});
+      Obstacle o;
+      o.id = r.string(r.require(a[i], p, "id"), p + ".id");
+      o.clearance = r.number(r.require(a[i], p, "clearance"), p + ".clearance");
+      if (o.clearance < 0) r.fail(p + ".clearance", "must be >= 0");
+      const json& poly = r.array(r.require(a[i], p, "polygon"), p + ".polygon");
+      std::vector<Point> raw;
+      for (size_t k = 0; k < poly.size(); ++k)
+        raw.push_back(r.point(poly[k], Reader::index(p + ".polygon", k)));
+      if (raw.empty()) r.fail(p + ".polygon", "needs at least 1 vertex");
+      o.polygon = geometry::drop_repeated_vertices(raw);
+      if (o.polygon.size() <= 2 && o.clearance <= 0)
+        r.fail(p + ".clearance", "must be > 0 for a point or segment obstacle");
+      if (o.polygon.size() >= 3) {
+        std::string why = geometry::polygon_simplicity_problem(o.polygon);
+        if (!why.empty()) r.fail(p + ".polygon", "polygon is not simple: " + why);
+        if (!geometry::is_counter_clockwise(o.polygon)) std::reverse(o.polygon.begin(), o.polygon.end());
+      }
+      s.obstacles.push_back(std::move(o));
+    }
+    check_unique_ids(r, s.obstacles, "obstacles");
+  }
+  if (auto it = doc.find("robot"); it != doc.end()) {
+    r.expect_object(*it, "robot", {"start"});
+    if (auto st = it->find("start"); st != it->end()) s.robot_start = r.point(*st, "robot.start");
+  }
+  if (auto it = doc.find("workspace"); it != doc.end()) {
+    r.expect_object(*it, "workspace", {"min", "max"});
+    Workspace w{r.point(r.require(*it, "workspace", "min"), "workspace.min"),
+                r.point(r.require(*it, "workspace", "max"), "workspace.max")};
+    if (w.min.x > w.max.x || w.min.y > w.max.y) r.fail("workspace", "min must not exceed max");
+    s.workspace = w;
+  }
+  if (auto it = doc.find("options"); it != doc.end()) {
+    if (!it->is_object()) r.fail("options", "expected an object");
+    for (auto o = it->begin(); o != it->end(); ++o) {
+      if (o.key() == "extra") continue;
+      std::string path = "options." + o.key();
+      std::string value;
+      if (o->is_string()) value = o->get<std::string>();
+      else if (o->is_boolean()) value = o->get<bool>() ? "true" : "false";
+      else if (o->is_number_integer() || o->is_number_unsigned()) value = o->dump();
+      else if (o->is_number()) value = format_number(r.number(*o, path));
+      else r.fail(path, std::string("unexpected ") + r.type_name(*o));
+      apply_option(s.options, o.key(), value, file, path);
+    }
+  }
+  if (auto it = doc.find("extra"); it != doc.end()) s.extra_json = it->dump();
+
+  // Destinations closer than 1e-9 x scene size cannot both be filled: bad input.
+  double lo_x = INFINITY, lo_y = INFINITY, hi_x = -INFINITY, hi_y = -INFINITY;
+  auto grow = [&](const Point& q) {
+    lo_x = std::min(lo_x, q.x), hi_x = std::max(hi_x, q.x);
+    lo_y = std::min(lo_y, q.y), hi_y = std::max(hi_y, q.y);
+  };
+  for (const auto& o : s.objects) grow(o.at);
+  for (const auto& d : s.destinations) grow(d.at);
+  for (const auto& o : s.obstacles)
+    for (const auto& q : o.polygon) grow(q);
+  double size = lo_x <= hi_x ? std::max(hi_x - lo_x, hi_y - lo_y) : 0.0;
+  double limit = 1e-9 * size;
+  std::vector<size_t> order(s.destinations.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](size_t a, size_t b) { return s.destinations[a].at.x < s.destinations[b].at.x; });
+  for (size_t i = 0; i < order.size(); ++i) {
+    const Point& a = s.destinations[order[i]].at;
+    for (size_t j = i + 1; j < order.size(); ++j) {
+      const Point& b = s.destinations[order[j]].at;
+      if (b.x - a.x > limit) break;
+      if (std::hypot(b.x - a.x, b.y - a.y) <= limit) {
+        size_t later = std::max(order[i], order[j]);
+        r.fail(Reader::index("destinations", later) + ".at",
+               "destination \"" + s.destinations[later].id + "\" lies within 1e-9 x scene size of \"" +
+                   s.destinations[std::min(order[i], order[j])].id + "\"");
+      }
+    }
+  }
+  return s;
+}
+
+std::string read_text_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Scene read_scene_file(const std::string& path) { return parse_scene(read_text_file(path), path); }
+Plan read_plan_file(const std::string& path) { return parse_plan(read_text_file(path), path); }
+
+void write_text_file_atomically(const std::string& path, const std::string& content) {
+  std::string tmp = path + ".tmp-nanoplan";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(path, "", "cannot write file");
+    out << content;
+    out.flush();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw InputError(path, "", "cannot write file");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw InputError(path, "", "cannot write file");
+  }
+}
+
+namespace {
+json point_json(const Point& p) { return json::array({p.x, p.y}); }
+}  // namespace
+
+std::string write_scene(const Scene& s) {
+  json doc = json::object();
+  doc["format"] = "nanoplan-scene/1";
+  doc["units"] = s.units;
+  doc["object_radius"] = s.object_radius;
+  if (s.interference) doc["interference"] = *s.interference;
+  if (!s.types.empty()) {
+    json t = json::array();
+    for (const auto& ty : s.types) t.push_back({{"name", ty.name}, {"radius", ty.radius}});
+    doc["types"] = t;
+  }
+  auto placed = [](const auto& items) {
+    json a = json::array();
+    for (const auto& it : items) {
+      json o = {{"id", it.id}, {"at", point_json(it.at)}};
+      if (it.type != "default") o["type"] = it.type;
+      a.push_back(o);
+    }
+    return a;
+  };
+  doc["objects"] = placed(s.objects);
+  doc["destinations"] = placed(s.destinations);
+  json obs = json::array();
+  for (const auto& o : s.obstacles) {
+    json poly = json::array();
+    for (const auto& q : o.polygon) poly.push_back(point_json(q));
+    obs.push_back({{"id", o.id}, {"clearance", o.clearance}, {"polygon", poly}});
+  }
+  doc["obstacles"] = obs;
+  if (s.robot_start) doc["robot"] = {{"start", point_json(*s.robot_start)}};
+  if (s.workspace)
+    doc["workspace"] = {{"min", point_json(s.workspace->min)}, {"max", point_json(s.workspace->max)}};
+  if (!s.extra_json.empty()) doc["extra"] = json::parse(s.extra_json);
+  return doc.dump(1) + "\n";
+}
+
+std::string write_plan(const Plan& p) {
+  json doc = json::object();
+  doc["format"] = "nanoplan-plan/1";
+  doc["status"] = to_string(p.status);
+  doc["message"] = p.message;
+  doc["unreachable"] = p.unreachable;
+  json reasons = json::object();
+  for (const auto& [d, why] : p.reasons) reasons[d] = why;
+  doc["reasons"] = reasons;
+  doc["stuck"] = p.stuck;
+  json steps = json::array();
+  for (const auto& st : p.steps) {
+    json path = json::array();
+    for (const auto& q : st.path) path.push_back(point_json(q));
+    steps.push_back({{"object", st.object},
+                     {"destination", st.destination ? json(*st.destination) : json(nullptr)},
+                     {"kind", to_string(st.kind)},
+                     {"path", path}});
+  }
+  doc["steps"] = steps;
+  doc["cost"] = {{"push", p.cost.push}, {"travel", p.cost.travel}, {"total", p.cost.total}};
+  json stats = json::object();
+  for (const auto& [k, v] : p.stats) stats[k] = v;
+  doc["stats"] = stats;
+  return doc.dump(1) + "\n";
+}
+
+Plan parse_plan(const std::string& text, const std::string& file) {
+  Reader r(file);
+  json doc = parse_strict(text, file);
+  if (!doc.is_object()) r.fail("", "not a plan: expected a JSON object");
+  if (auto it = doc.find("format"); it != doc.end())
+    if (!it->is_string() || it->get<std::string>() != "nanoplan-plan/1")
+      r.fail("format", "expected \"nanoplan-plan/1\"");
+  Plan p;
+  std::string status = r.string(r.require(doc, "", "status"), "status");
+  if (status == "ok") p.status = PlanStatus::Ok;
+  else if (status == "infeasible") p.status = PlanStatus::Infeasible;
+  else r.fail("status", "expected \"ok\" or \"infeasible\"");
+  if (auto it = doc.find("message"); it != doc.end()) p.message = r.string(*it, "message");
+  auto strings = [&](const char* field, std::vector<std::string>& out) {
+    if (auto it = doc.find(field); it != doc.end()) {
+      const json& a = r.array(*it, field);
+      for (size_t i = 0; i < a.size(); ++i) out.push_back(r.string(a[i], Reader::index(field, i)));
+    }
+  };
+  strings("unreachable", p.unreachable);
+  strings("stuck", p.stuck);
+  if (auto it = doc.find("reasons"); it != doc.end()) {
+    if (!it->is_object()) r.fail("reasons", "expected an object");
+    for (auto e = it->begin(); e != it->end(); ++e)
+      p.reasons.emplace_back(e.key(), r.string(*e, "reasons." + e.key()));
+  }
+  const json& steps = r.array(r.require(doc, "", "steps"), "steps");
+  for (size_t i = 0; i < steps.size(); ++i) {
+    std::string sp = Reader::index("steps", i);
+    r.expect_object(steps[i], sp, {"object", "destination", "kind", "path"});
+    Step st;
+    st.object = r.string(r.require(steps[i], sp, "object"), sp + ".object");
+    const json& d = r.require(steps[i], sp, "destination");
+    if (!d.is_null()) st.destination = r.string(d, sp + ".destination");
+    std::string kind = r.string(r.require(steps[i], sp, "kind"), sp + ".kind");
+    if (kind == "direct") st.kind = StepKind::Direct;
+    else if (kind == "detour") st.kind = StepKind::Detour;
+    else if (kind == "buffer") st.kind = StepKind::Buffer;
+    else r.fail(sp + ".kind", "expected \"direct\", \"detour\" or \"buffer\"");
+    const json& path = r.array(r.require(steps[i], sp, "path"), sp + ".path");
+    if (path.empty()) r.fail(sp + ".path", "needs at least 1 point");
+    for (size_t k = 0; k < path.size(); ++k)
+      st.path.push_back(r.point(path[k], Reader::index(sp + ".path", k)));
+    p.steps.push_back(std::move(st));
+  }
+  if (auto it = doc.find("cost"); it != doc.end()) {
+    if (!it->is_object()) r.fail("cost", "expected an object");
+    auto field = [&](const char* k, double& out) {
+      out = r.number(r.require(*it, "cost", k), std::string("cost.") + k);
+    };
+    field("push", p.cost.push);
+    field("travel", p.cost.travel);
+    field("total", p.cost.total);
+  } else {
+    r.fail("cost", "missing required field \"cost\"");
+  }
+  if (auto it = doc.find("stats"); it != doc.end() && it->is_object())
+    for (auto e = it->begin(); e != it->end(); ++e)
+      if (e->is_number()) p.stats.emplace_back(e.key(), e->get<double>());
+  return p;
+}
+
+}  // namespace nanoplan::io

@@ -1,0 +1,3 @@
+nanoplan_library(matching SOURCES
+  src/hungarian.cpp
+  src/bipartite.cpp)

@@ -1,0 +1,279 @@
+#include <nanoplan/matching/hungarian.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace nanoplan::matching {
+namespace {
+
+void check_entries(const CostMatrix& m) {
+  if (m.cost.size() != m.rows * m.cols) throw std::invalid_argument("cost matrix size mismatch");
+  for (double x : m.cost)
+    if (std::isnan(x) || x == -kForbidden) throw std::invalid_argument("cost matrix holds NaN or -inf");
+}
+
+// An uncovered row costs more than any whole matching could save.
+double dummy_cost_for(const CostMatrix& m) {
+  double sum = 0;
+  for (std::size_t r = 0; r < m.rows; ++r) {
+    double row_max = 0;
+    for (std::size_t c = 0; c < m.cols; ++c)
+      if (m.at(r, c) != kForbidden) row_max = std::max(row_max, std::fabs(m.at(r, c)));
+    sum += row_max;
+  }
+  double d = 2 * sum + 1;
+  return std::isfinite(d) ? d : std::numeric_limits<double>::max();
+}
+
+}  // namespace
+
+// Shortest augmenting paths on reduced costs (rows <= columns). In Maximum mode each row r has
+// a private 'uncovered' column m + r of cost `dummy`.
+//
+// Warm re-solves: think of the rectangular problem as square, with one implicit 'slack' row of
+// cost 0 to every column for each column that stays free. The slack rows are identical, so they
+// share one potential; `slack` is minus that potential. Invariants between solves: reduced costs
+// c - u - v >= 0 on every real edge, v <= slack on every column (the slack rows' edges), matched
+// edges tight, and a free column with v < slack ('truly free') only while a row is free for it.
+// Removing or changing an edge then just frees its row (and column); no other row is touched.
+struct IncrementalAssignment::State {
+  static constexpr int kSlack = -2;
+  std::size_t n = 0, m = 0;
+  std::vector<double> c;
+  double dummy = 0;  // <= 0: no dummies
+  double slack = 0;
+  bool started = false;
+  std::size_t searches = 0;
+  std::vector<double> u, v, shortest;
+  std::vector<int> row_of, col_of, pred, remaining, final_cols, scanned_rows;
+  std::vector<char> pooled;  // dummy column already in `remaining` or finalized this search
+
+  double cost(std::size_t r, std::size_t col) const {
+    if (col < m) return c[r * m + col];
+    return col - m == r ? dummy : kForbidden;
+  }
+  std::size_t total() const { return v.size(); }
+
+  void greedy_start() {
+    for (std::size_t r = 0; r < n; ++r) {
+      const double* row = c.data() + r * m;
+      double best = dummy > 0 ? dummy : kForbidden;
+      int arg = dummy > 0 ? static_cast<int>(m + r) : -1;
+      for (std::size_t j = 0; j < m; ++j)
+        if (row[j] < best) best = row[j], arg = static_cast<int>(j);
+      if (arg < 0) continue;
+      u[r] = best;
+      if (row_of[arg] < 0) row_of[arg] = static_cast<int>(r), col_of[r] = arg;
+    }
+  }
+
+  void unmatch(std::size_t r) {
+    int j = col_of[r];
+    if (j < 0) return;
+    col_of[r] = -1, row_of[j] = -1;
+  }
+
+  void change_cost(std::size_t r, std::size_t j, double value) {
+    if (!started) return;
+    if (col_of[r] == static_cast<int>(j)) unmatch(r);
+    if (value != kForbidden && u[r] + v[j] > value) {
+      u[r] = value - v[j];  // keeps the edge's reduced cost >= 0; the row's own edge loosens
+      unmatch(r);
+    }
+  }
+
+  bool augment(std::size_t start, bool slack_rows_busy) {
+    ++searches;
+    const std::size_t t = total();
+    // Real columns only: a row's private dummy column joins when that row is scanned, since no
+    // other row reaches it.
+    remaining.resize(t);
+    for (std::size_t j = 0; j < m; ++j) remaining[j] = static_cast<int>(m - 1 - j);
+    std::size_t num_remaining = m, num_final = 0;  // finalized columns fill the tail, from t - 1
+    std::fill(shortest.begin(), shortest.end(), kForbidden);
+    if (dummy > 0) std::fill(pooled.begin() + static_cast<std::ptrdiff_t>(m), pooled.end(), 0);
+    scanned_rows.clear();
+    double min_val = 0, slack_at = 0;
+    int slack_entry = -1;  // the parked column through which the slack rows were reached
+    std::size_t i = start;
+    bool scan_row = true;
+    int sink = -1;
+    while (sink < 0) {
+      double lowest = kForbidden;
+      std::size_t index = t;
+      if (scan_row) {
+        scanned_rows.push_back(static_cast<int>(i));
+        if (dummy > 0 && !pooled[m + i]) pooled[m + i] = 1, remaining[num_remaining++] = static_cast<int>(m + i);
+        const double* row = c.data() + i * m;
+        const double base = min_val - u[i];
+        const int own_dummy = static_cast<int>(m + i);
+        for (std::size_t k = 0; k < num_remaining; ++k) {
+          const int j = remaining[k];
+          const double cij = j < static_cast<int>(m) ? row[j] : (j == own_dummy ? dummy : kForbidden);
+          const double r = base + cij - v[j];
+          if (r < shortest[j]) pred[j] = static_cast<int>(i), shortest[j] = r;
+          // Ties go to a free column, so that paths stay short; the scan order is fixed.
+          if (shortest[j] < lowest || (shortest[j] == lowest && row_of[j] < 0 && index < t && row_of[remaining[index]] >= 0))
+            lowest = shortest[j], index = k;
+        }
+      } else {
+        for (std::size_t k = 0; k < num_remaining; ++k) {
+          const int j = remaining[k];
+          if (shortest[j] < lowest || (shortest[j] == lowest && row_of[j] < 0 && index < t && row_of[remaining[index]] >= 0))
+            lowest = shortest[j], index = k;
+        }
+      }
+      if (index == t || lowest == kForbidden) return false;  // potentials untouched: still valid
+      min_val = lowest;
+      const int j = remaining[index];
+      remaining[index] = remaining[--num_remaining];
+      final_cols[num_final++] = j;
+      scan_row = false;
+      if (row_of[j] >= 0) {
+        i = static_cast<std::size_t>(row_of[j]);
+        scan_row = true;
+      } else if (!slack_rows_busy || v[j] < slack) {
+        sink = j;
+      } else if (slack_entry < 0) {
+        // A parked column: continue through the slack rows, which reach every column.
+        slack_entry = j, slack_at = min_val;
+        if (dummy > 0)  // the slack rows reach the dummies of unscanned rows too
+          for (std::size_t r = 0; r < n; ++r)
+            if (!pooled[m + r]) pooled[m + r] = 1, remaining[num_remaining++] = static_cast<int>(m + r);
+        for (std::size_t k = 0; k < num_remaining; ++k) {
+          const int jj = remaining[k];
+          const double r = min_val + slack - v[jj];
+          if (r < shortest[jj]) pred[jj] = kSlack, shortest[jj] = r;
+        }
+      }
+    }
+    u[start] += min_val;
+    for (int r : scanned_rows)
+      if (static_cast<std::size_t>(r) != start) u[r] += min_val - shortest[col_of[r]];
+    if (slack_entry >= 0) slack -= min_val - slack_at;
+    for (std::size_t k = 0; k < num_final; ++k) {
+      const int j = final_cols[k];
+      v[j] -= min_val - shortest[j];
+    }
+    int j = sink;
+    while (true) {
+      int r = pred[j];
+      if (r == kSlack) {
+        // A slack row leaves slack_entry for j: j is now free (parked), and the path goes on
+        // from slack_entry. The slack hop may sit anywhere on the path, but only once.
+        row_of[j] = -1;
+        j = slack_entry;
+        r = pred[j];
+      }
+      row_of[j] = r;
+      const int prev = col_of[r];
+      col_of[r] = j;
+      if (static_cast<std::size_t>(r) == start) break;
+      j = prev;
+    }
+    return true;
+  }
+};
+
+IncrementalAssignment::IncrementalAssignment(CostMatrix costs, AssignmentMode mode) : state_(std::make_unique<State>()) {
+  check_entries(costs);
+  if (mode == AssignmentMode::Full && costs.rows > costs.cols)
+    throw std::invalid_argument("IncrementalAssignment in Full mode needs rows <= cols");
+  State& s = *state_;
+  s.n = costs.rows, s.m = costs.cols;
+  s.dummy = mode == AssignmentMode::Maximum ? dummy_cost_for(costs) : 0;
+  s.c = std::move(costs.cost);
+  const std::size_t total = s.m + (s.dummy > 0 ? s.n : 0);
+  s.u.assign(s.n, 0), s.v.assign(total, 0), s.shortest.assign(total, 0);
+  s.row_of.assign(total, -1), s.col_of.assign(s.n, -1), s.pred.assign(total, -1);
+  s.final_cols.assign(total, 0);
+  s.pooled.assign(total, 0);
+}
+
+IncrementalAssignment::~IncrementalAssignment() = default;
+IncrementalAssignment::IncrementalAssignment(IncrementalAssignment&&) noexcept = default;
+double IncrementalAssignment::cost(std::size_t r, std::size_t c) const { return state_->c[r * state_->m + c]; }
+std::size_t IncrementalAssignment::searches() const { return state_->searches; }
+
+void IncrementalAssignment::set_cost(std::size_t r, std::size_t c, double value) {
+  if (std::isnan(value) || value == -kForbidden) throw std::invalid_argument("cost is NaN or -inf");
+  State& s = *state_;
+  // Keep the dummy above any saving a matching could make: raise it (and re-settle) if needed.
+  if (s.dummy > 0 && value != kForbidden && 2 * std::fabs(value) * static_cast<double>(s.n + 1) >= s.dummy) {
+    s.dummy = std::min(std::numeric_limits<double>::max(), 4 * std::fabs(value) * static_cast<double>(s.n + 1) + 1);
+    if (s.started)
+      for (std::size_t r2 = 0; r2 < s.n; ++r2) s.change_cost(r2, s.m + r2, s.dummy);
+  }
+  double& slot = s.c[r * s.m + c];
+  if (slot == value) return;
+  slot = value;
+  s.change_cost(r, c, value);
+}
+
+Assignment IncrementalAssignment::solve() {
+  State& s = *state_;
+  Assignment out;
+  if (!s.started) {
+    s.started = true;
+    if (s.m > 0) s.greedy_start();
+  }
+  std::size_t free_rows = 0, truly_free = 0;
+  for (std::size_t r = 0; r < s.n; ++r) free_rows += s.col_of[r] < 0;
+  for (std::size_t j = 0; j < s.total(); ++j) truly_free += s.row_of[j] < 0 && s.v[j] < s.slack;
+  for (std::size_t r = 0; r < s.n; ++r) {
+    if (s.col_of[r] >= 0) continue;
+    // With as many truly free columns as free rows, every other free column is held by a slack
+    // row; otherwise any free column at the slack level can end a path.
+    bool busy = truly_free >= free_rows;
+    if (!s.augment(r, busy)) {
+      out.status = AssignmentStatus::Infeasible;
+      out.col_of_row.assign(s.n, -1), out.row_of_col.assign(s.m, -1);
+      out.row_potential.assign(s.n, 0), out.col_potential.assign(s.m, 0);
+      return out;
+    }
+    --free_rows;
+    truly_free = 0;
+    for (std::size_t j = 0; j < s.total(); ++j) truly_free += s.row_of[j] < 0 && s.v[j] < s.slack;
+  }
+  out.col_of_row.assign(s.n, -1), out.row_of_col.assign(s.m, -1);
+  for (std::size_t r = 0; r < s.n; ++r) {
+    const int c = s.col_of[r];
+    if (c < 0 || static_cast<std::size_t>(c) >= s.m) continue;  // a dummy: uncovered
+    out.col_of_row[r] = c, out.row_of_col[c] = static_cast<int>(r);
+    out.cost += s.c[r * s.m + c];
+    ++out.matched;
+  }
+  // Shift to the usual rectangular duals (free columns at 0, every v <= 0); sums are unchanged.
+  out.row_potential = s.u;
+  for (double& x : out.row_potential) x += s.slack;
+  out.col_potential.assign(s.v.begin(), s.v.begin() + static_cast<std::ptrdiff_t>(s.m));
+  for (double& x : out.col_potential) x -= s.slack;
+  return out;
+}
+
+Assignment solve_assignment(const CostMatrix& costs, AssignmentMode mode) {
+  check_entries(costs);
+  if (costs.rows == 0 || costs.cols == 0) {
+    Assignment out;
+    out.col_of_row.assign(costs.rows, -1), out.row_of_col.assign(costs.cols, -1);
+    out.row_potential.assign(costs.rows, 0), out.col_potential.assign(costs.cols, 0);
+    return out;
+  }
+  // Augment over the smaller side in Full mode; Maximum mode keeps rows as the side to cover.
+  if (mode == AssignmentMode::Full && costs.rows > costs.cols) {
+    CostMatrix t{costs.cols, costs.rows, std::vector<double>(costs.cost.size())};
+    for (std::size_t r = 0; r < costs.rows; ++r)
+      for (std::size_t c = 0; c < costs.cols; ++c) t.at(c, r) = costs.at(r, c);
+    Assignment a = IncrementalAssignment(std::move(t), mode).solve();
+    std::swap(a.col_of_row, a.row_of_col);
+    std::swap(a.row_potential, a.col_potential);
+    if (a.status != AssignmentStatus::Ok) {
+      a.col_of_row.assign(costs.rows, -1), a.row_of_col.assign(costs.cols, -1);
+    }
+    return a;
+  }
+  return IncrementalAssignment(costs, mode).solve();
+}
+
+}  // namespace nanoplan::matching

@@ -1,0 +1,39 @@
+#pragma once
+/// \file The planning pipeline (the paper's Planning(O, P, D)): C-space, direct assignment,
+/// FindPaths for uncovered destinations, re-assignment, repair, sequencing.
+
+#include <nanoplan/geometry/cspace.hpp>
+#include <nanoplan/planner/model.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace nanoplan {
+
+/// Intermediate results of the pipeline, the panels of the paper's figure 1.
+struct PlanStages {
+  std::vector<Step> direct;    ///< pushes after the direct assignment, unordered
+  std::vector<Step> extended;  ///< pushes after the extended assignment and repair, unordered
+  std::vector<geometry::Region> cspace;  ///< C-space regions the planner worked on
+  Plan plan;                   ///< the final plan
+};
+
+/// Receives progress lines from long stages (may be empty).
+using ProgressFn = std::function<void(const std::string&)>;
+
+/// The geometry view of the scene's obstacles.
+std::vector<geometry::ObstacleShape> obstacle_shapes(const Scene& scene);
+
+/// Plans `scene` with `options`. Never throws for a legitimate failure: an infeasible scene gives
+/// a plan with status infeasible, its reasons and the best valid partial plan.
+/// \pre the scene passed the reader's checks (io::parse_scene), or was built to the same rules.
+Plan plan_scene(const Scene& scene, const PlannerOptions& options, const ProgressFn& progress = {});
+
+/// Plans with the scene's own options.
+Plan plan_scene(const Scene& scene);
+
+/// Plans and keeps the intermediate stages (for `nanoplan render --stage`).
+PlanStages plan_stages(const Scene& scene, const PlannerOptions& options);
+
+}  // namespace nanoplan

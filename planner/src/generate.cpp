@@ -1,0 +1,234 @@
+#include <nanoplan/geometry/cspace.hpp>
+#include <nanoplan/geometry/polygon.hpp>
+#include <nanoplan/planner/generate.hpp>
+#include <nanoplan/planner/planner.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace nanoplan {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Own uniform draw: the standard distributions may differ between library versions, and a
+// scene must be byte-for-byte reproducible.
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : g_(seed) {}
+  double uniform() { return static_cast<double>(g_() >> 11) * 0x1.0p-53; }
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+  int below(int n) { return static_cast<int>(uniform() * n); }
+
+ private:
+  std::mt19937_64 g_;
+};
+
+// Coordinates rounded to 1/1024: dyadic, short in JSON, exact under translation by integers.
+double snap(double v) { return std::round(v * 1024.0) / 1024.0; }
+Point snap(Point p) { return Point{snap(p.x), snap(p.y)}; }
+
+// A random polygon star-shaped around c: angular gaps stay below 180 degrees, which keeps it
+// simple; spikes alternate for the star-shaped (non-convex) ones.
+std::vector<Point> blob(Rng& rng, Point c, double r, bool star) {
+  for (int attempt = 0;; ++attempt) {
+    int n = 3 + rng.below(6);
+    if (star) n = std::max(n, 6);
+    double offset = rng.uniform(0, 2 * kPi);
+    std::vector<Point> poly;
+    for (int i = 0; i < n; ++i) {
+      double angle = offset + 2 * kPi * (i + rng.uniform(0, 0.45)) / n;
+      double rr = star && i % 2 ? r * rng.uniform(0.35, 0.6) : r * rng.uniform(0.8, 1.0);
+      poly.push_back(snap(Point{c.x + rr * std::cos(angle), c.y + rr * std::sin(angle)}));
+    }
+    poly = geometry::drop_repeated_vertices(poly);
+    if (rng.uniform() < 0.5) std::reverse(poly.begin(), poly.end());  // either orientation
+    if (poly.size() >= 3 && geometry::polygon_simplicity_problem(poly).empty()) return poly;
+    if (attempt > 100) return {c};  // a tiny polygon after snapping: a point obstacle instead
+  }
+}
+
+struct Builder {
+  const GenerateOptions& o;
+  Rng rng;
+  Scene s;
+  std::optional<geometry::CSpace> roomy;  // clearances inflated: room to spare around obstacles
+
+  explicit Builder(const GenerateOptions& opt) : o(opt), rng(opt.seed) { s.object_radius = o.radius; }
+
+  void add_obstacle(std::vector<Point> poly, double clearance) {
+    if (poly.size() >= 3) {
+      double area = 0;
+      for (size_t i = 0; i < poly.size(); ++i) {
+        const Point &a = poly[i], &b = poly[(i + 1) % poly.size()];
+        area += a.x * b.y - a.y * b.x;
+      }
+      if (area < 0) std::reverse(poly.begin(), poly.end());
+    }
+    s.obstacles.push_back(Obstacle{"w" + std::to_string(s.obstacles.size()), clearance, poly});
+  }
+  double clearance() { return snap(rng.uniform(o.clearance_min, o.clearance_max)); }
+
+  void freeze_obstacles() {
+    std::vector<geometry::ObstacleShape> shapes;
+    for (const auto& ob : s.obstacles) shapes.push_back({ob.polygon, ob.clearance + 3 * o.radius});
+    geometry::CSpaceOptions co = geometry::default_cspace_options();
+    co.max_arc_angle_deg = 45;
+    roomy.emplace(shapes, co);
+  }
+
+  // Rejection sampling in `box` of a free point at least `gap` from every point in `taken`.
+  bool place(const geometry::Box& box, double gap, std::vector<Point>& taken, Point& out) {
+    for (int attempt = 0; attempt < 4000; ++attempt) {
+      Point p = snap(Point{rng.uniform(box.min.x, box.max.x), rng.uniform(box.min.y, box.max.y)});
+      if (roomy && !roomy->point_is_free(p)) continue;
+      bool ok = true;
+      for (const Point& q : taken)
+        if (std::hypot(p.x - q.x, p.y - q.y) < gap) {
+          ok = false;
+          break;
+        }
+      if (!ok) continue;
+      taken.push_back(p);
+      out = p;
+      return true;
+    }
+    return false;
+  }
+
+  void scatter(bool objects, int count, const geometry::Box& box, double gap, std::vector<Point>& taken) {
+    for (int i = 0; i < count; ++i) {
+      Point p;
+      if (!place(box, gap, taken, p)) throw InputError("", "generate", "could not place all points: the scene is too crowded");
+      if (objects) s.objects.push_back(Object{"o" + std::to_string(s.objects.size()), p, "default"});
+      else s.destinations.push_back(Destination{"d" + std::to_string(s.destinations.size()), p, "default"});
+    }
+  }
+};
+
+}  // namespace
+
+Scene generate_scene(const GenerateOptions& o) {
+  if (o.objects < 0 || o.objects > 1000000) throw InputError("", "--objects", "must be in [0, 1000000]");
+  if (o.destinations < -1 || o.destinations > 1000000) throw InputError("", "--destinations", "must be in [0, 1000000]");
+  if (o.obstacles < -1 || o.obstacles > 100000) throw InputError("", "--obstacles", "must be in [0, 100000]");
+  if (!(o.radius > 0)) throw InputError("", "--radius", "must be > 0");
+  if (!(o.clearance_min > 0) || o.clearance_max < o.clearance_min)
+    throw InputError("", "--clearance-min", "needs 0 < clearance-min <= clearance-max");
+  if (!(o.density >= 0.01 && o.density <= 0.45)) throw InputError("", "--density", "must be in [0.01, 0.45]");
+  Builder b(o);
+  const int n = o.objects, d = o.destinations < 0 ? o.objects : o.destinations;
+  const double r = o.radius;
+  const double gap = 3 * r;
+  std::vector<Point> obj_taken, dst_taken;
+  if (o.layout == "uniform") {
+    const int m = o.obstacles < 0 ? 10 : o.obstacles;
+    double size = o.size > 0 ? o.size : std::max(200.0, std::sqrt(double(n + d)) * 30 + std::sqrt(double(m)) * 60);
+    for (int i = 0; i < m; ++i) {
+      Point c{b.rng.uniform(0, size), b.rng.uniform(0, size)};
+      b.add_obstacle(blob(b.rng, c, size * b.rng.uniform(0.01, 0.4 / std::sqrt(double(m) + 1)), b.rng.uniform() < 0.35),
+                     b.clearance());
+    }
+    b.freeze_obstacles();
+    geometry::Box box{{0, 0}, {size, size}};
+    b.scatter(true, n, box, gap, obj_taken);
+    b.scatter(false, d, box, gap, dst_taken);
+  } else if (o.layout == "lattice") {
+    // Atom-array style: a centred square target grid, objects scattered around it.
+    int side = static_cast<int>(std::ceil(std::sqrt(double(d))));
+    double pitch = 4 * r, grid = (side - 1) * pitch;
+    double size = o.size > 0 ? o.size : std::max(grid * 3, std::sqrt(double(n)) * 8 * r);
+    Point c{size / 2, size / 2};
+    const int m = o.obstacles < 0 ? 4 : o.obstacles;
+    for (int i = 0; i < m; ++i) {
+      double ang = 2 * kPi * (i + 0.5) / std::max(m, 1), rad = grid * 0.9 + 12 * r;
+      b.add_obstacle(blob(b.rng, Point{c.x + rad * std::cos(ang), c.y + rad * std::sin(ang)}, 3 * r, false), b.clearance());
+    }
+    b.freeze_obstacles();
+    for (int k = 0; k < d; ++k)
+      b.s.destinations.push_back(Destination{"d" + std::to_string(k),
+                                             snap(Point{c.x - grid / 2 + (k % side) * pitch, c.y - grid / 2 + (k / side) * pitch}),
+                                             "default"});
+    for (const auto& ds : b.s.destinations) obj_taken.push_back(ds.at);  // keep objects off the targets
+    b.scatter(true, n, geometry::Box{{0, 0}, {size, size}}, gap, obj_taken);
+  } else if (o.layout == "cups") {
+    // Concave cups with objects hidden inside; destinations behind them.
+    const int m = o.obstacles < 0 ? std::max(1, std::min(n, 9)) : o.obstacles;
+    int side = static_cast<int>(std::ceil(std::sqrt(double(m))));
+    double cell = 40 * r, size = o.size > 0 ? o.size : side * cell;
+    cell = size / side;
+    for (int i = 0; i < m; ++i) {
+      double x = (i % side + 0.5) * cell, y = (i / side + 0.5) * cell, w = cell * 0.18, t = cell * 0.04;
+      double cl = std::min(b.clearance(), t * 0.9);
+      b.add_obstacle({snap(Point{x - w, y - w}), snap(Point{x + w, y - w}), snap(Point{x + w, y + w}),
+                      snap(Point{x + w - t, y + w}), snap(Point{x + w - t, y - w + t}), snap(Point{x - w + t, y - w + t}),
+                      snap(Point{x - w + t, y + w}), snap(Point{x - w, y + w})},
+                     cl);
+    }
+    b.freeze_obstacles();
+    for (int i = 0; i < n; ++i) {
+      int cup = i % m;
+      double x = (cup % side + 0.5) * cell, y = (cup / side + 0.5) * cell, w = cell * 0.18;
+      Point p;
+      if (!b.place(geometry::Box{{x - w * 0.5, y - w * 0.5}, {x + w * 0.5, y + w * 0.3}}, gap, obj_taken, p) &&
+          !b.place(geometry::Box{{0, 0}, {size, size}}, gap, obj_taken, p))
+        throw InputError("", "generate", "could not place all objects");
+      b.s.objects.push_back(Object{"o" + std::to_string(i), p, "default"});
+    }
+    for (int i = 0; i < d; ++i) {
+      int cup = i % m;
+      double x = (cup % side + 0.5) * cell, y = (cup / side + 0.5) * cell, w = cell * 0.18;
+      Point p;
+      if (!b.place(geometry::Box{{x - w, y - w - cell * 0.2}, {x + w, y - w - cell * 0.1}}, gap, dst_taken, p) &&
+          !b.place(geometry::Box{{0, 0}, {size, size}}, gap, dst_taken, p))
+        throw InputError("", "generate", "could not place all destinations");
+      b.s.destinations.push_back(Destination{"d" + std::to_string(i), p, "default"});
+    }
+  } else if (o.layout == "corridor") {
+    double size = o.size > 0 ? o.size : std::max(300.0, std::sqrt(double(n + d)) * 30);
+    double cl = b.clearance(), g = 2 * cl + 6 * r, t = size * 0.02;
+    b.add_obstacle({{size / 2 - t, 0}, {size / 2 + t, 0}, {size / 2 + t, size / 2 - g / 2}, {size / 2 - t, size / 2 - g / 2}}, cl);
+    b.add_obstacle({{size / 2 - t, size / 2 + g / 2}, {size / 2 + t, size / 2 + g / 2}, {size / 2 + t, size}, {size / 2 - t, size}}, cl);
+    for (auto& ob : b.s.obstacles)
+      for (auto& p : ob.polygon) p = snap(p);
+    b.freeze_obstacles();
+    b.scatter(true, n, geometry::Box{{0, 0}, {size / 2 - t - cl - 2 * r, size}}, gap, obj_taken);
+    b.scatter(false, d, geometry::Box{{size / 2 + t + cl + 2 * r, 0}, {size, size}}, gap, dst_taken);
+  } else if (o.layout == "wires") {
+    const int m = o.obstacles < 0 ? 12 : o.obstacles;
+    double size = o.size > 0 ? o.size : std::max(200.0, std::sqrt(double(n + d)) * 30 + std::sqrt(double(m)) * 40);
+    for (int i = 0; i < m; ++i) {
+      Point c = snap(Point{b.rng.uniform(0, size), b.rng.uniform(0, size)});
+      if (i % 2 == 0) {
+        b.add_obstacle({c}, b.clearance());
+      } else {
+        double ang = b.rng.uniform(0, kPi), len = size * b.rng.uniform(0.03, 0.12);
+        b.add_obstacle({c, snap(Point{c.x + len * std::cos(ang), c.y + len * std::sin(ang)})}, b.clearance());
+      }
+    }
+    b.freeze_obstacles();
+    geometry::Box box{{0, 0}, {size, size}};
+    b.scatter(true, n, box, gap, obj_taken);
+    b.scatter(false, d, box, gap, dst_taken);
+  } else if (o.layout == "discs") {
+    // Dense rearrangement: start and goal packings drawn independently in a walled square.
+    double side = std::sqrt(std::max(n, d) * kPi * r * r / o.density);
+    side = std::ceil(side);
+    b.s.interference = 2 * r;
+    b.s.workspace = Workspace{{r, r}, {side - r, side - r}};
+    double t = std::max(r, side * 0.01);
+    b.add_obstacle({{-t, -t}, {side + t, -t}, {side + t, 0}, {-t, 0}}, 0);
+    b.add_obstacle({{-t, side}, {side + t, side}, {side + t, side + t}, {-t, side + t}}, 0);
+    b.add_obstacle({{-t, 0}, {0, 0}, {0, side}, {-t, side}}, 0);
+    b.add_obstacle({{side, 0}, {side + t, 0}, {side + t, side}, {side, side}}, 0);
+    geometry::Box box{{r, r}, {side - r, side - r}};
+    b.scatter(true, n, box, 2 * r, obj_taken);
+    b.scatter(false, d, box, 2 * r, dst_taken);
+  } else {
+    throw InputError("", "--layout", "unknown layout \"" + o.layout + "\" (uniform, lattice, cups, corridor, wires, discs)");
+  }
+  return b.s;
+}
+
+}  // namespace nanoplan

@@ -1,0 +1,43 @@
+#include <nanoplan/planner/model.hpp>
+
+#include <cmath>
+
+namespace nanoplan {
+
+double type_radius(const Scene& scene, const std::string& type) {
+  for (const auto& t : scene.types)
+    if (t.name == type) return t.radius;
+  return scene.object_radius;
+}
+
+double interference_distance(const Scene& scene, const std::string& a, const std::string& b) {
+  if (scene.interference) return *scene.interference;
+  return type_radius(scene, a) + type_radius(scene, b);
+}
+
+const char* to_string(StepKind kind) {
+  switch (kind) {
+    case StepKind::Direct: return "direct";
+    case StepKind::Detour: return "detour";
+    case StepKind::Buffer: return "buffer";
+  }
+  return "direct";
+}
+
+const char* to_string(PlanStatus status) { return status == PlanStatus::Ok ? "ok" : "infeasible"; }
+
+Cost compute_cost(const Scene& scene, const std::vector<Step>& steps) {
+  Cost c;
+  std::optional<Point> tip = scene.robot_start;
+  for (const auto& s : steps) {
+    if (s.path.empty()) continue;
+    if (tip) c.travel += std::hypot(s.path.front().x - tip->x, s.path.front().y - tip->y);
+    for (size_t i = 1; i < s.path.size(); ++i)
+      c.push += std::hypot(s.path[i].x - s.path[i - 1].x, s.path[i].y - s.path[i - 1].y);
+    tip = s.path.back();
+  }
+  c.total = c.push + c.travel;
+  return c;
+}
+
+}  // namespace nanoplan

@@ -1,0 +1,582 @@
+// The pipeline of the paper's Planning(O, P, D), with two departures that keep its results but
+// not its cost: straight pushes are tested lazily (the assignment is solved on Euclidean
+// lengths, a lower bound of every safe path, and only the edges it uses are tested), and an
+// explicit bounded repair loop keeps never-moved objects undisturbed.
+#include <nanoplan/geometry/paths.hpp>
+#include <nanoplan/matching/hungarian.hpp>
+#include <nanoplan/planner/planner.hpp>
+#include <nanoplan/sequencing/precedence.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+
+namespace nanoplan {
+namespace {
+
+using geometry::CSpace;
+using geometry::Polyline;
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+double dist(const Point& a, const Point& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+// Points sorted by x, for "which of these lie near this box" queries.
+class PointIndex {
+ public:
+  void add(const Point& p, int id) { items_.push_back({p, id}); }
+  void finish() {
+    std::sort(items_.begin(), items_.end(), [](const Item& a, const Item& b) {
+      return a.p.x < b.p.x || (a.p.x == b.p.x && a.id < b.id);
+    });
+  }
+  template <class F>
+  void near(const geometry::Box& b, double margin, F&& f) const {
+    // Widened by a relative hair so that double rounding here never drops a candidate; the
+    // callers decide exactly.
+    double m = margin * (1 + 1e-9) + 1e-12 * (std::fabs(b.min.x) + std::fabs(b.max.x) + std::fabs(b.min.y) + std::fabs(b.max.y));
+    double x0 = b.min.x - m, x1 = b.max.x + m, y0 = b.min.y - m, y1 = b.max.y + m;
+    auto it = std::lower_bound(items_.begin(), items_.end(), x0, [](const Item& a, double x) { return a.p.x < x; });
+    for (; it != items_.end() && it->p.x <= x1; ++it)
+      if (it->p.y >= y0 && it->p.y <= y1) f(it->id);
+  }
+
+ private:
+  struct Item {
+    Point p;
+    int id;
+  };
+  std::vector<Item> items_;
+};
+
+geometry::Box box_of(const Polyline& path) {
+  geometry::Box b{{INFINITY, INFINITY}, {-INFINITY, -INFINITY}};
+  for (const Point& p : path) {
+    b.min.x = std::min(b.min.x, p.x), b.min.y = std::min(b.min.y, p.y);
+    b.max.x = std::max(b.max.x, p.x), b.max.y = std::max(b.max.y, p.y);
+  }
+  return b;
+}
+
+enum class Entry : std::uint8_t { Unknown, Direct, Detour, Forbidden };
+
+// One object type's assignment problem: rows are destinations, columns usable objects.
+struct TypeProblem {
+  std::string type;
+  std::vector<int> objs, dests;  // scene indices
+  std::vector<Entry> entry;
+  std::vector<double> cost;
+  std::vector<int> path;         // detour path handle
+  std::vector<char> banned;      // forbidden by the repair loop: never reopened
+  std::vector<char> searched;    // FindPaths ran for this row
+  std::vector<char> gave_up;     // PRM hit its sample cap for this row
+  std::vector<int> match;        // column per row or -1
+  std::optional<matching::IncrementalAssignment> solver;  // warm between lazy rounds
+  size_t idx(int r, int c) const { return static_cast<size_t>(r) * objs.size() + c; }
+  void set_cost(size_t k, double value) {
+    cost[k] = value;
+    if (solver) solver->set_cost(k / objs.size(), k % objs.size(), value);
+  }
+};
+
+struct Push {
+  int object, destination;
+  Polyline path;
+  int type_problem, row;
+};
+
+class Pipeline {
+ public:
+  Pipeline(const Scene& scene, const PlannerOptions& options, const ProgressFn& progress)
+      : s_(scene), o_(options), progress_(progress) {}
+
+  PlanStages run();
+
+ private:
+  void say(const std::string& m) const {
+    if (progress_) progress_(m);
+  }
+  double interference(int pushed, int resting) const {
+    return interference_distance(s_, s_.objects[pushed].type, s_.objects[resting].type);
+  }
+  double interference_types(const std::string& a, const std::string& b) const { return interference_distance(s_, a, b); }
+  const geometry::VisibilityGraph& graph() {
+    if (!vg_) {
+      auto t = Clock::now();
+      vg_.emplace(*cs_);
+      graph_ms_ += ms_since(t);
+    }
+    return *vg_;
+  }
+  bool safe(const Point& a, const Point& b) {
+    ++safe_queries_;
+    return cs_->segment_is_safe(a, b);
+  }
+  void solve_lazily(TypeProblem& tp, bool geodesic);
+  void search_row(TypeProblem& tp, int r);
+  Polyline push_path(const TypeProblem& tp, int r) const;
+  std::vector<Push> collect_pushes() const;
+  bool repair_round(int round);
+  void assign_type(TypeProblem& tp, bool record_direct);
+
+  const Scene& s_;
+  PlannerOptions o_;
+  ProgressFn progress_;
+  std::optional<CSpace> cs_;
+  std::optional<geometry::VisibilityGraph> vg_;
+  std::vector<Polyline> detours_;
+  std::vector<TypeProblem> problems_;
+  std::vector<char> stuck_;
+  std::vector<std::string> dest_reason_;  // empty = eligible
+  PlanStages out_;
+  double graph_ms_ = 0, assign_ms_ = 0, direct_ms_ = 0, paths_ms_ = 0;
+  long safe_queries_ = 0, assignment_solves_ = 0, reroutes_ = 0;
+};
+
+void Pipeline::search_row(TypeProblem& tp, int r) {
+  auto t = Clock::now();
+  tp.searched[r] = 1;
+  const Point& d = s_.destinations[tp.dests[r]].at;
+  std::vector<Point> targets;
+  for (int o : tp.objs) targets.push_back(s_.objects[o].at);
+  auto set_found = [&](int c, const geometry::FoundPath& fp) {
+    size_t k = tp.idx(r, c);
+    if (tp.banned[k]) return;
+    if (fp.path.size() <= 2) {
+      tp.entry[k] = Entry::Direct, tp.set_cost(k, dist(d, targets[c]));
+    } else {
+      tp.entry[k] = Entry::Detour, tp.set_cost(k, fp.length);
+      tp.path[k] = static_cast<int>(detours_.size());
+      detours_.push_back(fp.path);
+    }
+  };
+  if (o_.path_finder == PathFinderKind::Prm) {
+    geometry::PrmOptions po = geometry::default_prm_options();
+    po.seed = o_.seed * 1000003u + static_cast<std::uint64_t>(tp.dests[r]);
+    po.max_samples = o_.prm_max_samples, po.growth = o_.prm_growth;
+    // Only objects whose edge is still open are worth connecting to.
+    std::vector<int> open;
+    std::vector<Point> open_pts;
+    for (size_t c = 0; c < targets.size(); ++c)
+      if (!tp.banned[tp.idx(r, static_cast<int>(c))]) open.push_back(static_cast<int>(c)), open_pts.push_back(targets[c]);
+    auto fp = geometry::prm_path(*cs_, d, open_pts, po);
+    if (fp) set_found(open[fp->target], *fp);
+    else tp.gave_up[r] = 1;
+  } else {
+    auto found = graph().shortest_paths(d, targets);
+    for (size_t c = 0; c < found.size(); ++c) {
+      size_t k = tp.idx(r, static_cast<int>(c));
+      if (found[c]) set_found(static_cast<int>(c), *found[c]);
+      else tp.entry[k] = Entry::Forbidden, tp.set_cost(k, matching::kForbidden);
+    }
+  }
+  paths_ms_ += ms_since(t);
+}
+
+void Pipeline::solve_lazily(TypeProblem& tp, bool geodesic) {
+  const int nd = static_cast<int>(tp.dests.size()), no = static_cast<int>(tp.objs.size());
+  if (nd == 0) return;
+  std::vector<std::pair<double, int>> lookahead;
+  while (true) {
+    auto t = Clock::now();
+    if (!tp.solver)
+      tp.solver.emplace(matching::CostMatrix{static_cast<size_t>(nd), static_cast<size_t>(no), tp.cost},
+                        matching::AssignmentMode::Maximum);
+    auto a = tp.solver->solve();
+    ++assignment_solves_;
+    assign_ms_ += ms_since(t);
+    t = Clock::now();
+    bool changed = false;
+    for (int r = 0; r < nd; ++r) {
+      int c = a.col_of_row[r];
+      if (c < 0) continue;
+      size_t k = tp.idx(r, c);
+      if (tp.entry[k] != Entry::Unknown) continue;
+      const Point& from = s_.objects[tp.objs[c]].at;
+      const Point& to = s_.destinations[tp.dests[r]].at;
+      if (safe(from, to)) {
+        tp.entry[k] = Entry::Direct;
+      } else if (geodesic && !tp.searched[r]) {
+        direct_ms_ += ms_since(t);
+        search_row(tp, r);
+        t = Clock::now();
+        changed = true;
+      } else {
+        tp.entry[k] = Entry::Forbidden, tp.set_cost(k, matching::kForbidden);
+        changed = true;
+        // Look ahead: the solver will try this row's cheapest reduced costs next, so test a
+        // few of those now rather than one per round.
+        lookahead.clear();
+        for (int j = 0; j < no; ++j) {
+          size_t kj = tp.idx(r, j);
+          if (tp.entry[kj] == Entry::Unknown)
+            lookahead.push_back({tp.cost[kj] - a.row_potential[r] - a.col_potential[j], j});
+        }
+        const size_t keep = std::min<size_t>(lookahead.size(), 16);
+        std::partial_sort(lookahead.begin(), lookahead.begin() + keep, lookahead.end());
+        for (size_t q = 0; q < keep; ++q) {
+          size_t kj = tp.idx(r, lookahead[q].second);
+          if (safe(s_.objects[tp.objs[lookahead[q].second]].at, to)) tp.entry[kj] = Entry::Direct;
+          else tp.entry[kj] = Entry::Forbidden, tp.set_cost(kj, matching::kForbidden);
+        }
+      }
+    }
+    direct_ms_ += ms_since(t);
+    if (!changed) {
+      tp.match = a.col_of_row;
+      return;
+    }
+  }
+}
+
+Polyline Pipeline::push_path(const TypeProblem& tp, int r) const {
+  int c = tp.match[r];
+  size_t k = tp.idx(r, c);
+  if (tp.entry[k] == Entry::Detour) return detours_[tp.path[k]];
+  return Polyline{s_.objects[tp.objs[c]].at, s_.destinations[tp.dests[r]].at};
+}
+
+std::vector<Push> Pipeline::collect_pushes() const {
+  std::vector<Push> pushes;
+  for (size_t p = 0; p < problems_.size(); ++p) {
+    const TypeProblem& tp = problems_[p];
+    for (size_t r = 0; r < tp.match.size(); ++r)
+      if (tp.match[r] >= 0)
+        pushes.push_back(Push{tp.objs[tp.match[r]], tp.dests[r], push_path(tp, static_cast<int>(r)), static_cast<int>(p),
+                              static_cast<int>(r)});
+  }
+  return pushes;
+}
+
+void Pipeline::assign_type(TypeProblem& tp, bool record_direct) {
+  const bool geodesic = o_.assignment == AssignmentMode::Geodesic;
+  solve_lazily(tp, geodesic);
+  if (record_direct) {
+    for (size_t r = 0; r < tp.match.size(); ++r)
+      if (tp.match[r] >= 0) {
+        Step st{s_.objects[tp.objs[tp.match[r]]].id, s_.destinations[tp.dests[r]].id, StepKind::Direct,
+                push_path(tp, static_cast<int>(r))};
+        st.kind = st.path.size() > 2 ? StepKind::Detour : StepKind::Direct;
+        out_.direct.push_back(std::move(st));
+      }
+  }
+  if (geodesic) return;
+  // FindPaths for the destinations left uncovered, then Assignment on the extended graph.
+  bool searched_any = false;
+  for (size_t r = 0; r < tp.match.size(); ++r)
+    if (tp.match[r] < 0 && !tp.searched[r]) search_row(tp, static_cast<int>(r)), searched_any = true;
+  if (searched_any) solve_lazily(tp, false);
+}
+
+// One round of the repair loop: pushes that disturb a never-moved object are rerouted around it
+// (the resting objects become discs of radius `interference` for this path) or forbidden.
+bool Pipeline::repair_round(int round) {
+  auto pushes = collect_pushes();
+  std::vector<char> moved(s_.objects.size(), 0);
+  for (const auto& p : pushes) moved[p.object] = 1;
+  PointIndex unmoved;
+  double max_interference = 0;
+  for (size_t i = 0; i < s_.objects.size(); ++i)
+    if (!moved[i]) unmoved.add(s_.objects[i].at, static_cast<int>(i));
+  for (size_t i = 0; i < s_.objects.size(); ++i)
+    for (size_t j = 0; j < s_.types.size() + 1; ++j) {
+      const std::string& t = j < s_.types.size() ? s_.types[j].name : std::string("default");
+      max_interference = std::max(max_interference, interference_types(s_.objects[i].type, t));
+    }
+  unmoved.finish();
+  bool changed = false;
+  std::map<std::string, std::optional<CSpace>> avoid_space;  // per pushed type
+  for (const auto& p : pushes) {
+    bool bad = false;
+    unmoved.near(box_of(p.path), max_interference, [&](int u) {
+      if (!bad && geometry::disturbs(s_.objects[u].at, p.path, interference(p.object, u))) bad = true;
+    });
+    if (!bad) continue;
+    changed = true;
+    TypeProblem& tp = problems_[p.type_problem];
+    size_t k = tp.idx(p.row, tp.match[p.row]);
+    bool rerouted = false;
+    if (round < o_.repair_rounds && o_.path_finder == PathFinderKind::Visibility) {
+      const std::string& type = s_.objects[p.object].type;
+      auto& space = avoid_space[type];
+      if (!space) {
+        std::vector<geometry::ObstacleShape> discs;
+        for (size_t i = 0; i < s_.objects.size(); ++i)
+          if (!moved[i]) discs.push_back({{s_.objects[i].at}, interference_types(type, s_.objects[i].type)});
+        space.emplace(cs_->with_extra_obstacles(discs));
+      }
+      geometry::VisibilityGraph g(*space);
+      auto found = g.shortest_paths(s_.destinations[p.destination].at, {s_.objects[p.object].at}, 1);
+      if (found[0]) {
+        bool still_bad = false;
+        unmoved.near(box_of(found[0]->path), max_interference, [&](int u) {
+          if (!still_bad && geometry::disturbs(s_.objects[u].at, found[0]->path, interference(p.object, u)))
+            still_bad = true;
+        });
+        if (!still_bad) {
+          tp.entry[k] = found[0]->path.size() > 2 ? Entry::Detour : Entry::Direct;
+          tp.set_cost(k, found[0]->length);
+          tp.path[k] = static_cast<int>(detours_.size());
+          detours_.push_back(found[0]->path);
+          ++reroutes_;
+          rerouted = true;
+        }
+      }
+    }
+    if (!rerouted) tp.entry[k] = Entry::Forbidden, tp.set_cost(k, matching::kForbidden), tp.banned[k] = 1;
+  }
+  return changed;
+}
+
+PlanStages Pipeline::run() {
+  const auto t_start = Clock::now();
+  auto t = Clock::now();
+  geometry::CSpaceOptions co = geometry::default_cspace_options();
+  co.max_arc_angle_deg = o_.max_arc_angle_deg;
+  if (s_.workspace) co.workspace = geometry::Box{s_.workspace->min, s_.workspace->max};
+  cs_.emplace(obstacle_shapes(s_), co);
+  const double cspace_ms = ms_since(t);
+  say("c-space: " + std::to_string(cs_->regions().size()) + " regions, " + std::to_string(cs_->edge_count()) + " edges");
+
+  const size_t n_obj = s_.objects.size(), n_dest = s_.destinations.size();
+  stuck_.assign(n_obj, 0);
+  for (size_t i = 0; i < n_obj; ++i) stuck_[i] = !cs_->point_is_free(s_.objects[i].at);
+  dest_reason_.assign(n_dest, "");
+  for (size_t d = 0; d < n_dest; ++d)
+    if (!cs_->point_is_free(s_.destinations[d].at)) dest_reason_[d] = "forbidden";
+  // Crowded: filling the later of two close destinations would disturb the earlier.
+  {
+    PointIndex kept;
+    std::vector<int> order;
+    double max_i = 0;
+    for (size_t d = 0; d < n_dest; ++d)
+      for (size_t e = 0; e < n_dest && e < 64; ++e)
+        max_i = std::max(max_i, interference_types(s_.destinations[d].type, s_.destinations[e].type));
+    for (const auto& ty : s_.types) max_i = std::max(max_i, interference_types(ty.name, ty.name));
+    max_i = std::max(max_i, interference_types("default", "default"));
+    for (size_t d = 0; d < n_dest; ++d) kept.add(s_.destinations[d].at, static_cast<int>(d));
+    kept.finish();
+    for (size_t d = 0; d < n_dest; ++d) {
+      if (!dest_reason_[d].empty()) continue;
+      const Point& p = s_.destinations[d].at;
+      kept.near(geometry::Box{p, p}, max_i, [&](int e) {
+        if (static_cast<size_t>(e) >= d || !dest_reason_[e].empty() || !dest_reason_[d].empty()) return;
+        double lim = std::max(interference_types(s_.destinations[d].type, s_.destinations[e].type),
+                              interference_types(s_.destinations[e].type, s_.destinations[d].type));
+        if (geometry::closer_than(s_.destinations[e].at, {p}, lim)) dest_reason_[d] = "crowded";
+      });
+    }
+  }
+
+  // One assignment problem per object type.
+  std::map<std::string, int> type_index;
+  auto type_of = [&](const std::string& t) {
+    auto it = type_index.find(t);
+    if (it != type_index.end()) return it->second;
+    type_index[t] = static_cast<int>(problems_.size());
+    problems_.push_back(TypeProblem{});
+    problems_.back().type = t;
+    return static_cast<int>(problems_.size()) - 1;
+  };
+  for (size_t d = 0; d < n_dest; ++d)
+    if (dest_reason_[d].empty()) problems_[type_of(s_.destinations[d].type)].dests.push_back(static_cast<int>(d));
+  for (size_t i = 0; i < n_obj; ++i)
+    if (!stuck_[i] && type_index.count(s_.objects[i].type)) problems_[type_index[s_.objects[i].type]].objs.push_back(static_cast<int>(i));
+  for (auto& tp : problems_) {
+    const size_t nd = tp.dests.size(), no = tp.objs.size();
+    tp.entry.assign(nd * no, Entry::Unknown);
+    tp.cost.resize(nd * no);
+    tp.path.assign(nd * no, -1);
+    tp.banned.assign(nd * no, 0);
+    tp.searched.assign(nd, 0), tp.gave_up.assign(nd, 0), tp.match.assign(nd, -1);
+    for (size_t r = 0; r < nd; ++r)
+      for (size_t c = 0; c < no; ++c)
+        tp.cost[tp.idx(static_cast<int>(r), static_cast<int>(c))] = dist(s_.destinations[tp.dests[r]].at, s_.objects[tp.objs[c]].at);
+    assign_type(tp, true);
+  }
+  say("assignment: " + std::to_string(assignment_solves_) + " solves, " + std::to_string(safe_queries_) + " safe-segment queries");
+
+  // Repair: never-moved objects must not be disturbed (rule 3), a bounded fixed point.
+  int rounds = 0;
+  for (; rounds <= o_.repair_rounds; ++rounds) {
+    if (!repair_round(rounds)) break;
+    for (auto& tp : problems_) assign_type(tp, false);
+  }
+  // Whatever still disturbs a resting object is dropped; dropping leaves its object resting,
+  // so repeat until nothing left disturbs anything.
+  std::vector<Push> pushes = collect_pushes();
+  std::vector<char> dropped(pushes.size(), 0);
+  std::vector<std::string> drop_reason(n_dest, "");
+  for (bool again = true; again;) {
+    again = false;
+    std::vector<char> moved(n_obj, 0);
+    for (size_t i = 0; i < pushes.size(); ++i)
+      if (!dropped[i]) moved[pushes[i].object] = 1;
+    for (size_t i = 0; i < pushes.size(); ++i) {
+      if (dropped[i]) continue;
+      for (size_t u = 0; u < n_obj && !dropped[i]; ++u)
+        if (!moved[u] && geometry::disturbs(s_.objects[u].at, pushes[i].path, interference(pushes[i].object, static_cast<int>(u))))
+          dropped[i] = 1, drop_reason[pushes[i].destination] = "gave_up", again = true;
+    }
+  }
+  for (size_t i = 0; i < pushes.size(); ++i) {
+    if (dropped[i]) continue;
+    Step st{s_.objects[pushes[i].object].id, s_.destinations[pushes[i].destination].id,
+            pushes[i].path.size() > 2 ? StepKind::Detour : StepKind::Direct, pushes[i].path};
+    out_.extended.push_back(st);
+  }
+
+  // Sequencing: precedence arcs, then the nearest-next topological order.
+  t = Clock::now();
+  std::vector<Push> live;
+  for (size_t i = 0; i < pushes.size(); ++i)
+    if (!dropped[i]) live.push_back(pushes[i]);
+  const int np = static_cast<int>(live.size());
+  sequencing::PrecedenceGraph pg{np, {}};
+  {
+    PointIndex starts, ends;
+    for (int i = 0; i < np; ++i) starts.add(live[i].path.front(), i), ends.add(live[i].path.back(), i);
+    starts.finish(), ends.finish();
+    double max_i = 0;
+    for (const auto& a : problems_)
+      for (const auto& b : problems_) max_i = std::max(max_i, interference_types(a.type, b.type));
+    for (int i = 0; i < np; ++i) {
+      geometry::Box b = box_of(live[i].path);
+      ends.near(b, max_i, [&](int j) {
+        if (j != i && geometry::disturbs(live[j].path.back(), live[i].path, interference(live[i].object, live[j].object)))
+          pg.arcs.push_back({i, j});
+      });
+      starts.near(b, max_i, [&](int j) {
+        if (j != i && geometry::disturbs(live[j].path.front(), live[i].path, interference(live[i].object, live[j].object)))
+          pg.arcs.push_back({j, i});
+      });
+    }
+  }
+  std::vector<int> rank(np);
+  {
+    std::vector<int> idx(np);
+    for (int i = 0; i < np; ++i) idx[i] = i;
+    std::sort(idx.begin(), idx.end(), [&](int a, int b) {
+      return s_.destinations[live[a].destination].id < s_.destinations[live[b].destination].id;
+    });
+    for (int k = 0; k < np; ++k) rank[idx[k]] = k;
+  }
+  const bool has_start = s_.robot_start.has_value();
+  auto travel = [&](int from, int to) {
+    const Point& a = from < 0 ? *s_.robot_start : live[from].path.back();
+    return dist(a, live[to].path.front());
+  };
+  auto ordered = sequencing::order_nearest_next(pg, travel, rank, has_start);
+  const double sequencing_ms = ms_since(t);
+
+  // The plan.
+  Plan& plan = out_.plan;
+  std::vector<char> placed(np, 0);
+  for (int i : ordered.order) placed[i] = 1;  // when a cycle stops the order, a valid prefix
+  for (int i : ordered.order) {
+    const Push& p = live[i];
+    plan.steps.push_back(Step{s_.objects[p.object].id, s_.destinations[p.destination].id,
+                              p.path.size() > 2 ? StepKind::Detour : StepKind::Direct, p.path});
+  }
+  std::vector<std::string> reason(n_dest, "");
+  std::vector<char> filled(n_dest, 0);
+  for (int i = 0; i < np; ++i)
+    if (placed[i]) filled[live[i].destination] = 1;
+  for (int i = 0; i < np; ++i)
+    if (!placed[i]) reason[live[i].destination] = "cycle";
+  for (size_t d = 0; d < n_dest; ++d) {
+    if (filled[d] || !reason[d].empty()) continue;
+    if (!dest_reason_[d].empty()) { reason[d] = dest_reason_[d]; continue; }
+    if (!drop_reason[d].empty()) { reason[d] = drop_reason[d]; continue; }
+    // Left uncovered by the assignment.
+    const TypeProblem& tp = problems_[type_index[s_.destinations[d].type]];
+    int r = static_cast<int>(std::find(tp.dests.begin(), tp.dests.end(), static_cast<int>(d)) - tp.dests.begin());
+    bool reachable = false;
+    for (size_t c = 0; c < tp.objs.size() && !reachable; ++c) reachable = tp.entry[tp.idx(r, static_cast<int>(c))] != Entry::Forbidden;
+    if (tp.gave_up[r]) reason[d] = "gave_up";
+    else if (tp.objs.size() < tp.dests.size()) reason[d] = "too_few";
+    else if (!reachable) reason[d] = "disconnected";
+    else reason[d] = "too_few";
+  }
+  std::map<std::string, std::vector<std::string>> by_reason;
+  for (size_t d = 0; d < n_dest; ++d)
+    if (!reason[d].empty()) {
+      plan.unreachable.push_back(s_.destinations[d].id);
+      plan.reasons.push_back({s_.destinations[d].id, reason[d]});
+      by_reason[reason[d]].push_back(s_.destinations[d].id);
+    }
+  for (size_t i = 0; i < n_obj; ++i)
+    if (stuck_[i]) plan.stuck.push_back(s_.objects[i].id);
+  plan.status = plan.unreachable.empty() ? PlanStatus::Ok : PlanStatus::Infeasible;
+  if (!plan.unreachable.empty()) {
+    static const std::map<std::string, std::string> kWhy{
+        {"forbidden", "lie in forbidden space"},
+        {"disconnected", "cannot be reached by any usable object of their type"},
+        {"too_few", "lack an object: too few usable objects of their type can reach them"},
+        {"crowded", "lie closer than the interference distance to another destination"},
+        {"cycle", "are pushed on a precedence cycle the planner could not break"},
+        {"gave_up", "hit a planner limit (path search or repair rounds)"}};
+    std::ostringstream m;
+    bool first = true;
+    for (const auto& [why, ids] : by_reason) {
+      m << (first ? "" : "; ") << ids.size() << " destination" << (ids.size() > 1 ? "s " : " ");
+      for (size_t k = 0; k < ids.size() && k < 8; ++k) m << (k ? ", " : "") << ids[k];
+      if (ids.size() > 8) m << ", ...";
+      m << " " << kWhy.at(why);
+      first = false;
+    }
+    if (!ordered.ok) {
+      m << "; cycle:";
+      for (int i : ordered.cycle) m << " " << s_.objects[live[i].object].id << "->" << s_.destinations[live[i].destination].id;
+    }
+    plan.message = m.str();
+  }
+  plan.cost = compute_cost(s_, plan.steps);
+  long detours = 0;
+  for (const auto& st : plan.steps) detours += st.kind == StepKind::Detour;
+  plan.stats = {{"objects", double(n_obj)},
+                {"destinations", double(n_dest)},
+                {"obstacles", double(s_.obstacles.size())},
+                {"pushes", double(plan.steps.size())},
+                {"detours", double(detours)},
+                {"stuck", double(plan.stuck.size())},
+                {"precedence_arcs", double(pg.arcs.size())},
+                {"cspace_edges", double(cs_->edge_count())},
+                {"visibility_nodes", vg_ ? double(vg_->node_count()) : 0.0},
+                {"safe_queries", double(safe_queries_)},
+                {"assignment_solves", double(assignment_solves_)},
+                {"repair_rounds", double(rounds)},
+                {"reroutes", double(reroutes_)},
+                {"cspace_ms", cspace_ms},
+                {"direct_graph_ms", direct_ms_},
+                {"assignment_ms", assign_ms_},
+                {"path_finding_ms", paths_ms_ + graph_ms_},
+                {"sequencing_ms", sequencing_ms},
+                {"planning_ms", ms_since(t_start)}};
+  out_.cspace = cs_->regions();
+  return std::move(out_);
+}
+
+}  // namespace
+
+std::vector<geometry::ObstacleShape> obstacle_shapes(const Scene& scene) {
+  std::vector<geometry::ObstacleShape> shapes;
+  for (const auto& o : scene.obstacles) shapes.push_back({o.polygon, o.clearance});
+  return shapes;
+}
+
+Plan plan_scene(const Scene& scene, const PlannerOptions& options, const ProgressFn& progress) {
+  return Pipeline(scene, options, progress).run().plan;
+}
+
+Plan plan_scene(const Scene& scene) { return plan_scene(scene, scene.options); }
+
+PlanStages plan_stages(const Scene& scene, const PlannerOptions& options) {
+  return Pipeline(scene, options, {}).run();
+}
+
+}  // namespace nanoplan

@@ -1,0 +1,2 @@
+nanoplan_library(sequencing SOURCES
+  src/precedence.cpp)

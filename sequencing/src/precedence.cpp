@@ -1,0 +1,197 @@
+#include <nanoplan/sequencing/precedence.hpp>
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+
+namespace nanoplan::sequencing {
+namespace {
+
+std::vector<std::vector<int>> successors(const PrecedenceGraph& g) {
+  std::vector<std::vector<int>> out(g.nodes);
+  for (auto [a, b] : g.arcs) {
+    if (a < 0 || b < 0 || a >= g.nodes || b >= g.nodes) throw std::out_of_range("precedence arc out of range");
+    if (a != b) out[a].push_back(b);
+  }
+  for (auto& s : out) {
+    std::sort(s.begin(), s.end());
+    s.erase(std::unique(s.begin(), s.end()), s.end());
+  }
+  return out;
+}
+
+// Is the subgraph induced by `keep` (bit mask) acyclic? Peel nodes with no predecessor left.
+bool acyclic(const std::vector<std::uint32_t>& pred_mask, std::uint32_t keep, int n) {
+  std::uint32_t left = keep;
+  while (left) {
+    bool progress = false;
+    for (int i = 0; i < n; ++i)
+      if ((left >> i & 1u) && (pred_mask[i] & left) == 0) left &= ~(1u << i), progress = true;
+    if (!progress) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+OrderResult order_nearest_next(const PrecedenceGraph& g, const TravelCost& travel, const std::vector<int>& rank,
+                               bool has_start) {
+  if (static_cast<int>(rank.size()) != g.nodes) throw std::invalid_argument("rank size must equal node count");
+  auto succ = successors(g);
+  std::vector<int> indeg(g.nodes, 0);
+  for (const auto& s : succ)
+    for (int b : s) ++indeg[b];
+  std::vector<int> ready;
+  for (int i = 0; i < g.nodes; ++i)
+    if (indeg[i] == 0) ready.push_back(i);
+  OrderResult r;
+  int last = -1;
+  while (!ready.empty()) {
+    size_t best = 0;
+    double best_cost = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < ready.size(); ++k) {
+      int j = ready[k];
+      double c = (last >= 0 || has_start) ? travel(last, j) : 0.0;
+      if (c < best_cost || (c == best_cost && rank[j] < rank[ready[best]])) best = k, best_cost = c;
+    }
+    int j = ready[best];
+    ready[best] = ready.back();
+    ready.pop_back();
+    r.order.push_back(j);
+    last = j;
+    for (int b : succ[j])
+      if (--indeg[b] == 0) ready.push_back(b);
+  }
+  if (static_cast<int>(r.order.size()) == g.nodes) {
+    r.ok = true;
+    return r;
+  }
+  // Walk backwards along arcs among the unplaced nodes until a node repeats: that is a cycle.
+  std::vector<std::vector<int>> pred(g.nodes);
+  for (int a = 0; a < g.nodes; ++a)
+    for (int b : succ[a])
+      if (indeg[a] > 0 && indeg[b] > 0) pred[b].push_back(a);
+  int start = -1;
+  for (int i = 0; i < g.nodes && start < 0; ++i)
+    if (indeg[i] > 0) start = i;
+  std::vector<int> seen_at(g.nodes, -1), walk;
+  int x = start;
+  while (seen_at[x] < 0) {
+    seen_at[x] = static_cast<int>(walk.size());
+    walk.push_back(x);
+    x = *std::min_element(pred[x].begin(), pred[x].end());
+  }
+  r.cycle.assign(walk.begin() + seen_at[x], walk.end());
+  std::reverse(r.cycle.begin(), r.cycle.end());
+  return r;
+}
+
+std::vector<std::vector<int>> cyclic_components(const PrecedenceGraph& g) {
+  auto succ = successors(g);
+  // Iterative Tarjan.
+  std::vector<int> index(g.nodes, -1), low(g.nodes, 0), stack;
+  std::vector<char> on_stack(g.nodes, 0);
+  std::vector<std::vector<int>> out;
+  int counter = 0;
+  for (int root = 0; root < g.nodes; ++root) {
+    if (index[root] >= 0) continue;
+    std::vector<std::pair<int, size_t>> call{{root, 0}};
+    index[root] = low[root] = counter++;
+    stack.push_back(root), on_stack[root] = 1;
+    while (!call.empty()) {
+      auto& [v, it] = call.back();
+      if (it < succ[v].size()) {
+        int w = succ[v][it++];
+        if (index[w] < 0) {
+          index[w] = low[w] = counter++;
+          stack.push_back(w), on_stack[w] = 1;
+          call.push_back({w, 0});
+        } else if (on_stack[w]) {
+          low[v] = std::min(low[v], index[w]);
+        }
+        continue;
+      }
+      if (low[v] == index[v]) {
+        std::vector<int> comp;
+        int w;
+        do {
+          w = stack.back();
+          stack.pop_back();
+          on_stack[w] = 0;
+          comp.push_back(w);
+        } while (w != v);
+        if (comp.size() > 1) {
+          std::sort(comp.begin(), comp.end());
+          out.push_back(comp);
+        }
+      }
+      int done = v;
+      call.pop_back();
+      if (!call.empty()) low[call.back().first] = std::min(low[call.back().first], low[done]);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<int> feedback_vertex_set(const PrecedenceGraph& g, const std::vector<int>& component, int exact_limit) {
+  const int n = static_cast<int>(component.size());
+  std::vector<int> local(g.nodes, -1);
+  for (int i = 0; i < n; ++i) local[component[i]] = i;
+  std::vector<std::vector<int>> succ(n);
+  for (auto [a, b] : g.arcs)
+    if (a != b && local[a] >= 0 && local[b] >= 0) succ[local[a]].push_back(local[b]);
+  if (n <= std::min(exact_limit, 20)) {
+    std::vector<std::uint32_t> pred_mask(n, 0);
+    for (int i = 0; i < n; ++i)
+      for (int j : succ[i]) pred_mask[j] |= 1u << i;
+    const std::uint32_t all = n == 32 ? ~0u : (1u << n) - 1;
+    // Smallest removed set first; sets of one size in increasing mask order (Gosper's hack).
+    for (int size = 0; size <= n; ++size) {
+      std::uint32_t removed = size == 0 ? 0 : (1u << size) - 1;
+      while (true) {
+        if (acyclic(pred_mask, all & ~removed, n)) {
+          std::vector<int> out;
+          for (int i = 0; i < n; ++i)
+            if (removed >> i & 1u) out.push_back(component[i]);
+          return out;
+        }
+        if (size == 0) break;
+        std::uint32_t c = removed & (~removed + 1), r = removed + c;
+        removed = (((r ^ removed) >> 2) / c) | r;
+        if (removed > all || removed == 0) break;
+      }
+    }
+  }
+  // Greedy: remove the node with the most (in x out) arcs among what remains cyclic, repeat.
+  std::vector<int> removed;
+  std::vector<char> gone(g.nodes, 0);
+  while (true) {
+    PrecedenceGraph sub{g.nodes, {}};
+    for (auto [a, b] : g.arcs)
+      if (local[a] >= 0 && local[b] >= 0 && !gone[a] && !gone[b]) sub.arcs.push_back({a, b});
+    auto comps = cyclic_components(sub);
+    if (comps.empty()) break;
+    std::vector<long> in(g.nodes, 0), out(g.nodes, 0);
+    for (auto [a, b] : sub.arcs) ++out[a], ++in[b];
+    int best = -1;
+    long best_score = -1;
+    for (const auto& c : comps)
+      for (int v : c)
+        if (in[v] * out[v] > best_score) best_score = in[v] * out[v], best = v;
+    gone[best] = 1;
+    removed.push_back(best);
+  }
+  std::sort(removed.begin(), removed.end());
+  return removed;
+}
+
+double order_travel(const std::vector<int>& order, const TravelCost& travel, bool has_start) {
+  double s = 0;
+  for (size_t k = 0; k < order.size(); ++k)
+    if (k > 0 || has_start) s += travel(k == 0 ? -1 : order[k - 1], order[k]);
+  return s;
+}
+
+}  // namespace nanoplan::sequencing

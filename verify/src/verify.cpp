@@ -1,0 +1,336 @@
+// Exact verification with GMP rationals. Squared point-segment and segment-segment distances of
+// double coordinates are rational, so every comparison below is exact. A double pre-filter only
+// skips comparisons whose outcome its error bound already proves.
+#include <nanoplan/verify/verify.hpp>
+
+#include <gmpxx.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+#include <unordered_map>
+
+namespace nanoplan::verify {
+namespace {
+
+struct Q {
+  mpq_class x, y;
+};
+Q q(const Point& p) { return Q{mpq_class(p.x), mpq_class(p.y)}; }
+
+int sign(const mpq_class& v) { return sgn(v); }
+mpq_class cross(const Q& a, const Q& b, const Q& c) {
+  return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+}
+mpq_class sq(const mpq_class& v) { return v * v; }
+mpq_class sqdist(const Q& a, const Q& b) { return sq(a.x - b.x) + sq(a.y - b.y); }
+
+mpq_class sqdist_point_segment(const Q& o, const Q& a, const Q& b) {
+  mpq_class dx = b.x - a.x, dy = b.y - a.y;
+  mpq_class len2 = dx * dx + dy * dy;
+  if (len2 == 0) return sqdist(o, a);
+  mpq_class t = ((o.x - a.x) * dx + (o.y - a.y) * dy) / len2;
+  if (t < 0) t = 0;
+  if (t > 1) t = 1;
+  Q c{a.x + t * dx, a.y + t * dy};
+  return sqdist(o, c);
+}
+
+bool on_closed_segment(const Q& a, const Q& b, const Q& c) {
+  return sign(cross(a, b, c)) == 0 && std::min(a.x, b.x) <= c.x && c.x <= std::max(a.x, b.x) &&
+         std::min(a.y, b.y) <= c.y && c.y <= std::max(a.y, b.y);
+}
+
+bool segments_meet(const Q& a, const Q& b, const Q& c, const Q& d) {
+  int o1 = sign(cross(a, b, c)), o2 = sign(cross(a, b, d)), o3 = sign(cross(c, d, a)), o4 = sign(cross(c, d, b));
+  if (o1 * o2 < 0 && o3 * o4 < 0) return true;
+  return on_closed_segment(a, b, c) || on_closed_segment(a, b, d) || on_closed_segment(c, d, a) ||
+         on_closed_segment(c, d, b);
+}
+
+mpq_class sqdist_segments(const Q& a, const Q& b, const Q& c, const Q& d) {
+  if (segments_meet(a, b, c, d)) return 0;
+  return std::min({sqdist_point_segment(a, c, d), sqdist_point_segment(b, c, d), sqdist_point_segment(c, a, b),
+                   sqdist_point_segment(d, a, b)});
+}
+
+// -1 strictly outside, 0 on the boundary, +1 strictly inside.
+int locate(const Q& p, const std::vector<Q>& poly) {
+  bool inside = false;
+  const size_t n = poly.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Q &a = poly[i], &b = poly[(i + 1) % n];
+    if (on_closed_segment(a, b, p)) return 0;
+    if ((a.y > p.y) != (b.y > p.y)) {
+      mpq_class x = a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y);
+      if (x > p.x) inside = !inside;
+    }
+  }
+  return inside ? 1 : -1;
+}
+
+// Does the closed segment pq meet the open interior of the polygon? Cut pq wherever it meets the
+// boundary; each open piece is then wholly inside or wholly outside, judged by its midpoint.
+bool enters_interior(const Q& p, const Q& r, const std::vector<Q>& poly, mpq_class* depth2 = nullptr) {
+  std::vector<mpq_class> ts{0, 1};
+  mpq_class dx = r.x - p.x, dy = r.y - p.y, len2 = dx * dx + dy * dy;
+  if (len2 == 0) return locate(p, poly) > 0;
+  auto param = [&](const Q& c) { return ((c.x - p.x) * dx + (c.y - p.y) * dy) / len2; };
+  const size_t n = poly.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Q &a = poly[i], &b = poly[(i + 1) % n];
+    mpq_class ca = cross(p, r, a), cb = cross(p, r, b);
+    if (sign(ca) == 0) ts.push_back(param(a));
+    if (sign(cb) == 0) ts.push_back(param(b));
+    if (sign(ca) * sign(cb) < 0) {
+      mpq_class t = ca / (ca - cb);  // where ab crosses the line pr, as a fraction along ab
+      Q x{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
+      ts.push_back(param(x));
+    }
+  }
+  std::sort(ts.begin(), ts.end());
+  for (size_t k = 0; k + 1 < ts.size(); ++k) {
+    mpq_class lo = std::max(ts[k], mpq_class(0)), hi = std::min(ts[k + 1], mpq_class(1));
+    if (!(lo < hi)) continue;
+    mpq_class mid = (lo + hi) / 2;
+    Q m{p.x + mid * dx, p.y + mid * dy};
+    if (locate(m, poly) > 0) {
+      if (!depth2) return true;
+      mpq_class best = -1;
+      for (size_t i = 0; i < n; ++i) {
+        mpq_class d = sqdist_point_segment(m, poly[i], poly[(i + 1) % n]);
+        if (best < 0 || d < best) best = d;
+      }
+      if (best > *depth2) return true;
+    }
+  }
+  return false;
+}
+
+double approx(const mpq_class& v) { return v.get_d(); }
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+struct Box {
+  double x0, y0, x1, y1;
+};
+Box box_of(const std::vector<Point>& pts) {
+  Box b{INFINITY, INFINITY, -INFINITY, -INFINITY};
+  for (const Point& p : pts) b.x0 = std::min(b.x0, p.x), b.y0 = std::min(b.y0, p.y), b.x1 = std::max(b.x1, p.x), b.y1 = std::max(b.y1, p.y);
+  return b;
+}
+bool far_apart(const Box& a, const Box& b, double gap) {
+  // Conservative: a generous gap in doubles certainly exceeds `gap / 2` exactly.
+  return a.x0 - b.x1 > 2 * gap + 1e-9 * (std::fabs(a.x0) + std::fabs(b.x1)) ||
+         b.x0 - a.x1 > 2 * gap + 1e-9 * (std::fabs(b.x0) + std::fabs(a.x1)) ||
+         a.y0 - b.y1 > 2 * gap + 1e-9 * (std::fabs(a.y0) + std::fabs(b.y1)) ||
+         b.y0 - a.y1 > 2 * gap + 1e-9 * (std::fabs(b.y0) + std::fabs(a.y1));
+}
+
+double dist_point_segment_d(const Point& o, const Point& a, const Point& b) {
+  double dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;
+  double t = len2 > 0 ? ((o.x - a.x) * dx + (o.y - a.y) * dy) / len2 : 0;
+  t = std::clamp(t, 0.0, 1.0);
+  return std::hypot(o.x - (a.x + t * dx), o.y - (a.y + t * dy));
+}
+
+}  // namespace
+
+Report verify_plan(const Scene& scene, const Plan& plan, const VerifyOptions& options) {
+  Report rep;
+  const double tol = options.tolerance;
+  auto violation = [&](const std::string& s) { rep.violations.push_back(s); };
+
+  std::unordered_map<std::string, size_t> object_index, dest_index;
+  for (size_t i = 0; i < scene.objects.size(); ++i) object_index[scene.objects[i].id] = i;
+  for (size_t i = 0; i < scene.destinations.size(); ++i) dest_index[scene.destinations[i].id] = i;
+  std::vector<Point> where(scene.objects.size());
+  for (size_t i = 0; i < scene.objects.size(); ++i) where[i] = scene.objects[i].at;
+
+  struct Obs {
+    const Obstacle* o;
+    std::vector<Q> poly;
+    Box box;
+  };
+  std::vector<Obs> obstacles;
+  for (const auto& o : scene.obstacles) {
+    Obs x{&o, {}, box_of(o.polygon)};
+    for (const Point& p : o.polygon) x.poly.push_back(q(p));
+    obstacles.push_back(std::move(x));
+  }
+  std::set<std::string> stuck(plan.stuck.begin(), plan.stuck.end());
+  for (const auto& s : plan.stuck)
+    if (!object_index.count(s)) violation("stuck: unknown object \"" + s + "\"");
+
+  const mpq_class tol_q(tol);
+  for (size_t si = 0; si < plan.steps.size(); ++si) {
+    const Step& st = plan.steps[si];
+    const std::string head = "step " + std::to_string(si) + " (object " + st.object + ")";
+    auto oi = object_index.find(st.object);
+    if (oi == object_index.end()) {
+      violation(head + ": unknown object id");
+      continue;
+    }
+    const size_t obj = oi->second;
+    if (stuck.count(st.object)) violation(head + ": moves an object listed as stuck");
+    const Destination* dest = nullptr;
+    if (st.destination) {
+      auto di = dest_index.find(*st.destination);
+      if (di == dest_index.end()) violation(head + ": unknown destination id \"" + *st.destination + "\"");
+      else dest = &scene.destinations[di->second];
+    } else if (st.kind != StepKind::Buffer) {
+      violation(head + ": a step without destination must be of kind buffer");
+    }
+    if (st.kind == StepKind::Direct && st.path.size() > 2) violation(head + ": a direct step has more than one segment");
+    if (st.path.empty()) {
+      violation(head + ": empty path");
+      continue;
+    }
+    // Rule 1: starts at the object's current centre, ends on its destination.
+    auto off = [&](const Point& a, const Point& b) {
+      return tol > 0 ? sqdist(q(a), q(b)) > tol_q * tol_q : a != b;
+    };
+    if (off(st.path.front(), where[obj]))
+      violation(head + ": path starts at (" + fmt(st.path.front().x) + ", " + fmt(st.path.front().y) +
+                "), not at the object's centre (" + fmt(where[obj].x) + ", " + fmt(where[obj].y) + ")");
+    if (dest) {
+      if (off(st.path.back(), dest->at))
+        violation(head + ": path ends at (" + fmt(st.path.back().x) + ", " + fmt(st.path.back().y) +
+                  "), not on destination " + dest->id);
+      if (dest->type != scene.objects[obj].type)
+        violation(head + ": object of type " + scene.objects[obj].type + " sent to destination " + dest->id +
+                  " of type " + dest->type);
+    }
+    // Rule 2: no forbidden point on any segment.
+    if (scene.workspace) {
+      const Workspace& w = *scene.workspace;
+      for (const Point& p : st.path)
+        if (p.x < w.min.x - tol || p.x > w.max.x + tol || p.y < w.min.y - tol || p.y > w.max.y + tol) {
+          violation(head + ": path point (" + fmt(p.x) + ", " + fmt(p.y) + ") lies outside the workspace");
+          break;
+        }
+    }
+    for (size_t k = 0; k < st.path.size(); ++k) {
+      const Point& a = st.path[k];
+      const Point& b = st.path[k + 1 < st.path.size() ? k + 1 : k];
+      if (k + 1 == st.path.size() && st.path.size() > 1) break;
+      Box sb = box_of({a, b});
+      Q qa = q(a), qb = q(b);
+      for (const Obs& ob : obstacles) {
+        const double c = ob.o->clearance;
+        if (far_apart(sb, ob.box, c + tol)) continue;
+        if (c == 0) {
+          mpq_class depth2 = tol_q * tol_q;
+          if (enters_interior(qa, qb, ob.poly, tol > 0 ? &depth2 : nullptr))
+            violation(head + ": segment " + std::to_string(k) + " enters obstacle " + ob.o->id);
+          continue;
+        }
+        mpq_class d2;
+        const size_t n = ob.poly.size();
+        if (n >= 3 && locate(qa, ob.poly) >= 0) {
+          d2 = 0;
+        } else if (n == 1) {
+          d2 = sqdist_point_segment(ob.poly[0], qa, qb);
+        } else {
+          d2 = -1;
+          for (size_t e = 0; e < (n == 2 ? 1 : n); ++e) {
+            mpq_class de = sqdist_segments(qa, qb, ob.poly[e], ob.poly[(e + 1) % n]);
+            if (d2 < 0 || de < d2) d2 = de;
+          }
+        }
+        mpq_class limit = c > tol ? mpq_class(c) - tol_q : mpq_class(0);
+        if (d2 < limit * limit)
+          violation(head + ": segment " + std::to_string(k) + " comes within " + fmt(std::sqrt(approx(d2))) +
+                    " of obstacle " + ob.o->id + " (clearance " + fmt(c) + ", short by " +
+                    fmt(c - std::sqrt(approx(d2))) + ")");
+      }
+    }
+    // Rule 3: no resting object closer than min(interference, its distance from the start).
+    Box pb = box_of(st.path);
+    const std::string& pushed_type = scene.objects[obj].type;
+    const Point start = st.path.front();
+    for (size_t other = 0; other < scene.objects.size(); ++other) {
+      if (other == obj) continue;
+      const Point& o = where[other];
+      const double interference = interference_distance(scene, pushed_type, scene.objects[other].type);
+      if (far_apart(Box{o.x, o.y, o.x, o.y}, pb, interference)) continue;
+      // Double filter: decide only where the error bound of double arithmetic is far smaller.
+      double d = INFINITY;
+      for (size_t k = 0; k + 1 < st.path.size(); ++k) d = std::min(d, dist_point_segment_d(o, st.path[k], st.path[k + 1]));
+      if (st.path.size() == 1) d = std::hypot(o.x - start.x, o.y - start.y);
+      double lim = std::min(interference, std::hypot(o.x - start.x, o.y - start.y)) - tol;
+      double mag = std::max({std::fabs(o.x), std::fabs(o.y), std::fabs(pb.x0), std::fabs(pb.x1), std::fabs(pb.y0),
+                             std::fabs(pb.y1), interference, 1e-300});
+      if (d - lim > 1e-7 * mag) continue;
+      Q qo = q(o);
+      mpq_class d2 = -1;
+      if (st.path.size() == 1) d2 = sqdist(qo, q(start));
+      for (size_t k = 0; k + 1 < st.path.size(); ++k) {
+        mpq_class dk = sqdist_point_segment(qo, q(st.path[k]), q(st.path[k + 1]));
+        if (d2 < 0 || dk < d2) d2 = dk;
+      }
+      mpq_class i2 = sq(mpq_class(interference)), s2 = sqdist(qo, q(start));
+      mpq_class thr2 = std::min(i2, s2);
+      bool bad;
+      if (tol > 0) {
+        double lim_d = std::sqrt(approx(thr2)) - tol;
+        bad = lim_d > 0 && d2 < sq(mpq_class(lim_d));
+      } else {
+        bad = d2 < thr2;
+      }
+      if (bad)
+        violation(head + ": disturbs object " + scene.objects[other].id + " (distance " + fmt(std::sqrt(approx(d2))) +
+                  " < " + fmt(std::sqrt(approx(thr2))) + ")");
+    }
+    where[obj] = st.path.back();
+  }
+
+  // Rule 4: every destination not unreachable holds exactly one object of its type.
+  std::set<std::string> unreachable;
+  for (const auto& u : plan.unreachable) {
+    if (!dest_index.count(u)) violation("unreachable: unknown destination \"" + u + "\"");
+    unreachable.insert(u);
+  }
+  static const std::set<std::string> kReasons{"forbidden", "disconnected", "too_few", "crowded", "cycle", "gave_up"};
+  for (const auto& [d, why] : plan.reasons) {
+    if (!unreachable.count(d)) violation("reasons: \"" + d + "\" is not listed as unreachable");
+    if (!kReasons.count(why)) violation("reasons: unknown reason \"" + why + "\" for " + d);
+  }
+  if (plan.status == PlanStatus::Ok && !plan.unreachable.empty()) violation("status ok but destinations are unreachable");
+  if (plan.status == PlanStatus::Infeasible && plan.unreachable.empty() && plan.message.empty())
+    violation("status infeasible without unreachable destinations or a message");
+  std::map<std::pair<double, double>, std::vector<size_t>> final_at;
+  for (size_t i = 0; i < where.size(); ++i) final_at[{where[i].x, where[i].y}].push_back(i);
+  for (const auto& d : scene.destinations) {
+    if (unreachable.count(d.id)) continue;
+    size_t count = 0, typed = 0;
+    if (tol > 0) {
+      for (size_t i = 0; i < where.size(); ++i)
+        if (std::hypot(where[i].x - d.at.x, where[i].y - d.at.y) <= tol) ++count, typed += scene.objects[i].type == d.type;
+    } else if (auto it = final_at.find({d.at.x, d.at.y}); it != final_at.end()) {
+      for (size_t i : it->second) ++count, typed += scene.objects[i].type == d.type;
+    }
+    if (count == 0) violation("destination " + d.id + " is left empty");
+    else if (count > 1) violation("destination " + d.id + " holds " + std::to_string(count) + " objects");
+    else if (typed == 0) violation("destination " + d.id + " holds an object of the wrong type");
+  }
+  // Rule 6: costs add up.
+  Cost c = compute_cost(scene, plan.steps);
+  auto differs = [](double a, double b) { return std::fabs(a - b) > 1e-9 * std::max({1e-300, std::fabs(a), std::fabs(b)}); };
+  if (differs(c.push, plan.cost.push)) violation("cost.push is " + fmt(plan.cost.push) + ", the paths add up to " + fmt(c.push));
+  if (differs(c.travel, plan.cost.travel))
+    violation("cost.travel is " + fmt(plan.cost.travel) + ", the moves add up to " + fmt(c.travel));
+  if (differs(plan.cost.push + plan.cost.travel, plan.cost.total))
+    violation("cost.total is " + fmt(plan.cost.total) + ", not push + travel");
+  rep.valid = rep.violations.empty();
+  return rep;
+}
+
+}  // namespace nanoplan::verify
