@@ -10,8 +10,6 @@
 #include <CGAL/Polygon_with_holes_2.h>
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -236,11 +234,6 @@ std::vector<Region> obstacle_regions(const ObstacleShape& o, double max_arc, dou
       regions = is_convex(o.polygon) ? convex_region(o.polygon, o.clearance, max_arc, margin)
                                      : union_region(o.polygon, o.clearance, max_arc, margin);
       ok = certified(regions, o.polygon, o.clearance);
-    }
-    if (!ok && std::getenv("NANOPLAN_DEBUG_CSPACE")) {
-      std::fprintf(stderr, "clearance %.17g convex %d:", o.clearance, int(is_convex(o.polygon)));
-      for (const Point& p : o.polygon) std::fprintf(stderr, " [%.17g,%.17g]", p.x, p.y);
-      std::fprintf(stderr, "\n");
     }
     if (!ok)
       throw std::logic_error("C-space invariant: region of obstacle " + std::to_string(index) +

@@ -7,6 +7,8 @@
 #include <nanoplan/planner/planner.hpp>
 #include <nanoplan/sequencing/precedence.hpp>
 
+#include "sequence_plan.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -430,64 +432,44 @@ PlanStages Pipeline::run() {
     out_.extended.push_back(st);
   }
 
-  // Sequencing: precedence arcs, then the nearest-next topological order.
+  // Sequencing: precedence arcs, cycles resolved, then the nearest-next topological order.
   t = Clock::now();
-  std::vector<Push> live;
+  std::vector<detail::PlannedPush> planned;
+  double assigned_push = 0;
   for (size_t i = 0; i < pushes.size(); ++i)
-    if (!dropped[i]) live.push_back(pushes[i]);
-  const int np = static_cast<int>(live.size());
-  sequencing::PrecedenceGraph pg{np, {}};
-  {
-    PointIndex starts, ends;
-    for (int i = 0; i < np; ++i) starts.add(live[i].path.front(), i), ends.add(live[i].path.back(), i);
-    starts.finish(), ends.finish();
-    double max_i = 0;
-    for (const auto& a : problems_)
-      for (const auto& b : problems_) max_i = std::max(max_i, interference_types(a.type, b.type));
-    for (int i = 0; i < np; ++i) {
-      geometry::Box b = box_of(live[i].path);
-      ends.near(b, max_i, [&](int j) {
-        if (j != i && geometry::disturbs(live[j].path.back(), live[i].path, interference(live[i].object, live[j].object)))
-          pg.arcs.push_back({i, j});
-      });
-      starts.near(b, max_i, [&](int j) {
-        if (j != i && geometry::disturbs(live[j].path.front(), live[i].path, interference(live[i].object, live[j].object)))
-          pg.arcs.push_back({j, i});
-      });
+    if (!dropped[i]) {
+      planned.push_back(detail::PlannedPush{pushes[i].object, pushes[i].destination, pushes[i].path});
+      assigned_push += geometry::path_length(pushes[i].path);
     }
-  }
-  std::vector<int> rank(np);
-  {
-    std::vector<int> idx(np);
-    for (int i = 0; i < np; ++i) idx[i] = i;
-    std::sort(idx.begin(), idx.end(), [&](int a, int b) {
-      return s_.destinations[live[a].destination].id < s_.destinations[live[b].destination].id;
-    });
-    for (int k = 0; k < np; ++k) rank[idx[k]] = k;
-  }
-  const bool has_start = s_.robot_start.has_value();
-  auto travel = [&](int from, int to) {
-    const Point& a = from < 0 ? *s_.robot_start : live[from].path.back();
-    return dist(a, live[to].path.front());
+  detail::SequenceContext sc;
+  sc.scene = &s_;
+  sc.cspace = &*cs_;
+  sc.resolve_cycles = o_.resolve_cycles;
+  sc.find_path = [this](const Point& from, const Point& to) -> std::optional<Polyline> {
+    if (safe(from, to)) return Polyline{from, to};
+    auto found = graph().shortest_paths(to, {from}, 1);
+    if (!found[0]) return std::nullopt;
+    return found[0]->path;
   };
-  auto ordered = sequencing::order_nearest_next(pg, travel, rank, has_start);
+  detail::SequenceResult seq = detail::sequence_pushes(sc, std::move(planned));
   const double sequencing_ms = ms_since(t);
 
   // The plan.
   Plan& plan = out_.plan;
-  std::vector<char> placed(np, 0);
-  for (int i : ordered.order) placed[i] = 1;  // when a cycle stops the order, a valid prefix
-  for (int i : ordered.order) {
-    const Push& p = live[i];
-    plan.steps.push_back(Step{s_.objects[p.object].id, s_.destinations[p.destination].id,
-                              p.path.size() > 2 ? StepKind::Detour : StepKind::Direct, p.path});
+  for (const auto& p : seq.pushes) {
+    Step st{s_.objects[p.object].id, std::nullopt, StepKind::Buffer, p.path};
+    if (p.destination >= 0) {
+      st.destination = s_.destinations[p.destination].id;
+      st.kind = p.path.size() > 2 ? StepKind::Detour : StepKind::Direct;
+    }
+    plan.steps.push_back(std::move(st));
   }
   std::vector<std::string> reason(n_dest, "");
   std::vector<char> filled(n_dest, 0);
-  for (int i = 0; i < np; ++i)
-    if (placed[i]) filled[live[i].destination] = 1;
-  for (int i = 0; i < np; ++i)
-    if (!placed[i]) reason[live[i].destination] = "cycle";
+  for (const auto& p : seq.pushes)
+    if (p.destination >= 0) filled[p.destination] = 1;
+  for (const auto& p : seq.unplaced)
+    if (p.destination >= 0) reason[p.destination] = "cycle";
   for (size_t d = 0; d < n_dest; ++d) {
     if (filled[d] || !reason[d].empty()) continue;
     if (!dest_reason_[d].empty()) { reason[d] = dest_reason_[d]; continue; }
@@ -512,6 +494,7 @@ PlanStages Pipeline::run() {
   for (size_t i = 0; i < n_obj; ++i)
     if (stuck_[i]) plan.stuck.push_back(s_.objects[i].id);
   plan.status = plan.unreachable.empty() ? PlanStatus::Ok : PlanStatus::Infeasible;
+  plan.cost = compute_cost(s_, plan.steps);
   if (!plan.unreachable.empty()) {
     static const std::map<std::string, std::string> kWhy{
         {"forbidden", "lie in forbidden space"},
@@ -529,13 +512,13 @@ PlanStages Pipeline::run() {
       m << " " << kWhy.at(why);
       first = false;
     }
-    if (!ordered.ok) {
-      m << "; cycle:";
-      for (int i : ordered.cycle) m << " " << s_.objects[live[i].object].id << "->" << s_.destinations[live[i].destination].id;
+    if (!seq.ok) {
+      m << "; pushes of objects";
+      for (int o : seq.cycle_objects) m << " " << s_.objects[o].id;
+      m << " form a precedence cycle that exchanges and buffer moves did not break";
     }
     plan.message = m.str();
   }
-  plan.cost = compute_cost(s_, plan.steps);
   long detours = 0;
   for (const auto& st : plan.steps) detours += st.kind == StepKind::Detour;
   plan.stats = {{"objects", double(n_obj)},
@@ -544,7 +527,11 @@ PlanStages Pipeline::run() {
                 {"pushes", double(plan.steps.size())},
                 {"detours", double(detours)},
                 {"stuck", double(plan.stuck.size())},
-                {"precedence_arcs", double(pg.arcs.size())},
+                {"precedence_arcs", double(seq.arcs)},
+                {"buffer_moves", double(seq.buffer_moves)},
+                {"exchanges", double(seq.exchanges)},
+                {"initial_fvs", double(seq.initial_fvs)},
+                {"extra_push_length", plan.cost.push - assigned_push},
                 {"cspace_edges", double(cs_->edge_count())},
                 {"visibility_nodes", vg_ ? double(vg_->node_count()) : 0.0},
                 {"safe_queries", double(safe_queries_)},

@@ -77,7 +77,7 @@ bool enters_interior(const Q& p, const Q& r, const std::vector<Q>& poly, mpq_cla
   std::vector<mpq_class> ts{0, 1};
   mpq_class dx = r.x - p.x, dy = r.y - p.y, len2 = dx * dx + dy * dy;
   if (len2 == 0) return locate(p, poly) > 0;
-  auto param = [&](const Q& c) { return ((c.x - p.x) * dx + (c.y - p.y) * dy) / len2; };
+  auto param = [&](const Q& c) -> mpq_class { return ((c.x - p.x) * dx + (c.y - p.y) * dy) / len2; };
   const size_t n = poly.size();
   for (size_t i = 0; i < n; ++i) {
     const Q &a = poly[i], &b = poly[(i + 1) % n];

@@ -1,0 +1,265 @@
+// Sequencing with cycle resolution. Arcs come from where objects rest: an object rests at its
+// start until its first push, between pushes at a buffer spot, and at its destination after its
+// last push; a push that passes a resting place too closely (rule 3) must run while the object
+// is elsewhere. Cycles are broken by exchanging destinations, then by buffer moves chosen from a
+// minimum feedback vertex set.
+#include "sequence_plan.hpp"
+
+#include <nanoplan/sequencing/precedence.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+
+namespace nanoplan::detail {
+namespace {
+
+using geometry::Polyline;
+
+double dist(const Point& a, const Point& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+geometry::Box box_of(const Polyline& p) {
+  geometry::Box b{{INFINITY, INFINITY}, {-INFINITY, -INFINITY}};
+  for (const Point& q : p) {
+    b.min.x = std::min(b.min.x, q.x), b.min.y = std::min(b.min.y, q.y);
+    b.max.x = std::max(b.max.x, q.x), b.max.y = std::max(b.max.y, q.y);
+  }
+  return b;
+}
+
+bool boxes_near(const geometry::Box& a, const geometry::Box& b, double gap) {
+  double g = gap * (1 + 1e-9) + 1e-12 * (std::fabs(a.min.x) + std::fabs(a.max.x) + std::fabs(a.min.y) + std::fabs(a.max.y));
+  return !(a.min.x - b.max.x > g || b.min.x - a.max.x > g || a.min.y - b.max.y > g || b.min.y - a.max.y > g);
+}
+
+// Where an object rests, and between which of its pushes (-1: the start / forever).
+struct Rest {
+  Point at;
+  int object;
+  int after, before;
+};
+
+struct Graph {
+  sequencing::PrecedenceGraph pg;
+  std::vector<int> conflicts;  // pushes that disturb a never-moved object
+};
+
+class Builder {
+ public:
+  Builder(const SequenceContext& ctx) : ctx_(ctx), s_(*ctx.scene) {
+    for (const auto& t : s_.types) types_.push_back(t.name);
+    types_.push_back("default");
+    for (const auto& a : types_)
+      for (const auto& b : types_) max_i_ = std::max(max_i_, interference_distance(s_, a, b));
+  }
+
+  double interference(int pushed, int resting) const {
+    return interference_distance(s_, s_.objects[pushed].type, s_.objects[resting].type);
+  }
+  double max_interference() const { return max_i_; }
+
+  std::vector<Rest> rests(const std::vector<PlannedPush>& pushes) const {
+    std::vector<std::vector<int>> seq(s_.objects.size());
+    for (size_t i = 0; i < pushes.size(); ++i) seq[pushes[i].object].push_back(static_cast<int>(i));
+    std::vector<Rest> out;
+    for (size_t k = 0; k < s_.objects.size(); ++k) {
+      const auto& q = seq[k];
+      int obj = static_cast<int>(k);
+      out.push_back(Rest{s_.objects[k].at, obj, -1, q.empty() ? -1 : q.front()});
+      for (size_t a = 0; a < q.size(); ++a)
+        out.push_back(Rest{pushes[q[a]].path.back(), obj, q[a], a + 1 < q.size() ? q[a + 1] : -1});
+    }
+    return out;
+  }
+
+  Graph build(const std::vector<PlannedPush>& pushes) const {
+    Graph g;
+    g.pg.nodes = static_cast<int>(pushes.size());
+    std::vector<Rest> rs = rests(pushes);
+    std::vector<size_t> by_x(rs.size());
+    for (size_t i = 0; i < rs.size(); ++i) by_x[i] = i;
+    std::sort(by_x.begin(), by_x.end(), [&](size_t a, size_t b) { return rs[a].at.x < rs[b].at.x; });
+    std::vector<char> conflict(pushes.size(), 0);
+    for (size_t i = 0; i < pushes.size(); ++i) {
+      const PlannedPush& p = pushes[i];
+      geometry::Box b = box_of(p.path);
+      double m = max_i_ * (1 + 1e-9) + 1e-12 * (std::fabs(b.min.x) + std::fabs(b.max.x)) + 1e-300;
+      auto it = std::lower_bound(by_x.begin(), by_x.end(), b.min.x - m, [&](size_t r, double x) { return rs[r].at.x < x; });
+      for (; it != by_x.end() && rs[*it].at.x <= b.max.x + m; ++it) {
+        const Rest& r = rs[*it];
+        if (r.object == p.object || r.at.y < b.min.y - m || r.at.y > b.max.y + m) continue;
+        if (!geometry::disturbs(r.at, p.path, interference(p.object, r.object))) continue;
+        if (r.after < 0 && r.before < 0) conflict[i] = 1;          // never moves
+        else if (r.after < 0) g.pg.arcs.push_back({r.before, static_cast<int>(i)});  // wait until it leaves
+        else if (r.before < 0) g.pg.arcs.push_back({static_cast<int>(i), r.after});  // before it arrives
+        else g.pg.arcs.push_back({r.before, static_cast<int>(i)});  // after it leaves its buffer spot
+      }
+    }
+    for (const Rest& r : rs)
+      if (r.after >= 0 && r.before >= 0) g.pg.arcs.push_back({r.after, r.before});  // an object's own order
+    for (size_t i = 0; i < pushes.size(); ++i)
+      if (conflict[i]) g.conflicts.push_back(static_cast<int>(i));
+    return g;
+  }
+
+  static int cyclic_nodes(const Graph& g) {
+    int n = 0;
+    for (const auto& c : sequencing::cyclic_components(g.pg)) n += static_cast<int>(c.size());
+    return n;
+  }
+
+  // A free spot near the push's start from which nothing is disturbed: away from every resting
+  // place and every path, reachable straight from the start without passing a waiting object.
+  std::optional<std::pair<Polyline, Polyline>> buffer_paths(const std::vector<PlannedPush>& pushes, int f) const {
+    const PlannedPush& p = pushes[f];
+    const Point s = p.path.front(), t = p.path.back();
+    const double gap = 2 * max_i_ + 1e-9;
+    std::vector<Rest> rs = rests(pushes);
+    geometry::Box bounds = scene_box();
+    if (s_.workspace) bounds = geometry::Box{s_.workspace->min, s_.workspace->max};
+    for (int ring = 0; ring < 48; ++ring) {
+      double radius = max_i_ * (2.5 + 1.5 * ring);
+      for (int a = 0; a < 16; ++a) {
+        double ang = 2 * 3.14159265358979323846 * (a + 0.5 * (ring % 2)) / 16;
+        Point b{s.x + radius * std::cos(ang), s.y + radius * std::sin(ang)};
+        if (b.x < bounds.min.x || b.x > bounds.max.x || b.y < bounds.min.y || b.y > bounds.max.y) continue;
+        if (!ctx_.cspace->point_is_free(b)) continue;
+        bool ok = true;
+        for (const Rest& r : rs)
+          if (r.object != p.object && geometry::closer_than(r.at, {b}, gap)) { ok = false; break; }
+        geometry::Box bb{b, b};
+        for (size_t j = 0; ok && j < pushes.size(); ++j)
+          if (static_cast<int>(j) != f && boxes_near(box_of(pushes[j].path), bb, gap) && geometry::closer_than(b, pushes[j].path, gap))
+            ok = false;
+        if (!ok || !ctx_.cspace->segment_is_safe(s, b)) continue;
+        Polyline out{s, b};
+        for (const Rest& r : rs)
+          if (r.object != p.object && r.after < 0 && geometry::disturbs(r.at, out, interference(p.object, r.object))) {
+            ok = false;
+            break;
+          }
+        if (!ok) continue;
+        auto back = ctx_.find_path(b, t);
+        if (!back) continue;
+        return std::make_pair(out, *back);
+      }
+    }
+    return std::nullopt;
+  }
+
+  geometry::Box scene_box() const {
+    geometry::Box b{{INFINITY, INFINITY}, {-INFINITY, -INFINITY}};
+    auto grow = [&](const Point& q) {
+      b.min.x = std::min(b.min.x, q.x), b.min.y = std::min(b.min.y, q.y);
+      b.max.x = std::max(b.max.x, q.x), b.max.y = std::max(b.max.y, q.y);
+    };
+    for (const auto& o : s_.objects) grow(o.at);
+    for (const auto& d : s_.destinations) grow(d.at);
+    for (const auto& o : s_.obstacles)
+      for (const auto& q : o.polygon) grow(q);
+    return b;
+  }
+
+ private:
+  const SequenceContext& ctx_;
+  const Scene& s_;
+  std::vector<std::string> types_;
+  double max_i_ = 0;
+};
+
+std::vector<int> ranks(const Scene& s, const std::vector<PlannedPush>& pushes) {
+  std::vector<int> idx(pushes.size()), rank(pushes.size());
+  for (size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<int>(i);
+  auto key = [&](int i) {
+    const auto& p = pushes[i];
+    return std::make_tuple(p.destination < 0 ? std::string("\x7f") : s.destinations[p.destination].id,
+                           s.objects[p.object].id, i);
+  };
+  std::sort(idx.begin(), idx.end(), [&](int a, int b) { return key(a) < key(b); });
+  for (size_t k = 0; k < idx.size(); ++k) rank[idx[k]] = static_cast<int>(k);
+  return rank;
+}
+
+}  // namespace
+
+SequenceResult sequence_pushes(const SequenceContext& ctx, std::vector<PlannedPush> pushes) {
+  const Scene& s = *ctx.scene;
+  Builder builder(ctx);
+  SequenceResult res;
+  Graph g = builder.build(pushes);
+  for (const auto& comp : sequencing::cyclic_components(g.pg))
+    res.initial_fvs += static_cast<int>(sequencing::feedback_vertex_set(g.pg, comp).size());
+
+  if (ctx.resolve_cycles) {
+    int trials = 0;
+    for (int iter = 0; iter < 200; ++iter) {
+      auto comps = sequencing::cyclic_components(g.pg);
+      if (comps.empty()) break;
+      int cyclic = 0;
+      for (const auto& c : comps) cyclic += static_cast<int>(c.size());
+      bool progress = false;
+      // 1. Exchange: objects of one type are interchangeable; swap two destinations on a cycle.
+      for (const auto& comp : comps) {
+        if (progress) break;
+        for (size_t x = 0; x < comp.size() && !progress && trials < 400; ++x)
+          for (size_t y = x + 1; y < comp.size() && !progress && trials < 400; ++y) {
+            PlannedPush &a = pushes[comp[x]], &b = pushes[comp[y]];
+            if (a.destination < 0 || b.destination < 0 || a.object == b.object) continue;
+            if (s.objects[a.object].type != s.objects[b.object].type) continue;
+            ++trials;
+            auto pa = ctx.find_path(a.path.front(), b.path.back());
+            auto pb = ctx.find_path(b.path.front(), a.path.back());
+            if (!pa || !pb) continue;
+            std::vector<PlannedPush> trial = pushes;
+            trial[comp[x]].path = *pa, trial[comp[x]].destination = b.destination;
+            trial[comp[y]].path = *pb, trial[comp[y]].destination = a.destination;
+            Graph tg = builder.build(trial);
+            if (!tg.conflicts.empty() || Builder::cyclic_nodes(tg) >= cyclic) continue;
+            pushes.swap(trial);
+            g = std::move(tg);
+            ++res.exchanges;
+            progress = true;
+          }
+      }
+      if (progress) continue;
+      // 2. Buffer moves for a minimum feedback vertex set of the first component that allows it.
+      for (const auto& comp : comps) {
+        for (int f : sequencing::feedback_vertex_set(g.pg, comp)) {
+          auto bp = builder.buffer_paths(pushes, f);
+          if (!bp) continue;
+          std::vector<PlannedPush> trial = pushes;
+          PlannedPush second{pushes[f].object, pushes[f].destination, bp->second};
+          trial[f] = PlannedPush{pushes[f].object, -1, bp->first};
+          trial.insert(trial.begin() + f + 1, second);
+          Graph tg = builder.build(trial);
+          if (!tg.conflicts.empty()) continue;
+          pushes.swap(trial);
+          g = std::move(tg);
+          ++res.buffer_moves;
+          progress = true;
+          break;
+        }
+        if (progress) break;
+      }
+      if (!progress) break;
+    }
+  }
+
+  const bool has_start = s.robot_start.has_value();
+  auto travel = [&](int from, int to) {
+    const Point& a = from < 0 ? *s.robot_start : pushes[from].path.back();
+    return dist(a, pushes[to].path.front());
+  };
+  auto ordered = sequencing::order_nearest_next(g.pg, travel, ranks(s, pushes), has_start);
+  res.arcs = g.pg.arcs.size();
+  res.ok = ordered.ok;
+  std::vector<char> placed(pushes.size(), 0);
+  for (int i : ordered.order) placed[i] = 1, res.pushes.push_back(pushes[i]);
+  for (size_t i = 0; i < pushes.size(); ++i)
+    if (!placed[i]) res.unplaced.push_back(pushes[i]);
+  for (int i : ordered.cycle) res.cycle_objects.push_back(pushes[i].object);
+  return res;
+}
+
+}  // namespace nanoplan::detail
