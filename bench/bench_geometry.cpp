@@ -36,7 +36,8 @@ static void BM_SafeSegmentQueries(benchmark::State& state) {
   std::mt19937_64 rng(5);
   const int queries = 1000000;
   std::vector<std::pair<int, int>> pairs(queries);
-  for (auto& p : pairs) p = {static_cast<int>(rng() % pts.size()), static_cast<int>(rng() % pts.size())};
+  for (auto& p : pairs)
+    p = {static_cast<int>(rng() % pts.size()), static_cast<int>(rng() % pts.size())};
   for (auto _ : state) {
     long safe = 0;
     for (auto [a, b] : pairs) safe += cs.segment_is_safe(pts[a], pts[b]);
@@ -56,7 +57,11 @@ static void BM_VisibilityGraphAllEdges(benchmark::State& state) {
     state.counters["edges"] = static_cast<double>(e.size());
   }
 }
-BENCHMARK(BM_VisibilityGraphAllEdges)->Arg(100)->Arg(500)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_VisibilityGraphAllEdges)
+    ->Arg(100)
+    ->Arg(500)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 static void BM_Dijkstra(benchmark::State& state) {
   Scene s = uniform_scene(static_cast<int>(state.range(0)));

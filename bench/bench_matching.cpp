@@ -7,13 +7,15 @@ using namespace nanoplan;
 
 static void BM_Assignment(benchmark::State& state) {
   auto family = static_cast<bench::Family>(state.range(0));
-  auto rows = static_cast<std::size_t>(state.range(1)), cols = static_cast<std::size_t>(state.range(2));
+  auto rows = static_cast<std::size_t>(state.range(1)),
+       cols = static_cast<std::size_t>(state.range(2));
   auto m = bench::assignment_instance(family, rows, cols, 7);
   for (auto _ : state) {
     auto a = matching::solve_assignment(m);
     benchmark::DoNotOptimize(a.cost);
   }
-  state.SetLabel(std::string(bench::family_name(family)) + " " + std::to_string(rows) + "x" + std::to_string(cols));
+  state.SetLabel(std::string(bench::family_name(family)) + " " + std::to_string(rows) + "x" +
+                 std::to_string(cols));
 }
 
 static void Sizes(benchmark::internal::Benchmark* b) {

@@ -15,15 +15,20 @@ struct Rng {
 
 const char* family_name(Family f) {
   switch (f) {
-    case Family::Uniform: return "uniform";
-    case Family::Clustered: return "clustered";
-    case Family::Lattice: return "lattice";
-    case Family::Forbidden30: return "forbidden30";
+    case Family::Uniform:
+      return "uniform";
+    case Family::Clustered:
+      return "clustered";
+    case Family::Lattice:
+      return "lattice";
+    case Family::Forbidden30:
+      return "forbidden30";
   }
   return "?";
 }
 
-matching::CostMatrix assignment_instance(Family f, std::size_t rows, std::size_t cols, std::uint64_t seed) {
+matching::CostMatrix assignment_instance(Family f, std::size_t rows, std::size_t cols,
+                                         std::uint64_t seed) {
   Rng rng{std::mt19937_64(seed)};
   std::vector<double> dx(rows), dy(rows), ox(cols), oy(cols);
   const double side = 1000;
@@ -51,8 +56,10 @@ matching::CostMatrix assignment_instance(Family f, std::size_t rows, std::size_t
     for (std::size_t k = 0; k < rows; ++k) place(dx[k], dy[k]);
     for (std::size_t k = 0; k < cols; ++k) place(ox[k], oy[k]);
   } else {
-    for (std::size_t k = 0; k < rows; ++k) dx[k] = rng.uniform() * side, dy[k] = rng.uniform() * side;
-    for (std::size_t k = 0; k < cols; ++k) ox[k] = rng.uniform() * side, oy[k] = rng.uniform() * side;
+    for (std::size_t k = 0; k < rows; ++k)
+      dx[k] = rng.uniform() * side, dy[k] = rng.uniform() * side;
+    for (std::size_t k = 0; k < cols; ++k)
+      ox[k] = rng.uniform() * side, oy[k] = rng.uniform() * side;
   }
   matching::CostMatrix m{rows, cols, std::vector<double>(rows * cols)};
   for (std::size_t r = 0; r < rows; ++r)
@@ -70,7 +77,8 @@ std::string matrix_text(const matching::CostMatrix& m) {
   for (std::size_t r = 0; r < m.rows; ++r) {
     for (std::size_t c = 0; c < m.cols; ++c) {
       double v = m.at(r, c);
-      if (std::isinf(v)) s += "inf";
+      if (std::isinf(v))
+        s += "inf";
       else {
         std::snprintf(buf, sizeof buf, "%.17g", v);
         s += buf;

@@ -16,7 +16,8 @@ enum class Family { Uniform, Clustered, Lattice, Forbidden30 };
 const char* family_name(Family f);
 
 /// A rows x cols instance of a family (rows <= cols: destinations x objects), seeded.
-matching::CostMatrix assignment_instance(Family f, std::size_t rows, std::size_t cols, std::uint64_t seed);
+matching::CostMatrix assignment_instance(Family f, std::size_t rows, std::size_t cols,
+                                         std::uint64_t seed);
 
 /// Writes an instance in the `nanoplan assign` matrix format.
 std::string matrix_text(const matching::CostMatrix& m);

@@ -28,15 +28,18 @@ class Tokens {
     return true;
   }
   [[noreturn]] void fail(int line, int col, const std::string& what) const {
-    throw InputError(file_, "line " + std::to_string(line) + ", column " + std::to_string(col), what);
+    throw InputError(file_, "line " + std::to_string(line) + ", column " + std::to_string(col),
+                     what);
   }
   int line() const { return line_; }
   int col() const { return col_; }
 
  private:
   void advance() {
-    if (t_[pos_] == '\n') ++line_, col_ = 1;
-    else ++col_;
+    if (t_[pos_] == '\n')
+      ++line_, col_ = 1;
+    else
+      ++col_;
     ++pos_;
   }
   const std::string& t_;
@@ -55,7 +58,9 @@ matching::CostMatrix parse_matrix(const std::string& text, const std::string& fi
     if (!tk.next(tok, line, col)) tk.fail(tk.line(), tk.col(), std::string("missing ") + what);
     char* end = nullptr;
     long long v = std::strtoll(tok.c_str(), &end, 10);
-    if (*end != '\0' || v < 0) tk.fail(line, col, std::string(what) + " must be a non-negative integer, got \"" + tok + "\"");
+    if (*end != '\0' || v < 0)
+      tk.fail(line, col,
+              std::string(what) + " must be a non-negative integer, got \"" + tok + "\"");
     if (v > 100000) tk.fail(line, col, std::string(what) + " above 100000");
     return static_cast<size_t>(v);
   };
@@ -66,7 +71,8 @@ matching::CostMatrix parse_matrix(const std::string& text, const std::string& fi
   m.cost.resize(m.rows * m.cols);
   for (size_t i = 0; i < m.cost.size(); ++i) {
     if (!tk.next(tok, line, col))
-      tk.fail(tk.line(), tk.col(), "expected " + std::to_string(m.cost.size()) + " costs, found " + std::to_string(i));
+      tk.fail(tk.line(), tk.col(),
+              "expected " + std::to_string(m.cost.size()) + " costs, found " + std::to_string(i));
     if (tok == "inf" || tok == "+inf" || tok == "Infinity") {
       m.cost[i] = matching::kForbidden;
       continue;

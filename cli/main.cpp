@@ -17,14 +17,16 @@ namespace {
 
 using namespace nanoplan;
 
-const char* const kPlannerOptions[] = {"max_arc_angle_deg", "assignment", "path_finder", "seed",
-                                       "prm_max_samples", "prm_growth", "repair_rounds", "resolve_cycles"};
+const char* const kPlannerOptions[] = {
+    "max_arc_angle_deg", "assignment", "path_finder",   "seed",
+    "prm_max_samples",   "prm_growth", "repair_rounds", "resolve_cycles"};
 
 int run_plan(const std::string& scene_path, const std::string& out, const std::string& svg,
              const std::map<std::string, std::string>& overrides, bool progress) {
   Scene scene = io::read_scene_file(scene_path);
   PlannerOptions options = scene.options;
-  for (const auto& [name, value] : overrides) io::apply_option(options, name, value, "<command line>", "--" + name);
+  for (const auto& [name, value] : overrides)
+    io::apply_option(options, name, value, "<command line>", "--" + name);
   scene.options = options;
   ProgressFn say;
   if (progress) say = [](const std::string& m) { std::cerr << "nanoplan: " << m << "\n"; };
@@ -40,8 +42,10 @@ int run_plan(const std::string& scene_path, const std::string& out, const std::s
   }
   // Written only once everything succeeded.
   if (!svg.empty()) io::write_text_file_atomically(svg, picture);
-  if (out.empty()) std::cout << text;
-  else io::write_text_file_atomically(out, text);
+  if (out.empty())
+    std::cout << text;
+  else
+    io::write_text_file_atomically(out, text);
   return plan.status == PlanStatus::Ok ? 0 : 2;
 }
 
@@ -54,7 +58,9 @@ int run_verify(const std::string& scene_path, const std::string& plan_path, doub
   for (const auto& v : r.violations) std::cout << v << "\n";
   if (r.valid)
     std::cout << "valid: " << plan.steps.size() << " steps, status " << to_string(plan.status)
-              << (tolerance > 0 ? ", tolerance " + std::to_string(tolerance) : std::string(", exact")) << "\n";
+              << (tolerance > 0 ? ", tolerance " + std::to_string(tolerance)
+                                : std::string(", exact"))
+              << "\n";
   return r.valid ? 0 : 3;
 }
 
@@ -70,7 +76,8 @@ int run_render(const std::string& scene_path, const std::string& plan_path, cons
     if (scene.workspace) co.workspace = geometry::Box{scene.workspace->min, scene.workspace->max};
     std::optional<Plan> plan;
     if (!plan_path.empty()) plan = io::read_plan_file(plan_path);
-    picture = io::render_svg(scene, geometry::CSpace(obstacle_shapes(scene), co).regions(), plan ? &*plan : nullptr);
+    picture = io::render_svg(scene, geometry::CSpace(obstacle_shapes(scene), co).regions(),
+                             plan ? &*plan : nullptr);
   }
   io::write_text_file_atomically(out, picture);
   return 0;
@@ -86,33 +93,39 @@ int main(int argc, char** argv) {
   std::string scene, plan_file, out, svg, stage, layout_out;
   std::map<std::string, std::string> overrides;
   bool progress = false;
-  auto* plan = app.add_subcommand("plan", "Plan a scene; writes the plan JSON (exit 0 ok, 2 infeasible, 1 bad input)");
+  auto* plan = app.add_subcommand(
+      "plan", "Plan a scene; writes the plan JSON (exit 0 ok, 2 infeasible, 1 bad input)");
   plan->add_option("scene", scene, "Scene JSON (nanoplan-scene/1)")->required();
   plan->add_option("-o,--output", out, "Plan JSON to write (default: standard output)");
   plan->add_option("--svg", svg, "Also draw the plan as SVG");
   plan->add_flag("--progress", progress, "Report stages on standard error");
   for (const char* name : kPlannerOptions) {
     std::string n = name;
-    plan->add_option_function<std::string>("--" + n, [n, &overrides](const std::string& v) { overrides[n] = v; },
-                                           "Planner option " + n + " (see FORMATS.md)");
+    plan->add_option_function<std::string>(
+        "--" + n, [n, &overrides](const std::string& v) { overrides[n] = v; },
+        "Planner option " + n + " (see FORMATS.md)");
   }
 
   double tolerance = 0;
-  auto* verify = app.add_subcommand("verify", "Check a plan against a scene, exactly (exit 0 valid, 3 invalid, 1 bad input)");
+  auto* verify = app.add_subcommand(
+      "verify", "Check a plan against a scene, exactly (exit 0 valid, 3 invalid, 1 bad input)");
   verify->add_option("scene", scene, "Scene JSON")->required();
   verify->add_option("plan", plan_file, "Plan JSON")->required();
-  verify->add_option("--tolerance", tolerance, "Accept positions within T and distances short by T")->check(CLI::NonNegativeNumber);
+  verify->add_option("--tolerance", tolerance, "Accept positions within T and distances short by T")
+      ->check(CLI::NonNegativeNumber);
 
   auto* render = app.add_subcommand("render", "Draw a scene and optionally its plan as SVG");
   render->add_option("scene", scene, "Scene JSON")->required();
   render->add_option("plan", plan_file, "Plan JSON");
   render->add_option("-o,--output", out, "SVG file to write")->required();
-  render->add_option("--stage", stage, "Run the planner and draw a stage: initial, direct, extended, final or all");
+  render->add_option("--stage", stage,
+                     "Run the planner and draw a stage: initial, direct, extended, final or all");
 
   GenerateOptions go = default_generate_options();
   auto* generate = app.add_subcommand("generate", "Make a reproducible random scene");
   generate->add_option("--objects", go.objects, "Number of objects");
-  generate->add_option("--destinations", go.destinations, "Number of destinations (default: as many as objects)");
+  generate->add_option("--destinations", go.destinations,
+                       "Number of destinations (default: as many as objects)");
   generate->add_option("--obstacles", go.obstacles, "Number of obstacles (default: the layout's)");
   generate->add_option("--layout", go.layout, "uniform, lattice, cups, corridor, wires or discs");
   generate->add_option("--seed", go.seed, "Random seed");
@@ -124,8 +137,10 @@ int main(int argc, char** argv) {
   generate->add_option("-o,--output", layout_out, "Scene JSON to write (default: standard output)");
 
   std::string matrix;
-  auto* assign = app.add_subcommand("assign", "Solve a rectangular assignment problem (exit 0 ok, 2 infeasible)");
-  assign->add_option("matrix", matrix, "First line 'rows cols', then the rows; inf = forbidden")->required();
+  auto* assign = app.add_subcommand(
+      "assign", "Solve a rectangular assignment problem (exit 0 ok, 2 infeasible)");
+  assign->add_option("matrix", matrix, "First line 'rows cols', then the rows; inf = forbidden")
+      ->required();
 
   try {
     app.parse(argc, argv);
@@ -148,8 +163,10 @@ int main(int argc, char** argv) {
     if (*render) return run_render(scene, plan_file, out, stage);
     if (*generate) {
       std::string text = io::write_scene(generate_scene(go));
-      if (layout_out.empty()) std::cout << text;
-      else io::write_text_file_atomically(layout_out, text);
+      if (layout_out.empty())
+        std::cout << text;
+      else
+        io::write_text_file_atomically(layout_out, text);
       return 0;
     }
     if (*assign) return nanoplan::cli::run_assign(matrix);

@@ -24,7 +24,9 @@ using EPolygon = CGAL::Polygon_2<EK>;
 using EPolygonWithHoles = CGAL::Polygon_with_holes_2<EK>;
 constexpr double kPi = 3.14159265358979323846;
 
-EPoint ep(const Point& p) { return EPoint(p.x, p.y); }
+EPoint ep(const Point& p) {
+  return EPoint(p.x, p.y);
+}
 
 Point along(const Point& v, double angle, double radius) {
   return Point{v.x + radius * std::cos(angle), v.y + radius * std::sin(angle)};
@@ -86,18 +88,21 @@ void close_ring(std::vector<Point>& ring) {
 
 // Convex obstacles (points and segments included) need no Boolean operation: the offset chain
 // is itself the region.
-std::vector<Region> convex_region(const std::vector<Point>& poly, double c, double max_arc, double margin) {
+std::vector<Region> convex_region(const std::vector<Point>& poly, double c, double max_arc,
+                                  double margin) {
   Region r;
   if (poly.size() == 1) {
     int k = std::max(3, static_cast<int>(std::ceil(2 * kPi / max_arc - 1e-12)));
     double half = kPi / k;
-    for (int j = 0; j < k; ++j) r.outer.push_back(along(poly[0], 2 * half * j, c / std::cos(half) + margin));
+    for (int j = 0; j < k; ++j)
+      r.outer.push_back(along(poly[0], 2 * half * j, c / std::cos(half) + margin));
     return {r};
   }
   auto ks = corners(poly, c, margin);
   for (size_t i = 0; i < poly.size(); ++i) {
     push_unique(r.outer, ks[i].q_in);
-    if (ks[i].turn_sign > 0) corner_fan(poly[i], ks[i].a_in, ks[i].turn, c, max_arc, margin, r.outer);
+    if (ks[i].turn_sign > 0)
+      corner_fan(poly[i], ks[i].a_in, ks[i].turn, c, max_arc, margin, r.outer);
     push_unique(r.outer, ks[i].q_out);
   }
   close_ring(r.outer);
@@ -126,7 +131,8 @@ Point round_outward(const EPoint& a, const EPoint& v, const EPoint& b, double ma
   for (double step = margin; step < margin * 1e12; step *= 4) {
     Point cand{approx.x + step * ex / le, approx.y + step * ey / le};
     EPoint ec = ep(cand);
-    if (CGAL::orientation(a, v, ec) == CGAL::RIGHT_TURN && CGAL::orientation(v, b, ec) == CGAL::RIGHT_TURN)
+    if (CGAL::orientation(a, v, ec) == CGAL::RIGHT_TURN &&
+        CGAL::orientation(v, b, ec) == CGAL::RIGHT_TURN)
       return cand;
   }
   throw std::logic_error("C-space invariant: no outward rounding found for a union vertex");
@@ -136,12 +142,14 @@ std::vector<Point> rounded_ring(const EPolygon& poly, double margin) {
   std::vector<EPoint> v(poly.vertices_begin(), poly.vertices_end());
   std::vector<Point> out;
   const size_t n = v.size();
-  for (size_t i = 0; i < n; ++i) push_unique(out, round_outward(v[(i + n - 1) % n], v[i], v[(i + 1) % n], margin));
+  for (size_t i = 0; i < n; ++i)
+    push_unique(out, round_outward(v[(i + n - 1) % n], v[i], v[(i + 1) % n], margin));
   close_ring(out);
   return out;
 }
 
-std::vector<Region> union_region(const std::vector<Point>& poly, double c, double max_arc, double margin) {
+std::vector<Region> union_region(const std::vector<Point>& poly, double c, double max_arc,
+                                 double margin) {
   const size_t m = poly.size();
   auto ks = corners(poly, c, margin);
   std::vector<EPolygon> pieces;
@@ -164,7 +172,8 @@ std::vector<Region> union_region(const std::vector<Point>& poly, double c, doubl
   for (const auto& pwh : parts) {
     Region r;
     r.outer = rounded_ring(pwh.outer_boundary(), margin);
-    for (auto h = pwh.holes_begin(); h != pwh.holes_end(); ++h) r.holes.push_back(rounded_ring(*h, margin));
+    for (auto h = pwh.holes_begin(); h != pwh.holes_end(); ++h)
+      r.holes.push_back(rounded_ring(*h, margin));
     out.push_back(std::move(r));
   }
   return out;
@@ -181,7 +190,8 @@ bool certified(const std::vector<Region>& regions, const std::vector<Point>& pol
     const Point& a = poly[i];
     const Point& b = poly[(i + 1) % m];
     obstacle_edges.emplace_back(ep(a), ep(b));
-    obstacle_boxes.push_back(Box{{std::min(a.x, b.x), std::min(a.y, b.y)}, {std::max(a.x, b.x), std::max(a.y, b.y)}});
+    obstacle_boxes.push_back(
+        Box{{std::min(a.x, b.x), std::min(a.y, b.y)}, {std::max(a.x, b.x), std::max(a.y, b.y)}});
   }
   if (m == 1) obstacle_boxes.push_back(Box{poly[0], poly[0]});
   const EK::FT c2 = EK::FT(c) * EK::FT(c);
@@ -221,14 +231,17 @@ bool is_convex(const std::vector<Point>& poly) {
 }  // namespace
 
 namespace {
-std::vector<Region> obstacle_regions(const ObstacleShape& o, double max_arc, double magnitude, int index) {
+std::vector<Region> obstacle_regions(const ObstacleShape& o, double max_arc, double magnitude,
+                                     int index) {
   std::vector<Region> regions;
   if (o.clearance == 0) {
-    if (o.polygon.size() < 3) throw std::invalid_argument("clearance 0 needs a polygon of 3+ vertices");
+    if (o.polygon.size() < 3)
+      throw std::invalid_argument("clearance 0 needs a polygon of 3+ vertices");
     regions.push_back(Region{o.polygon, {}, -1});
   } else {
-    // The margin covers double rounding at the scene's magnitude, not at the clearance's.
-    double margin = (magnitude + o.clearance) * std::ldexp(1.0, -44);
+    // The margin covers double rounding at the scene's magnitude, not at the clearance's: eight
+    // ulps of it to start with, grown until the exact certificate holds.
+    double margin = (magnitude + o.clearance) * std::ldexp(1.0, -49);
     bool ok = false;
     for (int attempt = 0; attempt < 6 && !ok; ++attempt, margin *= 256) {
       regions = is_convex(o.polygon) ? convex_region(o.polygon, o.clearance, max_arc, margin)
@@ -261,7 +274,8 @@ CSpace::CSpace(const std::vector<ObstacleShape>& obstacles, const CSpaceOptions&
   impl_->magnitude = max_coordinate(obstacles, 0);
   impl_->obstacle_count = static_cast<int>(obstacles.size());
   for (size_t i = 0; i < obstacles.size(); ++i)
-    for (auto& r : obstacle_regions(obstacles[i], impl_->max_arc, impl_->magnitude, static_cast<int>(i)))
+    for (auto& r :
+         obstacle_regions(obstacles[i], impl_->max_arc, impl_->magnitude, static_cast<int>(i)))
       impl_->regions.push_back(std::move(r));
   impl_->build_index();
 }
@@ -274,7 +288,8 @@ CSpace CSpace::with_extra_obstacles(const std::vector<ObstacleShape>& extra) con
   m->regions = impl_->regions;
   m->obstacle_count = impl_->obstacle_count + static_cast<int>(extra.size());
   for (size_t i = 0; i < extra.size(); ++i)
-    for (auto& r : obstacle_regions(extra[i], m->max_arc, m->magnitude, impl_->obstacle_count + static_cast<int>(i)))
+    for (auto& r : obstacle_regions(extra[i], m->max_arc, m->magnitude,
+                                    impl_->obstacle_count + static_cast<int>(i)))
       m->regions.push_back(std::move(r));
   m->build_index();
   return CSpace(std::move(m));
@@ -285,8 +300,9 @@ EK::FT squared_distance_to_path(const EPoint& o, const Polyline& path) {
   if (path.size() == 1) return CGAL::squared_distance(o, ep(path[0]));
   EK::FT best = -1;
   for (size_t i = 1; i < path.size(); ++i) {
-    EK::FT d = path[i - 1] == path[i] ? CGAL::squared_distance(o, ep(path[i]))
-                                      : CGAL::squared_distance(o, ESegment(ep(path[i - 1]), ep(path[i])));
+    EK::FT d = path[i - 1] == path[i]
+                   ? CGAL::squared_distance(o, ep(path[i]))
+                   : CGAL::squared_distance(o, ESegment(ep(path[i - 1]), ep(path[i])));
     if (best < 0 || d < best) best = d;
   }
   return best;

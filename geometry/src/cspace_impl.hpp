@@ -16,8 +16,8 @@ int orient(const Point& a, const Point& b, const Point& c);
 struct CSpace::Impl {
   std::vector<Region> regions;
   std::optional<Box> workspace;
-  double max_arc = 0;     // radians
-  double magnitude = 0;   // largest obstacle coordinate, for the rounding margin
+  double max_arc = 0;    // radians
+  double magnitude = 0;  // largest obstacle coordinate, for the rounding margin
   int obstacle_count = 0;
 
   // Every ring of every region flattened: vertex g belongs to ring ring_of[g]; edge g runs from

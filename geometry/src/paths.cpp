@@ -13,7 +13,9 @@
 namespace nanoplan::geometry {
 namespace {
 
-double dist(const Point& a, const Point& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+double dist(const Point& a, const Point& b) {
+  return std::hypot(a.x - b.x, a.y - b.y);
+}
 
 using QueueItem = std::pair<double, int>;
 using MinQueue = std::priority_queue<QueueItem, std::vector<QueueItem>, std::greater<QueueItem>>;
@@ -55,12 +57,15 @@ VisibilityGraph::VisibilityGraph(const CSpace& cspace) : impl_(std::make_unique<
 
 VisibilityGraph::~VisibilityGraph() = default;
 VisibilityGraph::VisibilityGraph(VisibilityGraph&&) noexcept = default;
-std::size_t VisibilityGraph::node_count() const { return impl_->nodes.size(); }
-const std::vector<Point>& VisibilityGraph::nodes() const { return impl_->nodes; }
+std::size_t VisibilityGraph::node_count() const {
+  return impl_->nodes.size();
+}
+const std::vector<Point>& VisibilityGraph::nodes() const {
+  return impl_->nodes;
+}
 
-std::vector<std::optional<FoundPath>> VisibilityGraph::shortest_paths(const Point& source,
-                                                                      const std::vector<Point>& targets,
-                                                                      std::size_t max_targets) const {
+std::vector<std::optional<FoundPath>> VisibilityGraph::shortest_paths(
+    const Point& source, const std::vector<Point>& targets, std::size_t max_targets) const {
   const Impl& g = *impl_;
   const int nv = static_cast<int>(g.nodes.size()), nt = static_cast<int>(targets.size());
   const int src = nv + nt;
@@ -116,7 +121,8 @@ std::vector<std::pair<int, int>> VisibilityGraph::all_edges() const {
   return edges;
 }
 
-std::optional<Polyline> naive_shortest_path(const CSpace& cspace, const Point& from, const Point& to) {
+std::optional<Polyline> naive_shortest_path(const CSpace& cspace, const Point& from,
+                                            const Point& to) {
   std::vector<Point> pos{from, to};
   for (const Region& r : cspace.regions()) {
     for (const Point& p : r.outer)
@@ -154,8 +160,8 @@ std::optional<Polyline> naive_shortest_path(const CSpace& cspace, const Point& f
   return path;
 }
 
-std::optional<FoundPath> prm_path(const CSpace& cspace, const Point& source, const std::vector<Point>& targets,
-                                  const PrmOptions& options) {
+std::optional<FoundPath> prm_path(const CSpace& cspace, const Point& source,
+                                  const std::vector<Point>& targets, const PrmOptions& options) {
   if (targets.empty() || !cspace.point_is_free(source)) return std::nullopt;
   std::mt19937_64 rng(options.seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -173,7 +179,8 @@ std::optional<FoundPath> prm_path(const CSpace& cspace, const Point& source, con
     nearest = std::min(nearest, dist(source, pos[t]));
     if (cspace.segment_is_safe(source, pos[t])) link(0, t);
   }
-  double radius = options.initial_radius > 0 ? options.initial_radius : std::max(nearest / 10, 1e-9);
+  double radius =
+      options.initial_radius > 0 ? options.initial_radius : std::max(nearest / 10, 1e-9);
   auto search = [&]() -> std::optional<FoundPath> {
     std::vector<double> d(pos.size(), INFINITY);
     std::vector<int> parent(pos.size(), -1);

@@ -13,7 +13,9 @@
 namespace nanoplan::geometry {
 namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-K::Point_2 cg(const Point& p) { return K::Point_2(p.x, p.y); }
+K::Point_2 cg(const Point& p) {
+  return K::Point_2(p.x, p.y);
+}
 
 // Is c within the closed bounding box of segment ab? With orient(a,b,c)==0 this means c lies on
 // the closed segment.
@@ -43,9 +45,12 @@ bool enters_wedge(const Point& u, const Point& v, const Point& w, const Point& t
 
 int orient(const Point& a, const Point& b, const Point& c) {
   switch (CGAL::orientation(cg(a), cg(b), cg(c))) {
-    case CGAL::LEFT_TURN: return 1;
-    case CGAL::RIGHT_TURN: return -1;
-    default: return 0;
+    case CGAL::LEFT_TURN:
+      return 1;
+    case CGAL::RIGHT_TURN:
+      return -1;
+    default:
+      return 0;
   }
 }
 
@@ -69,7 +74,8 @@ std::string polygon_simplicity_problem(const std::vector<Point>& poly) {
   std::vector<K::Point_2> pts;
   for (const Point& p : poly) pts.push_back(cg(p));
   bool all_collinear = true;
-  for (size_t i = 2; i < n && all_collinear; ++i) all_collinear = orient(poly[0], poly[1], poly[i]) == 0;
+  for (size_t i = 2; i < n && all_collinear; ++i)
+    all_collinear = orient(poly[0], poly[1], poly[i]) == 0;
   if (all_collinear) return "all vertices are collinear (the boundary doubles back on itself)";
   // Spikes: the boundary turns back along itself at a vertex.
   for (size_t i = 0; i < n; ++i) {
@@ -117,7 +123,8 @@ void CSpace::Impl::build_index() {
     return;
   }
   double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
-  for (const Point& p : pts) x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+  for (const Point& p : pts)
+    x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
   double w = std::max(x1 - x0, 1e-300), h = std::max(y1 - y0, 1e-300);
   // About two edges per cell on average, at most 2^22 cells.
   double target_cells = std::clamp<double>(pts.size() / 2.0, 1.0, 4194304.0);
@@ -127,7 +134,8 @@ void CSpace::Impl::build_index() {
   nx = std::max(1, static_cast<int>(std::ceil(w / cell)));
   ny = std::max(1, static_cast<int>(std::ceil(h / cell)));
   gx0 = x0, gy0 = y0;
-  auto fill = [&](auto&& boxes, size_t count, std::vector<std::uint32_t>& start, std::vector<std::uint32_t>& items) {
+  auto fill = [&](auto&& boxes, size_t count, std::vector<std::uint32_t>& start,
+                  std::vector<std::uint32_t>& items) {
     start.assign(static_cast<size_t>(nx) * ny + 1, 0);
     for (int pass = 0; pass < 2; ++pass) {
       for (size_t k = 0; k < count; ++k) {
@@ -135,8 +143,10 @@ void CSpace::Impl::build_index() {
         for (int cy = cell_y(b.min.y); cy <= cell_y(b.max.y); ++cy)
           for (int cx = cell_x(b.min.x); cx <= cell_x(b.max.x); ++cx) {
             size_t c = static_cast<size_t>(cy) * nx + cx;
-            if (pass == 0) ++start[c + 1];
-            else items[start[c]++] = static_cast<std::uint32_t>(k);
+            if (pass == 0)
+              ++start[c + 1];
+            else
+              items[start[c]++] = static_cast<std::uint32_t>(k);
           }
       }
       if (pass == 0) {
@@ -148,12 +158,15 @@ void CSpace::Impl::build_index() {
       }
     }
   };
-  fill([&](size_t g) {
-         const Point &a = pts[g], &b = pts[next(static_cast<std::uint32_t>(g))];
-         return Box{{std::min(a.x, b.x), std::min(a.y, b.y)}, {std::max(a.x, b.x), std::max(a.y, b.y)}};
-       },
-       pts.size(), edge_cell_start, edge_cell_items);
-  fill([&](size_t r) { return region_box[r]; }, regions.size(), region_cell_start, region_cell_items);
+  fill(
+      [&](size_t g) {
+        const Point &a = pts[g], &b = pts[next(static_cast<std::uint32_t>(g))];
+        return Box{{std::min(a.x, b.x), std::min(a.y, b.y)},
+                   {std::max(a.x, b.x), std::max(a.y, b.y)}};
+      },
+      pts.size(), edge_cell_start, edge_cell_items);
+  fill([&](size_t r) { return region_box[r]; }, regions.size(), region_cell_start,
+       region_cell_items);
 }
 
 template <class F>
@@ -226,9 +239,15 @@ CSpace::~CSpace() = default;
 CSpace::CSpace(CSpace&&) noexcept = default;
 CSpace& CSpace::operator=(CSpace&&) noexcept = default;
 
-const std::vector<Region>& CSpace::regions() const { return impl_->regions; }
-const std::optional<Box>& CSpace::workspace() const { return impl_->workspace; }
-std::size_t CSpace::edge_count() const { return impl_->pts.size(); }
+const std::vector<Region>& CSpace::regions() const {
+  return impl_->regions;
+}
+const std::optional<Box>& CSpace::workspace() const {
+  return impl_->workspace;
+}
+std::size_t CSpace::edge_count() const {
+  return impl_->pts.size();
+}
 
 bool CSpace::point_is_free(const Point& p) const {
   const Impl& m = *impl_;
@@ -270,7 +289,8 @@ bool CSpace::segment_is_safe_brute_force(const Point& p, const Point& q) const {
   const Impl& m = *impl_;
   if (!m.inside_workspace(p) || !m.inside_workspace(q)) return false;
   for (size_t r = 0; r < m.regions.size(); ++r)
-    if (m.point_strictly_inside(p, static_cast<int>(r)) || m.point_strictly_inside(q, static_cast<int>(r)))
+    if (m.point_strictly_inside(p, static_cast<int>(r)) ||
+        m.point_strictly_inside(q, static_cast<int>(r)))
       return false;
   if (p == q) return true;
   for (std::uint32_t g = 0; g < m.pts.size(); ++g)
@@ -287,7 +307,8 @@ bool CSpace::path_is_safe(const Polyline& path) const {
 
 double path_length(const Polyline& path) {
   double s = 0;
-  for (size_t i = 1; i < path.size(); ++i) s += std::hypot(path[i].x - path[i - 1].x, path[i].y - path[i - 1].y);
+  for (size_t i = 1; i < path.size(); ++i)
+    s += std::hypot(path[i].x - path[i - 1].x, path[i].y - path[i - 1].y);
   return s;
 }
 

@@ -17,6 +17,7 @@ namespace {
 
 using json = nlohmann::json;
 constexpr double kMaxMagnitude = 1e15;
+constexpr int kMaxDepth = 64;
 
 // Tracks where the parser is so that a duplicate key can be reported with its JSON path.
 struct Frame {
@@ -45,7 +46,13 @@ json parse_strict(const std::string& text, const std::string& file) {
   auto enter_value = [&frames]() {
     if (!frames.empty() && frames.back().is_array) ++frames.back().index;
   };
-  json::parser_callback_t cb = [&](int /*depth*/, json::parse_event_t event, json& parsed) {
+  if (text.size() >= 3 && static_cast<unsigned char>(text[0]) == 0xEF &&
+      static_cast<unsigned char>(text[1]) == 0xBB && static_cast<unsigned char>(text[2]) == 0xBF)
+    throw InputError(file, "", "starts with a UTF-8 byte order mark; save the file without it");
+  json::parser_callback_t cb = [&](int depth, json::parse_event_t event, json& parsed) {
+    if (depth > kMaxDepth)
+      throw InputError(file, frames_path(frames),
+                       "nesting deeper than " + std::to_string(kMaxDepth));
     switch (event) {
       case json::parse_event_t::object_start:
         enter_value();
@@ -64,7 +71,8 @@ json parse_strict(const std::string& text, const std::string& file) {
         Frame& f = frames.back();
         if (!f.keys.insert(k).second) {
           std::string where = frames_path(frames);
-          throw InputError(file, where.empty() ? k : where + "." + k, "duplicate key \"" + k + "\"");
+          throw InputError(file, where.empty() ? k : where + "." + k,
+                           "duplicate key \"" + k + "\"");
         }
         f.key = k;
         break;
@@ -82,6 +90,14 @@ json parse_strict(const std::string& text, const std::string& file) {
     auto pos = what.find("] ");
     if (pos != std::string::npos) what = what.substr(pos + 2);
     throw InputError(file, "", "malformed JSON: " + what);
+  } catch (const json::out_of_range&) {
+    // A number JSON cannot hold as a double (1e400): name the value being read.
+    std::string where = frames_path(frames);
+    if (!frames.empty() && frames.back().is_array)
+      where += "[" + std::to_string(frames.back().index + 1) + "]";
+    else if (!frames.empty())
+      where += (where.empty() ? "" : ".") + frames.back().key;
+    throw InputError(file, where, "number out of range");
   }
 }
 
@@ -96,18 +112,27 @@ class Reader {
 
   const char* type_name(const json& v) const {
     switch (v.type()) {
-      case json::value_t::null: return "null";
-      case json::value_t::boolean: return "a boolean";
-      case json::value_t::string: return "a string";
-      case json::value_t::array: return "an array";
-      case json::value_t::object: return "an object";
-      case json::value_t::binary: return "binary";
-      case json::value_t::discarded: return "nothing";
-      default: return "a number";
+      case json::value_t::null:
+        return "null";
+      case json::value_t::boolean:
+        return "a boolean";
+      case json::value_t::string:
+        return "a string";
+      case json::value_t::array:
+        return "an array";
+      case json::value_t::object:
+        return "an object";
+      case json::value_t::binary:
+        return "binary";
+      case json::value_t::discarded:
+        return "nothing";
+      default:
+        return "a number";
     }
   }
 
-  void expect_object(const json& v, const std::string& path, std::initializer_list<const char*> allowed) const {
+  void expect_object(const json& v, const std::string& path,
+                     std::initializer_list<const char*> allowed) const {
     if (!v.is_object()) fail(path, std::string("expected an object, got ") + type_name(v));
     for (auto it = v.begin(); it != v.end(); ++it) {
       if (it.key() == "extra") {
@@ -129,7 +154,8 @@ class Reader {
 
   const json& require(const json& obj, const std::string& path, const char* key) const {
     auto it = obj.find(key);
-    if (it == obj.end()) fail(join(path, key), std::string("missing required field \"") + key + "\"");
+    if (it == obj.end())
+      fail(join(path, key), std::string("missing required field \"") + key + "\"");
     return *it;
   }
 
@@ -160,8 +186,10 @@ class Reader {
 };
 
 std::string format_number(double v) {
-  json j = v;
-  return j.dump();
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g",
+                v);  // round-trips; short for the round bounds in messages
+  return buf;
 }
 
 template <class Item>
@@ -180,7 +208,8 @@ void apply_option(PlannerOptions& o, const std::string& name, const std::string&
   auto to_double = [&](double lo_exclusive, double hi) {
     char* end = nullptr;
     double d = std::strtod(value.c_str(), &end);
-    if (value.empty() || *end != '\0' || !std::isfinite(d)) bad("expected a number, got \"" + value + "\"");
+    if (value.empty() || *end != '\0' || !std::isfinite(d))
+      bad("expected a number, got \"" + value + "\"");
     if (!(d > lo_exclusive && d <= hi))
       bad(name + " must be in (" + format_number(lo_exclusive) + ", " + format_number(hi) + "]");
     return d;
@@ -195,13 +224,19 @@ void apply_option(PlannerOptions& o, const std::string& name, const std::string&
   if (name == "max_arc_angle_deg") {
     o.max_arc_angle_deg = to_double(0, 180);
   } else if (name == "assignment") {
-    if (value == "paper") o.assignment = AssignmentMode::Paper;
-    else if (value == "geodesic") o.assignment = AssignmentMode::Geodesic;
-    else bad("assignment must be \"paper\" or \"geodesic\", got \"" + value + "\"");
+    if (value == "paper")
+      o.assignment = AssignmentMode::Paper;
+    else if (value == "geodesic")
+      o.assignment = AssignmentMode::Geodesic;
+    else
+      bad("assignment must be \"paper\" or \"geodesic\", got \"" + value + "\"");
   } else if (name == "path_finder") {
-    if (value == "visibility") o.path_finder = PathFinderKind::Visibility;
-    else if (value == "prm") o.path_finder = PathFinderKind::Prm;
-    else bad("path_finder must be \"visibility\" or \"prm\", got \"" + value + "\"");
+    if (value == "visibility")
+      o.path_finder = PathFinderKind::Visibility;
+    else if (value == "prm")
+      o.path_finder = PathFinderKind::Prm;
+    else
+      bad("path_finder must be \"visibility\" or \"prm\", got \"" + value + "\"");
   } else if (name == "seed") {
     o.seed = static_cast<std::uint64_t>(to_int(0, std::numeric_limits<long long>::max()));
   } else if (name == "prm_max_samples") {
@@ -211,9 +246,12 @@ void apply_option(PlannerOptions& o, const std::string& name, const std::string&
   } else if (name == "repair_rounds") {
     o.repair_rounds = static_cast<int>(to_int(0, 1000));
   } else if (name == "resolve_cycles") {
-    if (value == "true") o.resolve_cycles = true;
-    else if (value == "false") o.resolve_cycles = false;
-    else bad("resolve_cycles must be true or false");
+    if (value == "true")
+      o.resolve_cycles = true;
+    else if (value == "false")
+      o.resolve_cycles = false;
+    else
+      bad("resolve_cycles must be true or false");
   } else {
     bad("unknown option \"" + name + "\"");
   }
@@ -222,8 +260,9 @@ void apply_option(PlannerOptions& o, const std::string& name, const std::string&
 Scene parse_scene(const std::string& text, const std::string& file) {
   Reader r(file);
   json doc = parse_strict(text, file);
-  r.expect_object(doc, "", {"format", "units", "object_radius", "interference", "types", "objects",
-                            "destinations", "obstacles", "robot", "workspace", "options"});
+  r.expect_object(doc, "",
+                  {"format", "units", "object_radius", "interference", "types", "objects",
+                   "destinations", "obstacles", "robot", "workspace", "options"});
   Scene s;
   if (auto it = doc.find("format"); it != doc.end()) {
     if (r.string(*it, "format") != "nanoplan-scene/1")
@@ -306,7 +345,8 @@ Scene parse_scene(const std::string& text, const std::string& file) {
       if (o.polygon.size() >= 3) {
         std::string why = geometry::polygon_simplicity_problem(o.polygon);
         if (!why.empty()) r.fail(p + ".polygon", "polygon is not simple: " + why);
-        if (!geometry::is_counter_clockwise(o.polygon)) std::reverse(o.polygon.begin(), o.polygon.end());
+        if (!geometry::is_counter_clockwise(o.polygon))
+          std::reverse(o.polygon.begin(), o.polygon.end());
       }
       s.obstacles.push_back(std::move(o));
     }
@@ -329,11 +369,16 @@ Scene parse_scene(const std::string& text, const std::string& file) {
       if (o.key() == "extra") continue;
       std::string path = "options." + o.key();
       std::string value;
-      if (o->is_string()) value = o->get<std::string>();
-      else if (o->is_boolean()) value = o->get<bool>() ? "true" : "false";
-      else if (o->is_number_integer() || o->is_number_unsigned()) value = o->dump();
-      else if (o->is_number()) value = format_number(r.number(*o, path));
-      else r.fail(path, std::string("unexpected ") + r.type_name(*o));
+      if (o->is_string())
+        value = o->get<std::string>();
+      else if (o->is_boolean())
+        value = o->get<bool>() ? "true" : "false";
+      else if (o->is_number_integer() || o->is_number_unsigned())
+        value = o->dump();
+      else if (o->is_number())
+        value = format_number(r.number(*o, path));
+      else
+        r.fail(path, std::string("unexpected ") + r.type_name(*o));
       apply_option(s.options, o.key(), value, file, path);
     }
   }
@@ -363,7 +408,8 @@ Scene parse_scene(const std::string& text, const std::string& file) {
       if (std::hypot(b.x - a.x, b.y - a.y) <= limit) {
         size_t later = std::max(order[i], order[j]);
         r.fail(Reader::index("destinations", later) + ".at",
-               "destination \"" + s.destinations[later].id + "\" lies within 1e-9 x scene size of \"" +
+               "destination \"" + s.destinations[later].id +
+                   "\" lies within 1e-9 x scene size of \"" +
                    s.destinations[std::min(order[i], order[j])].id + "\"");
       }
     }
@@ -379,8 +425,12 @@ std::string read_text_file(const std::string& path) {
   return ss.str();
 }
 
-Scene read_scene_file(const std::string& path) { return parse_scene(read_text_file(path), path); }
-Plan read_plan_file(const std::string& path) { return parse_plan(read_text_file(path), path); }
+Scene read_scene_file(const std::string& path) {
+  return parse_scene(read_text_file(path), path);
+}
+Plan read_plan_file(const std::string& path) {
+  return parse_plan(read_text_file(path), path);
+}
 
 void write_text_file_atomically(const std::string& path, const std::string& content) {
   std::string tmp = path + ".tmp-nanoplan";
@@ -401,7 +451,9 @@ void write_text_file_atomically(const std::string& path, const std::string& cont
 }
 
 namespace {
-json point_json(const Point& p) { return json::array({p.x, p.y}); }
+json point_json(const Point& p) {
+  return json::array({p.x, p.y});
+}
 }  // namespace
 
 std::string write_scene(const Scene& s) {
@@ -435,7 +487,8 @@ std::string write_scene(const Scene& s) {
   doc["obstacles"] = obs;
   if (s.robot_start) doc["robot"] = {{"start", point_json(*s.robot_start)}};
   if (s.workspace)
-    doc["workspace"] = {{"min", point_json(s.workspace->min)}, {"max", point_json(s.workspace->max)}};
+    doc["workspace"] = {{"min", point_json(s.workspace->min)},
+                        {"max", point_json(s.workspace->max)}};
   if (!s.extra_json.empty()) doc["extra"] = json::parse(s.extra_json);
   return doc.dump(1) + "\n";
 }
@@ -476,9 +529,12 @@ Plan parse_plan(const std::string& text, const std::string& file) {
       r.fail("format", "expected \"nanoplan-plan/1\"");
   Plan p;
   std::string status = r.string(r.require(doc, "", "status"), "status");
-  if (status == "ok") p.status = PlanStatus::Ok;
-  else if (status == "infeasible") p.status = PlanStatus::Infeasible;
-  else r.fail("status", "expected \"ok\" or \"infeasible\"");
+  if (status == "ok")
+    p.status = PlanStatus::Ok;
+  else if (status == "infeasible")
+    p.status = PlanStatus::Infeasible;
+  else
+    r.fail("status", "expected \"ok\" or \"infeasible\"");
   if (auto it = doc.find("message"); it != doc.end()) p.message = r.string(*it, "message");
   auto strings = [&](const char* field, std::vector<std::string>& out) {
     if (auto it = doc.find(field); it != doc.end()) {
@@ -502,10 +558,14 @@ Plan parse_plan(const std::string& text, const std::string& file) {
     const json& d = r.require(steps[i], sp, "destination");
     if (!d.is_null()) st.destination = r.string(d, sp + ".destination");
     std::string kind = r.string(r.require(steps[i], sp, "kind"), sp + ".kind");
-    if (kind == "direct") st.kind = StepKind::Direct;
-    else if (kind == "detour") st.kind = StepKind::Detour;
-    else if (kind == "buffer") st.kind = StepKind::Buffer;
-    else r.fail(sp + ".kind", "expected \"direct\", \"detour\" or \"buffer\"");
+    if (kind == "direct")
+      st.kind = StepKind::Direct;
+    else if (kind == "detour")
+      st.kind = StepKind::Detour;
+    else if (kind == "buffer")
+      st.kind = StepKind::Buffer;
+    else
+      r.fail(sp + ".kind", "expected \"direct\", \"detour\" or \"buffer\"");
     const json& path = r.array(r.require(steps[i], sp, "path"), sp + ".path");
     if (path.empty()) r.fail(sp + ".path", "needs at least 1 point");
     for (size_t k = 0; k < path.size(); ++k)

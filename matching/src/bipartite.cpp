@@ -9,10 +9,12 @@ constexpr int kNoEdge = -2;
 }
 
 BipartiteGraph::BipartiteGraph(int objects, int destinations)
-    : objects_(objects), destinations_(destinations),
+    : objects_(objects),
+      destinations_(destinations),
       dense_(static_cast<std::size_t>(objects) * destinations, Edge{-1, -1, kForbidden, kNoEdge}) {}
 
-BipartiteGraph BipartiteGraph::direct(int objects, int destinations, const std::function<bool(int, int)>& is_safe,
+BipartiteGraph BipartiteGraph::direct(int objects, int destinations,
+                                      const std::function<bool(int, int)>& is_safe,
                                       const std::function<double(int, int)>& cost) {
   BipartiteGraph g(objects, destinations);
   for (int d = 0; d < destinations; ++d)
@@ -33,7 +35,8 @@ void BipartiteGraph::extend(const std::vector<Edge>& edges) {
 }
 
 void BipartiteGraph::remove(int object, int destination) {
-  dense_[static_cast<std::size_t>(destination) * objects_ + object] = Edge{-1, -1, kForbidden, kNoEdge};
+  dense_[static_cast<std::size_t>(destination) * objects_ + object] =
+      Edge{-1, -1, kForbidden, kNoEdge};
 }
 
 const Edge* BipartiteGraph::find(int object, int destination) const {

@@ -10,7 +10,8 @@ namespace {
 void check_entries(const CostMatrix& m) {
   if (m.cost.size() != m.rows * m.cols) throw std::invalid_argument("cost matrix size mismatch");
   for (double x : m.cost)
-    if (std::isnan(x) || x == -kForbidden) throw std::invalid_argument("cost matrix holds NaN or -inf");
+    if (std::isnan(x) || x == -kForbidden)
+      throw std::invalid_argument("cost matrix holds NaN or -inf");
 }
 
 // An uncovered row costs more than any whole matching could save.
@@ -89,7 +90,8 @@ struct IncrementalAssignment::State {
     // Real columns only: a row's private dummy column joins when that row is scanned, since no
     // other row reaches it.
     remaining.resize(t);
-    for (std::size_t j = 0; j < m; ++j) remaining[j] = static_cast<int>(m - 1 - j);
+    for (std::size_t j = 0; j < m; ++j)
+      remaining[j] = static_cast<int>(j);          // lowest index wins ties
     std::size_t num_remaining = m, num_final = 0;  // finalized columns fill the tail, from t - 1
     std::fill(shortest.begin(), shortest.end(), kForbidden);
     if (dummy > 0) std::fill(pooled.begin() + static_cast<std::ptrdiff_t>(m), pooled.end(), 0);
@@ -104,23 +106,27 @@ struct IncrementalAssignment::State {
       std::size_t index = t;
       if (scan_row) {
         scanned_rows.push_back(static_cast<int>(i));
-        if (dummy > 0 && !pooled[m + i]) pooled[m + i] = 1, remaining[num_remaining++] = static_cast<int>(m + i);
+        if (dummy > 0 && !pooled[m + i])
+          pooled[m + i] = 1, remaining[num_remaining++] = static_cast<int>(m + i);
         const double* row = c.data() + i * m;
         const double base = min_val - u[i];
         const int own_dummy = static_cast<int>(m + i);
         for (std::size_t k = 0; k < num_remaining; ++k) {
           const int j = remaining[k];
-          const double cij = j < static_cast<int>(m) ? row[j] : (j == own_dummy ? dummy : kForbidden);
+          const double cij =
+              j < static_cast<int>(m) ? row[j] : (j == own_dummy ? dummy : kForbidden);
           const double r = base + cij - v[j];
           if (r < shortest[j]) pred[j] = static_cast<int>(i), shortest[j] = r;
           // Ties go to a free column, so that paths stay short; the scan order is fixed.
-          if (shortest[j] < lowest || (shortest[j] == lowest && row_of[j] < 0 && index < t && row_of[remaining[index]] >= 0))
+          if (shortest[j] < lowest || (shortest[j] == lowest && row_of[j] < 0 && index < t &&
+                                       row_of[remaining[index]] >= 0))
             lowest = shortest[j], index = k;
         }
       } else {
         for (std::size_t k = 0; k < num_remaining; ++k) {
           const int j = remaining[k];
-          if (shortest[j] < lowest || (shortest[j] == lowest && row_of[j] < 0 && index < t && row_of[remaining[index]] >= 0))
+          if (shortest[j] < lowest || (shortest[j] == lowest && row_of[j] < 0 && index < t &&
+                                       row_of[remaining[index]] >= 0))
             lowest = shortest[j], index = k;
         }
       }
@@ -140,7 +146,8 @@ struct IncrementalAssignment::State {
         slack_entry = j, slack_at = min_val;
         if (dummy > 0)  // the slack rows reach the dummies of unscanned rows too
           for (std::size_t r = 0; r < n; ++r)
-            if (!pooled[m + r]) pooled[m + r] = 1, remaining[num_remaining++] = static_cast<int>(m + r);
+            if (!pooled[m + r])
+              pooled[m + r] = 1, remaining[num_remaining++] = static_cast<int>(m + r);
         for (std::size_t k = 0; k < num_remaining; ++k) {
           const int jj = remaining[k];
           const double r = min_val + slack - v[jj];
@@ -176,7 +183,8 @@ struct IncrementalAssignment::State {
   }
 };
 
-IncrementalAssignment::IncrementalAssignment(CostMatrix costs, AssignmentMode mode) : state_(std::make_unique<State>()) {
+IncrementalAssignment::IncrementalAssignment(CostMatrix costs, AssignmentMode mode)
+    : state_(std::make_unique<State>()) {
   check_entries(costs);
   if (mode == AssignmentMode::Full && costs.rows > costs.cols)
     throw std::invalid_argument("IncrementalAssignment in Full mode needs rows <= cols");
@@ -193,15 +201,21 @@ IncrementalAssignment::IncrementalAssignment(CostMatrix costs, AssignmentMode mo
 
 IncrementalAssignment::~IncrementalAssignment() = default;
 IncrementalAssignment::IncrementalAssignment(IncrementalAssignment&&) noexcept = default;
-double IncrementalAssignment::cost(std::size_t r, std::size_t c) const { return state_->c[r * state_->m + c]; }
-std::size_t IncrementalAssignment::searches() const { return state_->searches; }
+double IncrementalAssignment::cost(std::size_t r, std::size_t c) const {
+  return state_->c[r * state_->m + c];
+}
+std::size_t IncrementalAssignment::searches() const {
+  return state_->searches;
+}
 
 void IncrementalAssignment::set_cost(std::size_t r, std::size_t c, double value) {
   if (std::isnan(value) || value == -kForbidden) throw std::invalid_argument("cost is NaN or -inf");
   State& s = *state_;
   // Keep the dummy above any saving a matching could make: raise it (and re-settle) if needed.
-  if (s.dummy > 0 && value != kForbidden && 2 * std::fabs(value) * static_cast<double>(s.n + 1) >= s.dummy) {
-    s.dummy = std::min(std::numeric_limits<double>::max(), 4 * std::fabs(value) * static_cast<double>(s.n + 1) + 1);
+  if (s.dummy > 0 && value != kForbidden &&
+      2 * std::fabs(value) * static_cast<double>(s.n + 1) >= s.dummy) {
+    s.dummy = std::min(std::numeric_limits<double>::max(),
+                       4 * std::fabs(value) * static_cast<double>(s.n + 1) + 1);
     if (s.started)
       for (std::size_t r2 = 0; r2 < s.n; ++r2) s.change_cost(r2, s.m + r2, s.dummy);
   }

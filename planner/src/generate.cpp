@@ -26,8 +26,12 @@ class Rng {
 };
 
 // Coordinates rounded to 1/1024: dyadic, short in JSON, exact under translation by integers.
-double snap(double v) { return std::round(v * 1024.0) / 1024.0; }
-Point snap(Point p) { return Point{snap(p.x), snap(p.y)}; }
+double snap(double v) {
+  return std::round(v * 1024.0) / 1024.0;
+}
+Point snap(Point p) {
+  return Point{snap(p.x), snap(p.y)};
+}
 
 // A random polygon star-shaped around c: angular gaps stay below 180 degrees, which keeps it
 // simple; spikes alternate for the star-shaped (non-convex) ones.
@@ -55,7 +59,9 @@ struct Builder {
   Scene s;
   std::optional<geometry::CSpace> roomy;  // clearances inflated: room to spare around obstacles
 
-  explicit Builder(const GenerateOptions& opt) : o(opt), rng(opt.seed) { s.object_radius = o.radius; }
+  explicit Builder(const GenerateOptions& opt) : o(opt), rng(opt.seed) {
+    s.object_radius = o.radius;
+  }
 
   void add_obstacle(std::vector<Point> poly, double clearance) {
     if (poly.size() >= 3) {
@@ -97,12 +103,17 @@ struct Builder {
     return false;
   }
 
-  void scatter(bool objects, int count, const geometry::Box& box, double gap, std::vector<Point>& taken) {
+  void scatter(bool objects, int count, const geometry::Box& box, double gap,
+               std::vector<Point>& taken) {
     for (int i = 0; i < count; ++i) {
       Point p;
-      if (!place(box, gap, taken, p)) throw InputError("", "generate", "could not place all points: the scene is too crowded");
-      if (objects) s.objects.push_back(Object{"o" + std::to_string(s.objects.size()), p, "default"});
-      else s.destinations.push_back(Destination{"d" + std::to_string(s.destinations.size()), p, "default"});
+      if (!place(box, gap, taken, p))
+        throw InputError("", "generate", "could not place all points: the scene is too crowded");
+      if (objects)
+        s.objects.push_back(Object{"o" + std::to_string(s.objects.size()), p, "default"});
+      else
+        s.destinations.push_back(
+            Destination{"d" + std::to_string(s.destinations.size()), p, "default"});
     }
   }
 };
@@ -110,13 +121,17 @@ struct Builder {
 }  // namespace
 
 Scene generate_scene(const GenerateOptions& o) {
-  if (o.objects < 0 || o.objects > 1000000) throw InputError("", "--objects", "must be in [0, 1000000]");
-  if (o.destinations < -1 || o.destinations > 1000000) throw InputError("", "--destinations", "must be in [0, 1000000]");
-  if (o.obstacles < -1 || o.obstacles > 100000) throw InputError("", "--obstacles", "must be in [0, 100000]");
+  if (o.objects < 0 || o.objects > 1000000)
+    throw InputError("", "--objects", "must be in [0, 1000000]");
+  if (o.destinations < -1 || o.destinations > 1000000)
+    throw InputError("", "--destinations", "must be in [0, 1000000]");
+  if (o.obstacles < -1 || o.obstacles > 100000)
+    throw InputError("", "--obstacles", "must be in [0, 100000]");
   if (!(o.radius > 0)) throw InputError("", "--radius", "must be > 0");
   if (!(o.clearance_min > 0) || o.clearance_max < o.clearance_min)
     throw InputError("", "--clearance-min", "needs 0 < clearance-min <= clearance-max");
-  if (!(o.density >= 0.01 && o.density <= 0.45)) throw InputError("", "--density", "must be in [0.01, 0.45]");
+  if (!(o.density >= 0.01 && o.density <= 0.45))
+    throw InputError("", "--density", "must be in [0.01, 0.45]");
   Builder b(o);
   const int n = o.objects, d = o.destinations < 0 ? o.objects : o.destinations;
   const double r = o.radius;
@@ -124,10 +139,13 @@ Scene generate_scene(const GenerateOptions& o) {
   std::vector<Point> obj_taken, dst_taken;
   if (o.layout == "uniform") {
     const int m = o.obstacles < 0 ? 10 : o.obstacles;
-    double size = o.size > 0 ? o.size : std::max(200.0, std::sqrt(double(n + d)) * 30 + std::sqrt(double(m)) * 60);
+    double size = o.size > 0
+                      ? o.size
+                      : std::max(200.0, std::sqrt(double(n + d)) * 30 + std::sqrt(double(m)) * 60);
     for (int i = 0; i < m; ++i) {
       Point c{b.rng.uniform(0, size), b.rng.uniform(0, size)};
-      b.add_obstacle(blob(b.rng, c, size * b.rng.uniform(0.01, 0.4 / std::sqrt(double(m) + 1)), b.rng.uniform() < 0.35),
+      b.add_obstacle(blob(b.rng, c, size * b.rng.uniform(0.01, 0.4 / std::sqrt(double(m) + 1)),
+                          b.rng.uniform() < 0.35),
                      b.clearance());
     }
     b.freeze_obstacles();
@@ -143,14 +161,18 @@ Scene generate_scene(const GenerateOptions& o) {
     const int m = o.obstacles < 0 ? 4 : o.obstacles;
     for (int i = 0; i < m; ++i) {
       double ang = 2 * kPi * (i + 0.5) / std::max(m, 1), rad = grid * 0.9 + 12 * r;
-      b.add_obstacle(blob(b.rng, Point{c.x + rad * std::cos(ang), c.y + rad * std::sin(ang)}, 3 * r, false), b.clearance());
+      b.add_obstacle(
+          blob(b.rng, Point{c.x + rad * std::cos(ang), c.y + rad * std::sin(ang)}, 3 * r, false),
+          b.clearance());
     }
     b.freeze_obstacles();
     for (int k = 0; k < d; ++k)
-      b.s.destinations.push_back(Destination{"d" + std::to_string(k),
-                                             snap(Point{c.x - grid / 2 + (k % side) * pitch, c.y - grid / 2 + (k / side) * pitch}),
-                                             "default"});
-    for (const auto& ds : b.s.destinations) obj_taken.push_back(ds.at);  // keep objects off the targets
+      b.s.destinations.push_back(Destination{
+          "d" + std::to_string(k),
+          snap(Point{c.x - grid / 2 + (k % side) * pitch, c.y - grid / 2 + (k / side) * pitch}),
+          "default"});
+    for (const auto& ds : b.s.destinations)
+      obj_taken.push_back(ds.at);  // keep objects off the targets
     b.scatter(true, n, geometry::Box{{0, 0}, {size, size}}, gap, obj_taken);
   } else if (o.layout == "cups") {
     // Concave cups with objects hidden inside; destinations behind them.
@@ -159,10 +181,12 @@ Scene generate_scene(const GenerateOptions& o) {
     double cell = 40 * r, size = o.size > 0 ? o.size : side * cell;
     cell = size / side;
     for (int i = 0; i < m; ++i) {
-      double x = (i % side + 0.5) * cell, y = (i / side + 0.5) * cell, w = cell * 0.18, t = cell * 0.04;
+      double x = (i % side + 0.5) * cell, y = (i / side + 0.5) * cell, w = cell * 0.18,
+             t = cell * 0.04;
       double cl = std::min(b.clearance(), t * 0.9);
-      b.add_obstacle({snap(Point{x - w, y - w}), snap(Point{x + w, y - w}), snap(Point{x + w, y + w}),
-                      snap(Point{x + w - t, y + w}), snap(Point{x + w - t, y - w + t}), snap(Point{x - w + t, y - w + t}),
+      b.add_obstacle({snap(Point{x - w, y - w}), snap(Point{x + w, y - w}),
+                      snap(Point{x + w, y + w}), snap(Point{x + w - t, y + w}),
+                      snap(Point{x + w - t, y - w + t}), snap(Point{x - w + t, y - w + t}),
                       snap(Point{x - w + t, y + w}), snap(Point{x - w, y + w})},
                      cl);
     }
@@ -171,7 +195,8 @@ Scene generate_scene(const GenerateOptions& o) {
       int cup = i % m;
       double x = (cup % side + 0.5) * cell, y = (cup / side + 0.5) * cell, w = cell * 0.18;
       Point p;
-      if (!b.place(geometry::Box{{x - w * 0.5, y - w * 0.5}, {x + w * 0.5, y + w * 0.3}}, gap, obj_taken, p) &&
+      if (!b.place(geometry::Box{{x - w * 0.5, y - w * 0.5}, {x + w * 0.5, y + w * 0.3}}, gap,
+                   obj_taken, p) &&
           !b.place(geometry::Box{{0, 0}, {size, size}}, gap, obj_taken, p))
         throw InputError("", "generate", "could not place all objects");
       b.s.objects.push_back(Object{"o" + std::to_string(i), p, "default"});
@@ -180,7 +205,8 @@ Scene generate_scene(const GenerateOptions& o) {
       int cup = i % m;
       double x = (cup % side + 0.5) * cell, y = (cup / side + 0.5) * cell, w = cell * 0.18;
       Point p;
-      if (!b.place(geometry::Box{{x - w, y - w - cell * 0.2}, {x + w, y - w - cell * 0.1}}, gap, dst_taken, p) &&
+      if (!b.place(geometry::Box{{x - w, y - w - cell * 0.2}, {x + w, y - w - cell * 0.1}}, gap,
+                   dst_taken, p) &&
           !b.place(geometry::Box{{0, 0}, {size, size}}, gap, dst_taken, p))
         throw InputError("", "generate", "could not place all destinations");
       b.s.destinations.push_back(Destination{"d" + std::to_string(i), p, "default"});
@@ -188,23 +214,35 @@ Scene generate_scene(const GenerateOptions& o) {
   } else if (o.layout == "corridor") {
     double size = o.size > 0 ? o.size : std::max(300.0, std::sqrt(double(n + d)) * 30);
     double cl = b.clearance(), g = 2 * cl + 6 * r, t = size * 0.02;
-    b.add_obstacle({{size / 2 - t, 0}, {size / 2 + t, 0}, {size / 2 + t, size / 2 - g / 2}, {size / 2 - t, size / 2 - g / 2}}, cl);
-    b.add_obstacle({{size / 2 - t, size / 2 + g / 2}, {size / 2 + t, size / 2 + g / 2}, {size / 2 + t, size}, {size / 2 - t, size}}, cl);
+    b.add_obstacle({{size / 2 - t, 0},
+                    {size / 2 + t, 0},
+                    {size / 2 + t, size / 2 - g / 2},
+                    {size / 2 - t, size / 2 - g / 2}},
+                   cl);
+    b.add_obstacle({{size / 2 - t, size / 2 + g / 2},
+                    {size / 2 + t, size / 2 + g / 2},
+                    {size / 2 + t, size},
+                    {size / 2 - t, size}},
+                   cl);
     for (auto& ob : b.s.obstacles)
       for (auto& p : ob.polygon) p = snap(p);
     b.freeze_obstacles();
     b.scatter(true, n, geometry::Box{{0, 0}, {size / 2 - t - cl - 2 * r, size}}, gap, obj_taken);
-    b.scatter(false, d, geometry::Box{{size / 2 + t + cl + 2 * r, 0}, {size, size}}, gap, dst_taken);
+    b.scatter(false, d, geometry::Box{{size / 2 + t + cl + 2 * r, 0}, {size, size}}, gap,
+              dst_taken);
   } else if (o.layout == "wires") {
     const int m = o.obstacles < 0 ? 12 : o.obstacles;
-    double size = o.size > 0 ? o.size : std::max(200.0, std::sqrt(double(n + d)) * 30 + std::sqrt(double(m)) * 40);
+    double size = o.size > 0
+                      ? o.size
+                      : std::max(200.0, std::sqrt(double(n + d)) * 30 + std::sqrt(double(m)) * 40);
     for (int i = 0; i < m; ++i) {
       Point c = snap(Point{b.rng.uniform(0, size), b.rng.uniform(0, size)});
       if (i % 2 == 0) {
         b.add_obstacle({c}, b.clearance());
       } else {
         double ang = b.rng.uniform(0, kPi), len = size * b.rng.uniform(0.03, 0.12);
-        b.add_obstacle({c, snap(Point{c.x + len * std::cos(ang), c.y + len * std::sin(ang)})}, b.clearance());
+        b.add_obstacle({c, snap(Point{c.x + len * std::cos(ang), c.y + len * std::sin(ang)})},
+                       b.clearance());
       }
     }
     b.freeze_obstacles();
@@ -226,7 +264,9 @@ Scene generate_scene(const GenerateOptions& o) {
     b.scatter(true, n, box, 2 * r, obj_taken);
     b.scatter(false, d, box, 2 * r, dst_taken);
   } else {
-    throw InputError("", "--layout", "unknown layout \"" + o.layout + "\" (uniform, lattice, cups, corridor, wires, discs)");
+    throw InputError(
+        "", "--layout",
+        "unknown layout \"" + o.layout + "\" (uniform, lattice, cups, corridor, wires, discs)");
   }
   return b.s;
 }

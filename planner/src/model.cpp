@@ -17,14 +17,19 @@ double interference_distance(const Scene& scene, const std::string& a, const std
 
 const char* to_string(StepKind kind) {
   switch (kind) {
-    case StepKind::Direct: return "direct";
-    case StepKind::Detour: return "detour";
-    case StepKind::Buffer: return "buffer";
+    case StepKind::Direct:
+      return "direct";
+    case StepKind::Detour:
+      return "detour";
+    case StepKind::Buffer:
+      return "buffer";
   }
   return "direct";
 }
 
-const char* to_string(PlanStatus status) { return status == PlanStatus::Ok ? "ok" : "infeasible"; }
+const char* to_string(PlanStatus status) {
+  return status == PlanStatus::Ok ? "ok" : "infeasible";
+}
 
 Cost compute_cost(const Scene& scene, const std::vector<Step>& steps) {
   Cost c;

@@ -24,8 +24,12 @@ using geometry::CSpace;
 using geometry::Polyline;
 using Clock = std::chrono::steady_clock;
 
-double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
-double dist(const Point& a, const Point& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+double ms_since(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+double dist(const Point& a, const Point& b) {
+  return std::hypot(a.x - b.x, a.y - b.y);
+}
 
 // Points sorted by x, for "which of these lie near this box" queries.
 class PointIndex {
@@ -40,9 +44,11 @@ class PointIndex {
   void near(const geometry::Box& b, double margin, F&& f) const {
     // Widened by a relative hair so that double rounding here never drops a candidate; the
     // callers decide exactly.
-    double m = margin * (1 + 1e-9) + 1e-12 * (std::fabs(b.min.x) + std::fabs(b.max.x) + std::fabs(b.min.y) + std::fabs(b.max.y));
+    double m = margin * (1 + 1e-9) + 1e-12 * (std::fabs(b.min.x) + std::fabs(b.max.x) +
+                                              std::fabs(b.min.y) + std::fabs(b.max.y));
     double x0 = b.min.x - m, x1 = b.max.x + m, y0 = b.min.y - m, y1 = b.max.y + m;
-    auto it = std::lower_bound(items_.begin(), items_.end(), x0, [](const Item& a, double x) { return a.p.x < x; });
+    auto it = std::lower_bound(items_.begin(), items_.end(), x0,
+                               [](const Item& a, double x) { return a.p.x < x; });
     for (; it != items_.end() && it->p.x <= x1; ++it)
       if (it->p.y >= y0 && it->p.y <= y1) f(it->id);
   }
@@ -72,11 +78,11 @@ struct TypeProblem {
   std::vector<int> objs, dests;  // scene indices
   std::vector<Entry> entry;
   std::vector<double> cost;
-  std::vector<int> path;         // detour path handle
-  std::vector<char> banned;      // forbidden by the repair loop: never reopened
-  std::vector<char> searched;    // FindPaths ran for this row
-  std::vector<char> gave_up;     // PRM hit its sample cap for this row
-  std::vector<int> match;        // column per row or -1
+  std::vector<int> path;       // detour path handle
+  std::vector<char> banned;    // forbidden by the repair loop: never reopened
+  std::vector<char> searched;  // FindPaths ran for this row
+  std::vector<char> gave_up;   // PRM hit its sample cap for this row
+  std::vector<int> match;      // column per row or -1
   std::optional<matching::IncrementalAssignment> solver;  // warm between lazy rounds
   size_t idx(int r, int c) const { return static_cast<size_t>(r) * objs.size() + c; }
   void set_cost(size_t k, double value) {
@@ -105,7 +111,9 @@ class Pipeline {
   double interference(int pushed, int resting) const {
     return interference_distance(s_, s_.objects[pushed].type, s_.objects[resting].type);
   }
-  double interference_types(const std::string& a, const std::string& b) const { return interference_distance(s_, a, b); }
+  double interference_types(const std::string& a, const std::string& b) const {
+    return interference_distance(s_, a, b);
+  }
   const geometry::VisibilityGraph& graph() {
     if (!vg_) {
       auto t = Clock::now();
@@ -119,7 +127,7 @@ class Pipeline {
     return cs_->segment_is_safe(a, b);
   }
   void solve_lazily(TypeProblem& tp, bool geodesic);
-  void search_row(TypeProblem& tp, int r);
+  void search_row(TypeProblem& tp, int r, const std::vector<char>* taken = nullptr);
   Polyline push_path(const TypeProblem& tp, int r) const;
   std::vector<Push> collect_pushes() const;
   bool repair_round(int round);
@@ -139,7 +147,7 @@ class Pipeline {
   long safe_queries_ = 0, assignment_solves_ = 0, reroutes_ = 0;
 };
 
-void Pipeline::search_row(TypeProblem& tp, int r) {
+void Pipeline::search_row(TypeProblem& tp, int r, const std::vector<char>* taken) {
   auto t = Clock::now();
   tp.searched[r] = 1;
   const Point& d = s_.destinations[tp.dests[r]].at;
@@ -164,16 +172,21 @@ void Pipeline::search_row(TypeProblem& tp, int r) {
     std::vector<int> open;
     std::vector<Point> open_pts;
     for (size_t c = 0; c < targets.size(); ++c)
-      if (!tp.banned[tp.idx(r, static_cast<int>(c))]) open.push_back(static_cast<int>(c)), open_pts.push_back(targets[c]);
+      if (!tp.banned[tp.idx(r, static_cast<int>(c))] && !(taken && (*taken)[c]))
+        open.push_back(static_cast<int>(c)), open_pts.push_back(targets[c]);
     auto fp = geometry::prm_path(*cs_, d, open_pts, po);
-    if (fp) set_found(open[fp->target], *fp);
-    else tp.gave_up[r] = 1;
+    if (fp)
+      set_found(open[fp->target], *fp);
+    else
+      tp.gave_up[r] = 1;
   } else {
     auto found = graph().shortest_paths(d, targets);
     for (size_t c = 0; c < found.size(); ++c) {
       size_t k = tp.idx(r, static_cast<int>(c));
-      if (found[c]) set_found(static_cast<int>(c), *found[c]);
-      else tp.entry[k] = Entry::Forbidden, tp.set_cost(k, matching::kForbidden);
+      if (found[c])
+        set_found(static_cast<int>(c), *found[c]);
+      else
+        tp.entry[k] = Entry::Forbidden, tp.set_cost(k, matching::kForbidden);
     }
   }
   paths_ms_ += ms_since(t);
@@ -186,8 +199,9 @@ void Pipeline::solve_lazily(TypeProblem& tp, bool geodesic) {
   while (true) {
     auto t = Clock::now();
     if (!tp.solver)
-      tp.solver.emplace(matching::CostMatrix{static_cast<size_t>(nd), static_cast<size_t>(no), tp.cost},
-                        matching::AssignmentMode::Maximum);
+      tp.solver.emplace(
+          matching::CostMatrix{static_cast<size_t>(nd), static_cast<size_t>(no), tp.cost},
+          matching::AssignmentMode::Maximum);
     auto a = tp.solver->solve();
     ++assignment_solves_;
     assign_ms_ += ms_since(t);
@@ -222,8 +236,10 @@ void Pipeline::solve_lazily(TypeProblem& tp, bool geodesic) {
         std::partial_sort(lookahead.begin(), lookahead.begin() + keep, lookahead.end());
         for (size_t q = 0; q < keep; ++q) {
           size_t kj = tp.idx(r, lookahead[q].second);
-          if (safe(s_.objects[tp.objs[lookahead[q].second]].at, to)) tp.entry[kj] = Entry::Direct;
-          else tp.entry[kj] = Entry::Forbidden, tp.set_cost(kj, matching::kForbidden);
+          if (safe(s_.objects[tp.objs[lookahead[q].second]].at, to))
+            tp.entry[kj] = Entry::Direct;
+          else
+            tp.entry[kj] = Entry::Forbidden, tp.set_cost(kj, matching::kForbidden);
         }
       }
     }
@@ -248,8 +264,8 @@ std::vector<Push> Pipeline::collect_pushes() const {
     const TypeProblem& tp = problems_[p];
     for (size_t r = 0; r < tp.match.size(); ++r)
       if (tp.match[r] >= 0)
-        pushes.push_back(Push{tp.objs[tp.match[r]], tp.dests[r], push_path(tp, static_cast<int>(r)), static_cast<int>(p),
-                              static_cast<int>(r)});
+        pushes.push_back(Push{tp.objs[tp.match[r]], tp.dests[r], push_path(tp, static_cast<int>(r)),
+                              static_cast<int>(p), static_cast<int>(r)});
   }
   return pushes;
 }
@@ -260,8 +276,8 @@ void Pipeline::assign_type(TypeProblem& tp, bool record_direct) {
   if (record_direct) {
     for (size_t r = 0; r < tp.match.size(); ++r)
       if (tp.match[r] >= 0) {
-        Step st{s_.objects[tp.objs[tp.match[r]]].id, s_.destinations[tp.dests[r]].id, StepKind::Direct,
-                push_path(tp, static_cast<int>(r))};
+        Step st{s_.objects[tp.objs[tp.match[r]]].id, s_.destinations[tp.dests[r]].id,
+                StepKind::Direct, push_path(tp, static_cast<int>(r))};
         st.kind = st.path.size() > 2 ? StepKind::Detour : StepKind::Direct;
         out_.direct.push_back(std::move(st));
       }
@@ -270,8 +286,28 @@ void Pipeline::assign_type(TypeProblem& tp, bool record_direct) {
   // FindPaths for the destinations left uncovered, then Assignment on the extended graph.
   bool searched_any = false;
   for (size_t r = 0; r < tp.match.size(); ++r)
-    if (tp.match[r] < 0 && !tp.searched[r]) search_row(tp, static_cast<int>(r)), searched_any = true;
+    if (tp.match[r] < 0 && !tp.searched[r])
+      search_row(tp, static_cast<int>(r)), searched_any = true;
   if (searched_any) solve_lazily(tp, false);
+  // The PRM finds one path per destination, so several may have found the same object: search
+  // again for those still uncovered, among the objects nobody took, while that helps.
+  if (o_.path_finder != PathFinderKind::Prm) return;
+  for (size_t round = 0; round < tp.match.size(); ++round) {
+    std::vector<char> taken(tp.objs.size(), 0);
+    for (int c : tp.match)
+      if (c >= 0) taken[c] = 1;
+    bool again = false;
+    for (size_t r = 0; r < tp.match.size(); ++r)
+      if (tp.match[r] < 0 && !tp.gave_up[r])
+        search_row(tp, static_cast<int>(r), &taken), again = true;
+    if (!again) return;
+    size_t covered = 0;
+    for (int c : tp.match) covered += c >= 0;
+    solve_lazily(tp, false);
+    size_t now = 0;
+    for (int c : tp.match) now += c >= 0;
+    if (now <= covered) return;
+  }
 }
 
 // One round of the repair loop: pushes that disturb a never-moved object are rerouted around it
@@ -295,7 +331,8 @@ bool Pipeline::repair_round(int round) {
   for (const auto& p : pushes) {
     bool bad = false;
     unmoved.near(box_of(p.path), max_interference, [&](int u) {
-      if (!bad && geometry::disturbs(s_.objects[u].at, p.path, interference(p.object, u))) bad = true;
+      if (!bad && geometry::disturbs(s_.objects[u].at, p.path, interference(p.object, u)))
+        bad = true;
     });
     if (!bad) continue;
     changed = true;
@@ -308,15 +345,18 @@ bool Pipeline::repair_round(int round) {
       if (!space) {
         std::vector<geometry::ObstacleShape> discs;
         for (size_t i = 0; i < s_.objects.size(); ++i)
-          if (!moved[i]) discs.push_back({{s_.objects[i].at}, interference_types(type, s_.objects[i].type)});
+          if (!moved[i])
+            discs.push_back({{s_.objects[i].at}, interference_types(type, s_.objects[i].type)});
         space.emplace(cs_->with_extra_obstacles(discs));
       }
       geometry::VisibilityGraph g(*space);
-      auto found = g.shortest_paths(s_.destinations[p.destination].at, {s_.objects[p.object].at}, 1);
+      auto found =
+          g.shortest_paths(s_.destinations[p.destination].at, {s_.objects[p.object].at}, 1);
       if (found[0]) {
         bool still_bad = false;
         unmoved.near(box_of(found[0]->path), max_interference, [&](int u) {
-          if (!still_bad && geometry::disturbs(s_.objects[u].at, found[0]->path, interference(p.object, u)))
+          if (!still_bad &&
+              geometry::disturbs(s_.objects[u].at, found[0]->path, interference(p.object, u)))
             still_bad = true;
         });
         if (!still_bad) {
@@ -329,7 +369,8 @@ bool Pipeline::repair_round(int round) {
         }
       }
     }
-    if (!rerouted) tp.entry[k] = Entry::Forbidden, tp.set_cost(k, matching::kForbidden), tp.banned[k] = 1;
+    if (!rerouted)
+      tp.entry[k] = Entry::Forbidden, tp.set_cost(k, matching::kForbidden), tp.banned[k] = 1;
   }
   return changed;
 }
@@ -342,7 +383,8 @@ PlanStages Pipeline::run() {
   if (s_.workspace) co.workspace = geometry::Box{s_.workspace->min, s_.workspace->max};
   cs_.emplace(obstacle_shapes(s_), co);
   const double cspace_ms = ms_since(t);
-  say("c-space: " + std::to_string(cs_->regions().size()) + " regions, " + std::to_string(cs_->edge_count()) + " edges");
+  say("c-space: " + std::to_string(cs_->regions().size()) + " regions, " +
+      std::to_string(cs_->edge_count()) + " edges");
 
   const size_t n_obj = s_.objects.size(), n_dest = s_.destinations.size();
   stuck_.assign(n_obj, 0);
@@ -357,7 +399,8 @@ PlanStages Pipeline::run() {
     double max_i = 0;
     for (size_t d = 0; d < n_dest; ++d)
       for (size_t e = 0; e < n_dest && e < 64; ++e)
-        max_i = std::max(max_i, interference_types(s_.destinations[d].type, s_.destinations[e].type));
+        max_i =
+            std::max(max_i, interference_types(s_.destinations[d].type, s_.destinations[e].type));
     for (const auto& ty : s_.types) max_i = std::max(max_i, interference_types(ty.name, ty.name));
     max_i = std::max(max_i, interference_types("default", "default"));
     for (size_t d = 0; d < n_dest; ++d) kept.add(s_.destinations[d].at, static_cast<int>(d));
@@ -366,7 +409,8 @@ PlanStages Pipeline::run() {
       if (!dest_reason_[d].empty()) continue;
       const Point& p = s_.destinations[d].at;
       kept.near(geometry::Box{p, p}, max_i, [&](int e) {
-        if (static_cast<size_t>(e) >= d || !dest_reason_[e].empty() || !dest_reason_[d].empty()) return;
+        if (static_cast<size_t>(e) >= d || !dest_reason_[e].empty() || !dest_reason_[d].empty())
+          return;
         double lim = std::max(interference_types(s_.destinations[d].type, s_.destinations[e].type),
                               interference_types(s_.destinations[e].type, s_.destinations[d].type));
         if (geometry::closer_than(s_.destinations[e].at, {p}, lim)) dest_reason_[d] = "crowded";
@@ -385,9 +429,11 @@ PlanStages Pipeline::run() {
     return static_cast<int>(problems_.size()) - 1;
   };
   for (size_t d = 0; d < n_dest; ++d)
-    if (dest_reason_[d].empty()) problems_[type_of(s_.destinations[d].type)].dests.push_back(static_cast<int>(d));
+    if (dest_reason_[d].empty())
+      problems_[type_of(s_.destinations[d].type)].dests.push_back(static_cast<int>(d));
   for (size_t i = 0; i < n_obj; ++i)
-    if (!stuck_[i] && type_index.count(s_.objects[i].type)) problems_[type_index[s_.objects[i].type]].objs.push_back(static_cast<int>(i));
+    if (!stuck_[i] && type_index.count(s_.objects[i].type))
+      problems_[type_index[s_.objects[i].type]].objs.push_back(static_cast<int>(i));
   for (auto& tp : problems_) {
     const size_t nd = tp.dests.size(), no = tp.objs.size();
     tp.entry.assign(nd * no, Entry::Unknown);
@@ -397,10 +443,12 @@ PlanStages Pipeline::run() {
     tp.searched.assign(nd, 0), tp.gave_up.assign(nd, 0), tp.match.assign(nd, -1);
     for (size_t r = 0; r < nd; ++r)
       for (size_t c = 0; c < no; ++c)
-        tp.cost[tp.idx(static_cast<int>(r), static_cast<int>(c))] = dist(s_.destinations[tp.dests[r]].at, s_.objects[tp.objs[c]].at);
+        tp.cost[tp.idx(static_cast<int>(r), static_cast<int>(c))] =
+            dist(s_.destinations[tp.dests[r]].at, s_.objects[tp.objs[c]].at);
     assign_type(tp, true);
   }
-  say("assignment: " + std::to_string(assignment_solves_) + " solves, " + std::to_string(safe_queries_) + " safe-segment queries");
+  say("assignment: " + std::to_string(assignment_solves_) + " solves, " +
+      std::to_string(safe_queries_) + " safe-segment queries");
 
   // Repair: never-moved objects must not be disturbed (rule 3), a bounded fixed point.
   int rounds = 0;
@@ -421,7 +469,8 @@ PlanStages Pipeline::run() {
     for (size_t i = 0; i < pushes.size(); ++i) {
       if (dropped[i]) continue;
       for (size_t u = 0; u < n_obj && !dropped[i]; ++u)
-        if (!moved[u] && geometry::disturbs(s_.objects[u].at, pushes[i].path, interference(pushes[i].object, static_cast<int>(u))))
+        if (!moved[u] && geometry::disturbs(s_.objects[u].at, pushes[i].path,
+                                            interference(pushes[i].object, static_cast<int>(u))))
           dropped[i] = 1, drop_reason[pushes[i].destination] = "gave_up", again = true;
     }
   }
@@ -438,7 +487,8 @@ PlanStages Pipeline::run() {
   double assigned_push = 0;
   for (size_t i = 0; i < pushes.size(); ++i)
     if (!dropped[i]) {
-      planned.push_back(detail::PlannedPush{pushes[i].object, pushes[i].destination, pushes[i].path});
+      planned.push_back(
+          detail::PlannedPush{pushes[i].object, pushes[i].destination, pushes[i].path});
       assigned_push += geometry::path_length(pushes[i].path);
     }
   detail::SequenceContext sc;
@@ -472,17 +522,29 @@ PlanStages Pipeline::run() {
     if (p.destination >= 0) reason[p.destination] = "cycle";
   for (size_t d = 0; d < n_dest; ++d) {
     if (filled[d] || !reason[d].empty()) continue;
-    if (!dest_reason_[d].empty()) { reason[d] = dest_reason_[d]; continue; }
-    if (!drop_reason[d].empty()) { reason[d] = drop_reason[d]; continue; }
+    if (!dest_reason_[d].empty()) {
+      reason[d] = dest_reason_[d];
+      continue;
+    }
+    if (!drop_reason[d].empty()) {
+      reason[d] = drop_reason[d];
+      continue;
+    }
     // Left uncovered by the assignment.
     const TypeProblem& tp = problems_[type_index[s_.destinations[d].type]];
-    int r = static_cast<int>(std::find(tp.dests.begin(), tp.dests.end(), static_cast<int>(d)) - tp.dests.begin());
+    int r = static_cast<int>(std::find(tp.dests.begin(), tp.dests.end(), static_cast<int>(d)) -
+                             tp.dests.begin());
     bool reachable = false;
-    for (size_t c = 0; c < tp.objs.size() && !reachable; ++c) reachable = tp.entry[tp.idx(r, static_cast<int>(c))] != Entry::Forbidden;
-    if (tp.gave_up[r]) reason[d] = "gave_up";
-    else if (tp.objs.size() < tp.dests.size()) reason[d] = "too_few";
-    else if (!reachable) reason[d] = "disconnected";
-    else reason[d] = "too_few";
+    for (size_t c = 0; c < tp.objs.size() && !reachable; ++c)
+      reachable = tp.entry[tp.idx(r, static_cast<int>(c))] != Entry::Forbidden;
+    if (tp.gave_up[r])
+      reason[d] = "gave_up";
+    else if (tp.objs.size() < tp.dests.size())
+      reason[d] = "too_few";
+    else if (!reachable)
+      reason[d] = "disconnected";
+    else
+      reason[d] = "too_few";
   }
   std::map<std::string, std::vector<std::string>> by_reason;
   for (size_t d = 0; d < n_dest; ++d)
@@ -560,7 +622,9 @@ Plan plan_scene(const Scene& scene, const PlannerOptions& options, const Progres
   return Pipeline(scene, options, progress).run().plan;
 }
 
-Plan plan_scene(const Scene& scene) { return plan_scene(scene, scene.options); }
+Plan plan_scene(const Scene& scene) {
+  return plan_scene(scene, scene.options);
+}
 
 PlanStages plan_stages(const Scene& scene, const PlannerOptions& options) {
   return Pipeline(scene, options, {}).run();

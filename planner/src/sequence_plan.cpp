@@ -17,7 +17,9 @@ namespace {
 
 using geometry::Polyline;
 
-double dist(const Point& a, const Point& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+double dist(const Point& a, const Point& b) {
+  return std::hypot(a.x - b.x, a.y - b.y);
+}
 
 geometry::Box box_of(const Polyline& p) {
   geometry::Box b{{INFINITY, INFINITY}, {-INFINITY, -INFINITY}};
@@ -29,8 +31,10 @@ geometry::Box box_of(const Polyline& p) {
 }
 
 bool boxes_near(const geometry::Box& a, const geometry::Box& b, double gap) {
-  double g = gap * (1 + 1e-9) + 1e-12 * (std::fabs(a.min.x) + std::fabs(a.max.x) + std::fabs(a.min.y) + std::fabs(a.max.y));
-  return !(a.min.x - b.max.x > g || b.min.x - a.max.x > g || a.min.y - b.max.y > g || b.min.y - a.max.y > g);
+  double g = gap * (1 + 1e-9) + 1e-12 * (std::fabs(a.min.x) + std::fabs(a.max.x) +
+                                         std::fabs(a.min.y) + std::fabs(a.max.y));
+  return !(a.min.x - b.max.x > g || b.min.x - a.max.x > g || a.min.y - b.max.y > g ||
+           b.min.y - a.max.y > g);
 }
 
 // Where an object rests, and between which of its pushes (-1: the start / forever).
@@ -79,25 +83,32 @@ class Builder {
     std::vector<Rest> rs = rests(pushes);
     std::vector<size_t> by_x(rs.size());
     for (size_t i = 0; i < rs.size(); ++i) by_x[i] = i;
-    std::sort(by_x.begin(), by_x.end(), [&](size_t a, size_t b) { return rs[a].at.x < rs[b].at.x; });
+    std::sort(by_x.begin(), by_x.end(),
+              [&](size_t a, size_t b) { return rs[a].at.x < rs[b].at.x; });
     std::vector<char> conflict(pushes.size(), 0);
     for (size_t i = 0; i < pushes.size(); ++i) {
       const PlannedPush& p = pushes[i];
       geometry::Box b = box_of(p.path);
       double m = max_i_ * (1 + 1e-9) + 1e-12 * (std::fabs(b.min.x) + std::fabs(b.max.x)) + 1e-300;
-      auto it = std::lower_bound(by_x.begin(), by_x.end(), b.min.x - m, [&](size_t r, double x) { return rs[r].at.x < x; });
+      auto it = std::lower_bound(by_x.begin(), by_x.end(), b.min.x - m,
+                                 [&](size_t r, double x) { return rs[r].at.x < x; });
       for (; it != by_x.end() && rs[*it].at.x <= b.max.x + m; ++it) {
         const Rest& r = rs[*it];
         if (r.object == p.object || r.at.y < b.min.y - m || r.at.y > b.max.y + m) continue;
         if (!geometry::disturbs(r.at, p.path, interference(p.object, r.object))) continue;
-        if (r.after < 0 && r.before < 0) conflict[i] = 1;          // never moves
-        else if (r.after < 0) g.pg.arcs.push_back({r.before, static_cast<int>(i)});  // wait until it leaves
-        else if (r.before < 0) g.pg.arcs.push_back({static_cast<int>(i), r.after});  // before it arrives
-        else g.pg.arcs.push_back({r.before, static_cast<int>(i)});  // after it leaves its buffer spot
+        if (r.after < 0 && r.before < 0)
+          conflict[i] = 1;  // never moves
+        else if (r.after < 0)
+          g.pg.arcs.push_back({r.before, static_cast<int>(i)});  // wait until it leaves
+        else if (r.before < 0)
+          g.pg.arcs.push_back({static_cast<int>(i), r.after});  // before it arrives
+        else
+          g.pg.arcs.push_back({r.before, static_cast<int>(i)});  // after it leaves its buffer spot
       }
     }
     for (const Rest& r : rs)
-      if (r.after >= 0 && r.before >= 0) g.pg.arcs.push_back({r.after, r.before});  // an object's own order
+      if (r.after >= 0 && r.before >= 0)
+        g.pg.arcs.push_back({r.after, r.before});  // an object's own order
     for (size_t i = 0; i < pushes.size(); ++i)
       if (conflict[i]) g.conflicts.push_back(static_cast<int>(i));
     return g;
@@ -109,43 +120,73 @@ class Builder {
     return n;
   }
 
-  // A free spot near the push's start from which nothing is disturbed: away from every resting
-  // place and every path, reachable straight from the start without passing a waiting object.
-  std::optional<std::pair<Polyline, Polyline>> buffer_paths(const std::vector<PlannedPush>& pushes, int f) const {
+  // Candidate buffer spots for push f, best first: free spots on rings around its start, reached
+  // straight from it, ranked by how many resting places and paths lie near (a cheap double
+  // estimate; the exact precedence graph of each trial decides).
+  std::vector<std::pair<Polyline, Polyline>> buffer_candidates(
+      const std::vector<PlannedPush>& pushes, int f, size_t limit) const {
     const PlannedPush& p = pushes[f];
     const Point s = p.path.front(), t = p.path.back();
-    const double gap = 2 * max_i_ + 1e-9;
     std::vector<Rest> rs = rests(pushes);
     geometry::Box bounds = scene_box();
     if (s_.workspace) bounds = geometry::Box{s_.workspace->min, s_.workspace->max};
-    for (int ring = 0; ring < 48; ++ring) {
-      double radius = max_i_ * (2.5 + 1.5 * ring);
-      for (int a = 0; a < 16; ++a) {
-        double ang = 2 * 3.14159265358979323846 * (a + 0.5 * (ring % 2)) / 16;
+    struct Candidate {
+      double score;
+      int order;
+      Point b;
+    };
+    std::vector<Candidate> cands;
+    const double near = 2 * max_i_;
+    for (int ring = 0; ring < 40; ++ring) {
+      double radius = max_i_ * (1.25 + 0.75 * ring);
+      for (int a = 0; a < 24; ++a) {
+        double ang = 2 * 3.14159265358979323846 * (a + 0.5 * (ring % 2)) / 24;
         Point b{s.x + radius * std::cos(ang), s.y + radius * std::sin(ang)};
-        if (b.x < bounds.min.x || b.x > bounds.max.x || b.y < bounds.min.y || b.y > bounds.max.y) continue;
+        if (b.x < bounds.min.x || b.x > bounds.max.x || b.y < bounds.min.y || b.y > bounds.max.y)
+          continue;
         if (!ctx_.cspace->point_is_free(b)) continue;
-        bool ok = true;
-        for (const Rest& r : rs)
-          if (r.object != p.object && geometry::closer_than(r.at, {b}, gap)) { ok = false; break; }
-        geometry::Box bb{b, b};
-        for (size_t j = 0; ok && j < pushes.size(); ++j)
-          if (static_cast<int>(j) != f && boxes_near(box_of(pushes[j].path), bb, gap) && geometry::closer_than(b, pushes[j].path, gap))
-            ok = false;
-        if (!ok || !ctx_.cspace->segment_is_safe(s, b)) continue;
-        Polyline out{s, b};
-        for (const Rest& r : rs)
-          if (r.object != p.object && r.after < 0 && geometry::disturbs(r.at, out, interference(p.object, r.object))) {
-            ok = false;
-            break;
+        double score = 0;
+        bool hopeless = false;
+        for (const Rest& r : rs) {
+          if (r.object == p.object) continue;
+          double d = dist(r.at, b);
+          if (d < near) score += r.after < 0 && r.before < 0 ? 100 : 1;  // never-moved: avoid
+          double ds = point_segment(r.at, s, b);
+          if (ds < max_i_ && r.after < 0) {
+            if (r.before < 0) hopeless = true;  // would disturb a never-moved object
+            score += 3;                         // would have to wait for that object
           }
-        if (!ok) continue;
-        auto back = ctx_.find_path(b, t);
-        if (!back) continue;
-        return std::make_pair(out, *back);
+        }
+        if (hopeless) continue;
+        for (size_t j = 0; j < pushes.size(); ++j)
+          if (static_cast<int>(j) != f && point_polyline(b, pushes[j].path) < near) score += 1;
+        cands.push_back(
+            {score + radius / (1e3 * max_i_ + 1e-300), static_cast<int>(cands.size()), b});
       }
     }
-    return std::nullopt;
+    std::sort(cands.begin(), cands.end(), [](const Candidate& x, const Candidate& y) {
+      return x.score < y.score || (x.score == y.score && x.order < y.order);
+    });
+    std::vector<std::pair<Polyline, Polyline>> out;
+    for (const Candidate& c : cands) {
+      if (out.size() >= limit) break;
+      if (!ctx_.cspace->segment_is_safe(s, c.b)) continue;
+      auto back = ctx_.find_path(c.b, t);
+      if (back) out.push_back({Polyline{s, c.b}, *back});
+    }
+    return out;
+  }
+
+  static double point_segment(const Point& o, const Point& a, const Point& b) {
+    double dx = b.x - a.x, dy = b.y - a.y, l = dx * dx + dy * dy;
+    double u = l > 0 ? std::clamp(((o.x - a.x) * dx + (o.y - a.y) * dy) / l, 0.0, 1.0) : 0.0;
+    return std::hypot(o.x - a.x - u * dx, o.y - a.y - u * dy);
+  }
+  static double point_polyline(const Point& o, const Polyline& p) {
+    if (p.size() == 1) return dist(o, p[0]);
+    double best = INFINITY;
+    for (size_t i = 1; i < p.size(); ++i) best = std::min(best, point_segment(o, p[i - 1], p[i]));
+    return best;
   }
 
   geometry::Box scene_box() const {
@@ -173,8 +214,9 @@ std::vector<int> ranks(const Scene& s, const std::vector<PlannedPush>& pushes) {
   for (size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<int>(i);
   auto key = [&](int i) {
     const auto& p = pushes[i];
-    return std::make_tuple(p.destination < 0 ? std::string("\x7f") : s.destinations[p.destination].id,
-                           s.objects[p.object].id, i);
+    return std::make_tuple(
+        p.destination < 0 ? std::string("\x7f") : s.destinations[p.destination].id,
+        s.objects[p.object].id, i);
   };
   std::sort(idx.begin(), idx.end(), [&](int a, int b) { return key(a) < key(b); });
   for (size_t k = 0; k < idx.size(); ++k) rank[idx[k]] = static_cast<int>(k);
@@ -223,22 +265,24 @@ SequenceResult sequence_pushes(const SequenceContext& ctx, std::vector<PlannedPu
           }
       }
       if (progress) continue;
-      // 2. Buffer moves for a minimum feedback vertex set of the first component that allows it.
+      // 2. Buffer moves for a minimum feedback vertex set: the first candidate spot whose trial
+      // graph has fewer pushes on cycles and disturbs no never-moved object.
       for (const auto& comp : comps) {
         for (int f : sequencing::feedback_vertex_set(g.pg, comp)) {
-          auto bp = builder.buffer_paths(pushes, f);
-          if (!bp) continue;
-          std::vector<PlannedPush> trial = pushes;
-          PlannedPush second{pushes[f].object, pushes[f].destination, bp->second};
-          trial[f] = PlannedPush{pushes[f].object, -1, bp->first};
-          trial.insert(trial.begin() + f + 1, second);
-          Graph tg = builder.build(trial);
-          if (!tg.conflicts.empty()) continue;
-          pushes.swap(trial);
-          g = std::move(tg);
-          ++res.buffer_moves;
-          progress = true;
-          break;
+          for (auto& bp : builder.buffer_candidates(pushes, f, 12)) {
+            std::vector<PlannedPush> trial = pushes;
+            PlannedPush second{pushes[f].object, pushes[f].destination, bp.second};
+            trial[f] = PlannedPush{pushes[f].object, -1, bp.first};
+            trial.insert(trial.begin() + f + 1, second);
+            Graph tg = builder.build(trial);
+            if (!tg.conflicts.empty() || Builder::cyclic_nodes(tg) >= cyclic) continue;
+            pushes.swap(trial);
+            g = std::move(tg);
+            ++res.buffer_moves;
+            progress = true;
+            break;
+          }
+          if (progress) break;
         }
         if (progress) break;
       }

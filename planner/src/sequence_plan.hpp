@@ -30,9 +30,9 @@ struct SequenceContext {
 
 /// The ordered plan, or the best valid prefix when a cycle survives.
 struct SequenceResult {
-  std::vector<PlannedPush> pushes;  ///< in execution order (only the ordered ones when !ok)
+  std::vector<PlannedPush> pushes;    ///< in execution order (only the ordered ones when !ok)
   std::vector<PlannedPush> unplaced;  ///< pushes left out by a surviving cycle
-  std::vector<int> cycle_objects;   ///< objects of the pushes on the surviving cycle
+  std::vector<int> cycle_objects;     ///< objects of the pushes on the surviving cycle
   bool ok = true;
   int initial_fvs = 0;   ///< feedback vertex set size of the graph as first built
   int exchanges = 0;     ///< destination swaps kept

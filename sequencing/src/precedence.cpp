@@ -11,7 +11,8 @@ namespace {
 std::vector<std::vector<int>> successors(const PrecedenceGraph& g) {
   std::vector<std::vector<int>> out(g.nodes);
   for (auto [a, b] : g.arcs) {
-    if (a < 0 || b < 0 || a >= g.nodes || b >= g.nodes) throw std::out_of_range("precedence arc out of range");
+    if (a < 0 || b < 0 || a >= g.nodes || b >= g.nodes)
+      throw std::out_of_range("precedence arc out of range");
     if (a != b) out[a].push_back(b);
   }
   for (auto& s : out) {
@@ -35,9 +36,10 @@ bool acyclic(const std::vector<std::uint32_t>& pred_mask, std::uint32_t keep, in
 
 }  // namespace
 
-OrderResult order_nearest_next(const PrecedenceGraph& g, const TravelCost& travel, const std::vector<int>& rank,
-                               bool has_start) {
-  if (static_cast<int>(rank.size()) != g.nodes) throw std::invalid_argument("rank size must equal node count");
+OrderResult order_nearest_next(const PrecedenceGraph& g, const TravelCost& travel,
+                               const std::vector<int>& rank, bool has_start) {
+  if (static_cast<int>(rank.size()) != g.nodes)
+    throw std::invalid_argument("rank size must equal node count");
   auto succ = successors(g);
   std::vector<int> indeg(g.nodes, 0);
   for (const auto& s : succ)
@@ -135,7 +137,8 @@ std::vector<std::vector<int>> cyclic_components(const PrecedenceGraph& g) {
   return out;
 }
 
-std::vector<int> feedback_vertex_set(const PrecedenceGraph& g, const std::vector<int>& component, int exact_limit) {
+std::vector<int> feedback_vertex_set(const PrecedenceGraph& g, const std::vector<int>& component,
+                                     int exact_limit) {
   const int n = static_cast<int>(component.size());
   std::vector<int> local(g.nodes, -1);
   for (int i = 0; i < n; ++i) local[component[i]] = i;

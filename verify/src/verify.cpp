@@ -18,14 +18,22 @@ namespace {
 struct Q {
   mpq_class x, y;
 };
-Q q(const Point& p) { return Q{mpq_class(p.x), mpq_class(p.y)}; }
+Q q(const Point& p) {
+  return Q{mpq_class(p.x), mpq_class(p.y)};
+}
 
-int sign(const mpq_class& v) { return sgn(v); }
+int sign(const mpq_class& v) {
+  return sgn(v);
+}
 mpq_class cross(const Q& a, const Q& b, const Q& c) {
   return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
 }
-mpq_class sq(const mpq_class& v) { return v * v; }
-mpq_class sqdist(const Q& a, const Q& b) { return sq(a.x - b.x) + sq(a.y - b.y); }
+mpq_class sq(const mpq_class& v) {
+  return v * v;
+}
+mpq_class sqdist(const Q& a, const Q& b) {
+  return sq(a.x - b.x) + sq(a.y - b.y);
+}
 
 mpq_class sqdist_point_segment(const Q& o, const Q& a, const Q& b) {
   mpq_class dx = b.x - a.x, dy = b.y - a.y;
@@ -44,7 +52,8 @@ bool on_closed_segment(const Q& a, const Q& b, const Q& c) {
 }
 
 bool segments_meet(const Q& a, const Q& b, const Q& c, const Q& d) {
-  int o1 = sign(cross(a, b, c)), o2 = sign(cross(a, b, d)), o3 = sign(cross(c, d, a)), o4 = sign(cross(c, d, b));
+  int o1 = sign(cross(a, b, c)), o2 = sign(cross(a, b, d)), o3 = sign(cross(c, d, a)),
+      o4 = sign(cross(c, d, b));
   if (o1 * o2 < 0 && o3 * o4 < 0) return true;
   return on_closed_segment(a, b, c) || on_closed_segment(a, b, d) || on_closed_segment(c, d, a) ||
          on_closed_segment(c, d, b);
@@ -52,8 +61,8 @@ bool segments_meet(const Q& a, const Q& b, const Q& c, const Q& d) {
 
 mpq_class sqdist_segments(const Q& a, const Q& b, const Q& c, const Q& d) {
   if (segments_meet(a, b, c, d)) return 0;
-  return std::min({sqdist_point_segment(a, c, d), sqdist_point_segment(b, c, d), sqdist_point_segment(c, a, b),
-                   sqdist_point_segment(d, a, b)});
+  return std::min({sqdist_point_segment(a, c, d), sqdist_point_segment(b, c, d),
+                   sqdist_point_segment(c, a, b), sqdist_point_segment(d, a, b)});
 }
 
 // -1 strictly outside, 0 on the boundary, +1 strictly inside.
@@ -73,11 +82,14 @@ int locate(const Q& p, const std::vector<Q>& poly) {
 
 // Does the closed segment pq meet the open interior of the polygon? Cut pq wherever it meets the
 // boundary; each open piece is then wholly inside or wholly outside, judged by its midpoint.
-bool enters_interior(const Q& p, const Q& r, const std::vector<Q>& poly, mpq_class* depth2 = nullptr) {
+bool enters_interior(const Q& p, const Q& r, const std::vector<Q>& poly,
+                     mpq_class* depth2 = nullptr) {
   std::vector<mpq_class> ts{0, 1};
   mpq_class dx = r.x - p.x, dy = r.y - p.y, len2 = dx * dx + dy * dy;
   if (len2 == 0) return locate(p, poly) > 0;
-  auto param = [&](const Q& c) -> mpq_class { return ((c.x - p.x) * dx + (c.y - p.y) * dy) / len2; };
+  auto param = [&](const Q& c) -> mpq_class {
+    return ((c.x - p.x) * dx + (c.y - p.y) * dy) / len2;
+  };
   const size_t n = poly.size();
   for (size_t i = 0; i < n; ++i) {
     const Q &a = poly[i], &b = poly[(i + 1) % n];
@@ -109,7 +121,9 @@ bool enters_interior(const Q& p, const Q& r, const std::vector<Q>& poly, mpq_cla
   return false;
 }
 
-double approx(const mpq_class& v) { return v.get_d(); }
+double approx(const mpq_class& v) {
+  return v.get_d();
+}
 
 std::string fmt(double v) {
   std::ostringstream s;
@@ -123,7 +137,9 @@ struct Box {
 };
 Box box_of(const std::vector<Point>& pts) {
   Box b{INFINITY, INFINITY, -INFINITY, -INFINITY};
-  for (const Point& p : pts) b.x0 = std::min(b.x0, p.x), b.y0 = std::min(b.y0, p.y), b.x1 = std::max(b.x1, p.x), b.y1 = std::max(b.y1, p.y);
+  for (const Point& p : pts)
+    b.x0 = std::min(b.x0, p.x), b.y0 = std::min(b.y0, p.y), b.x1 = std::max(b.x1, p.x),
+    b.y1 = std::max(b.y1, p.y);
   return b;
 }
 bool far_apart(const Box& a, const Box& b, double gap) {
@@ -183,12 +199,15 @@ Report verify_plan(const Scene& scene, const Plan& plan, const VerifyOptions& op
     const Destination* dest = nullptr;
     if (st.destination) {
       auto di = dest_index.find(*st.destination);
-      if (di == dest_index.end()) violation(head + ": unknown destination id \"" + *st.destination + "\"");
-      else dest = &scene.destinations[di->second];
+      if (di == dest_index.end())
+        violation(head + ": unknown destination id \"" + *st.destination + "\"");
+      else
+        dest = &scene.destinations[di->second];
     } else if (st.kind != StepKind::Buffer) {
       violation(head + ": a step without destination must be of kind buffer");
     }
-    if (st.kind == StepKind::Direct && st.path.size() > 2) violation(head + ": a direct step has more than one segment");
+    if (st.kind == StepKind::Direct && st.path.size() > 2)
+      violation(head + ": a direct step has more than one segment");
     if (st.path.empty()) {
       violation(head + ": empty path");
       continue;
@@ -198,22 +217,25 @@ Report verify_plan(const Scene& scene, const Plan& plan, const VerifyOptions& op
       return tol > 0 ? sqdist(q(a), q(b)) > tol_q * tol_q : a != b;
     };
     if (off(st.path.front(), where[obj]))
-      violation(head + ": path starts at (" + fmt(st.path.front().x) + ", " + fmt(st.path.front().y) +
-                "), not at the object's centre (" + fmt(where[obj].x) + ", " + fmt(where[obj].y) + ")");
+      violation(head + ": path starts at (" + fmt(st.path.front().x) + ", " +
+                fmt(st.path.front().y) + "), not at the object's centre (" + fmt(where[obj].x) +
+                ", " + fmt(where[obj].y) + ")");
     if (dest) {
       if (off(st.path.back(), dest->at))
         violation(head + ": path ends at (" + fmt(st.path.back().x) + ", " + fmt(st.path.back().y) +
                   "), not on destination " + dest->id);
       if (dest->type != scene.objects[obj].type)
-        violation(head + ": object of type " + scene.objects[obj].type + " sent to destination " + dest->id +
-                  " of type " + dest->type);
+        violation(head + ": object of type " + scene.objects[obj].type + " sent to destination " +
+                  dest->id + " of type " + dest->type);
     }
     // Rule 2: no forbidden point on any segment.
     if (scene.workspace) {
       const Workspace& w = *scene.workspace;
       for (const Point& p : st.path)
-        if (p.x < w.min.x - tol || p.x > w.max.x + tol || p.y < w.min.y - tol || p.y > w.max.y + tol) {
-          violation(head + ": path point (" + fmt(p.x) + ", " + fmt(p.y) + ") lies outside the workspace");
+        if (p.x < w.min.x - tol || p.x > w.max.x + tol || p.y < w.min.y - tol ||
+            p.y > w.max.y + tol) {
+          violation(head + ": path point (" + fmt(p.x) + ", " + fmt(p.y) +
+                    ") lies outside the workspace");
           break;
         }
     }
@@ -247,9 +269,9 @@ Report verify_plan(const Scene& scene, const Plan& plan, const VerifyOptions& op
         }
         mpq_class limit = c > tol ? mpq_class(c) - tol_q : mpq_class(0);
         if (d2 < limit * limit)
-          violation(head + ": segment " + std::to_string(k) + " comes within " + fmt(std::sqrt(approx(d2))) +
-                    " of obstacle " + ob.o->id + " (clearance " + fmt(c) + ", short by " +
-                    fmt(c - std::sqrt(approx(d2))) + ")");
+          violation(head + ": segment " + std::to_string(k) + " comes within " +
+                    fmt(std::sqrt(approx(d2))) + " of obstacle " + ob.o->id + " (clearance " +
+                    fmt(c) + ", short by " + fmt(c - std::sqrt(approx(d2))) + ")");
       }
     }
     // Rule 3: no resting object closer than min(interference, its distance from the start).
@@ -259,15 +281,17 @@ Report verify_plan(const Scene& scene, const Plan& plan, const VerifyOptions& op
     for (size_t other = 0; other < scene.objects.size(); ++other) {
       if (other == obj) continue;
       const Point& o = where[other];
-      const double interference = interference_distance(scene, pushed_type, scene.objects[other].type);
+      const double interference =
+          interference_distance(scene, pushed_type, scene.objects[other].type);
       if (far_apart(Box{o.x, o.y, o.x, o.y}, pb, interference)) continue;
       // Double filter: decide only where the error bound of double arithmetic is far smaller.
       double d = INFINITY;
-      for (size_t k = 0; k + 1 < st.path.size(); ++k) d = std::min(d, dist_point_segment_d(o, st.path[k], st.path[k + 1]));
+      for (size_t k = 0; k + 1 < st.path.size(); ++k)
+        d = std::min(d, dist_point_segment_d(o, st.path[k], st.path[k + 1]));
       if (st.path.size() == 1) d = std::hypot(o.x - start.x, o.y - start.y);
       double lim = std::min(interference, std::hypot(o.x - start.x, o.y - start.y)) - tol;
-      double mag = std::max({std::fabs(o.x), std::fabs(o.y), std::fabs(pb.x0), std::fabs(pb.x1), std::fabs(pb.y0),
-                             std::fabs(pb.y1), interference, 1e-300});
+      double mag = std::max({std::fabs(o.x), std::fabs(o.y), std::fabs(pb.x0), std::fabs(pb.x1),
+                             std::fabs(pb.y0), std::fabs(pb.y1), interference, 1e-300});
       if (d - lim > 1e-7 * mag) continue;
       Q qo = q(o);
       mpq_class d2 = -1;
@@ -286,8 +310,8 @@ Report verify_plan(const Scene& scene, const Plan& plan, const VerifyOptions& op
         bad = d2 < thr2;
       }
       if (bad)
-        violation(head + ": disturbs object " + scene.objects[other].id + " (distance " + fmt(std::sqrt(approx(d2))) +
-                  " < " + fmt(std::sqrt(approx(thr2))) + ")");
+        violation(head + ": disturbs object " + scene.objects[other].id + " (distance " +
+                  fmt(std::sqrt(approx(d2))) + " < " + fmt(std::sqrt(approx(thr2))) + ")");
     }
     where[obj] = st.path.back();
   }
@@ -298,12 +322,14 @@ Report verify_plan(const Scene& scene, const Plan& plan, const VerifyOptions& op
     if (!dest_index.count(u)) violation("unreachable: unknown destination \"" + u + "\"");
     unreachable.insert(u);
   }
-  static const std::set<std::string> kReasons{"forbidden", "disconnected", "too_few", "crowded", "cycle", "gave_up"};
+  static const std::set<std::string> kReasons{"forbidden", "disconnected", "too_few",
+                                              "crowded",   "cycle",        "gave_up"};
   for (const auto& [d, why] : plan.reasons) {
     if (!unreachable.count(d)) violation("reasons: \"" + d + "\" is not listed as unreachable");
     if (!kReasons.count(why)) violation("reasons: unknown reason \"" + why + "\" for " + d);
   }
-  if (plan.status == PlanStatus::Ok && !plan.unreachable.empty()) violation("status ok but destinations are unreachable");
+  if (plan.status == PlanStatus::Ok && !plan.unreachable.empty())
+    violation("status ok but destinations are unreachable");
   if (plan.status == PlanStatus::Infeasible && plan.unreachable.empty() && plan.message.empty())
     violation("status infeasible without unreachable destinations or a message");
   std::map<std::pair<double, double>, std::vector<size_t>> final_at;
@@ -313,18 +339,25 @@ Report verify_plan(const Scene& scene, const Plan& plan, const VerifyOptions& op
     size_t count = 0, typed = 0;
     if (tol > 0) {
       for (size_t i = 0; i < where.size(); ++i)
-        if (std::hypot(where[i].x - d.at.x, where[i].y - d.at.y) <= tol) ++count, typed += scene.objects[i].type == d.type;
+        if (std::hypot(where[i].x - d.at.x, where[i].y - d.at.y) <= tol)
+          ++count, typed += scene.objects[i].type == d.type;
     } else if (auto it = final_at.find({d.at.x, d.at.y}); it != final_at.end()) {
       for (size_t i : it->second) ++count, typed += scene.objects[i].type == d.type;
     }
-    if (count == 0) violation("destination " + d.id + " is left empty");
-    else if (count > 1) violation("destination " + d.id + " holds " + std::to_string(count) + " objects");
-    else if (typed == 0) violation("destination " + d.id + " holds an object of the wrong type");
+    if (count == 0)
+      violation("destination " + d.id + " is left empty");
+    else if (count > 1)
+      violation("destination " + d.id + " holds " + std::to_string(count) + " objects");
+    else if (typed == 0)
+      violation("destination " + d.id + " holds an object of the wrong type");
   }
   // Rule 6: costs add up.
   Cost c = compute_cost(scene, plan.steps);
-  auto differs = [](double a, double b) { return std::fabs(a - b) > 1e-9 * std::max({1e-300, std::fabs(a), std::fabs(b)}); };
-  if (differs(c.push, plan.cost.push)) violation("cost.push is " + fmt(plan.cost.push) + ", the paths add up to " + fmt(c.push));
+  auto differs = [](double a, double b) {
+    return std::fabs(a - b) > 1e-9 * std::max({1e-300, std::fabs(a), std::fabs(b)});
+  };
+  if (differs(c.push, plan.cost.push))
+    violation("cost.push is " + fmt(plan.cost.push) + ", the paths add up to " + fmt(c.push));
   if (differs(c.travel, plan.cost.travel))
     violation("cost.travel is " + fmt(plan.cost.travel) + ", the moves add up to " + fmt(c.travel));
   if (differs(plan.cost.push + plan.cost.travel, plan.cost.total))

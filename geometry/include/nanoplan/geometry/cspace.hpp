@@ -17,7 +17,9 @@ struct CSpaceOptions {
 };
 
 /// The documented defaults: 22.5 degree tangent segments, no workspace.
-inline CSpaceOptions default_cspace_options() { return CSpaceOptions{22.5, std::nullopt}; }
+inline CSpaceOptions default_cspace_options() {
+  return CSpaceOptions{22.5, std::nullopt};
+}
 
 /// One connected piece of an obstacle's C-space region: a polygon with holes whose double
 /// vertices are exact. The outer ring runs counter-clockwise and holes clockwise, so the

@@ -12,8 +12,8 @@ namespace nanoplan::geometry {
 
 /// A shortest path found from one source to one target.
 struct FoundPath {
-  int target = -1;  ///< index into the targets given
-  Polyline path;    ///< from the target to the source, every segment exactly safe
+  int target = -1;    ///< index into the targets given
+  Polyline path;      ///< from the target to the source, every segment exactly safe
   double length = 0;  ///< Euclidean length of `path`
 };
 
@@ -50,18 +50,22 @@ class VisibilityGraph {
 
 /// The naive shortest path: every region vertex is a node and every pair is tested (the oracle
 /// for the reduced graph). Quadratic; for small scenes.
-std::optional<Polyline> naive_shortest_path(const CSpace& cspace, const Point& from, const Point& to);
+std::optional<Polyline> naive_shortest_path(const CSpace& cspace, const Point& from,
+                                            const Point& to);
 
 /// Options of the probabilistic roadmap path finder.
 struct PrmOptions {
   std::uint64_t seed;  ///< random seed
   int max_samples;     ///< samples before giving up
   double growth;       ///< factor by which the sampling radius grows each round
-  double initial_radius;  ///< first sampling radius (0: a tenth of the distance to the nearest target)
+  double
+      initial_radius;  ///< first sampling radius (0: a tenth of the distance to the nearest target)
 };
 
 /// The documented PRM defaults.
-inline PrmOptions default_prm_options() { return PrmOptions{1, 4000, 1.6, 0}; }
+inline PrmOptions default_prm_options() {
+  return PrmOptions{1, 4000, 1.6, 0};
+}
 
 /// PRM search from `source` to the nearest reachable target through random samples thrown in a
 /// disc around the source that grows until a chain of safe segments connects; reproducible for

@@ -12,9 +12,13 @@ struct Point {
 };
 
 /// Exact equality of coordinates (no tolerance).
-inline bool operator==(const Point& a, const Point& b) { return a.x == b.x && a.y == b.y; }
+inline bool operator==(const Point& a, const Point& b) {
+  return a.x == b.x && a.y == b.y;
+}
 /// Exact inequality of coordinates.
-inline bool operator!=(const Point& a, const Point& b) { return !(a == b); }
+inline bool operator!=(const Point& a, const Point& b) {
+  return !(a == b);
+}
 
 /// A polyline: consecutive points joined by straight segments.
 using Polyline = std::vector<Point>;

@@ -17,7 +17,8 @@ Stage parse_stage(const std::string& name);
 /// Draws the scene, its C-space regions and (when given) the plan: obstacles filled, regions
 /// outlined, objects, destinations, pushes by kind with step numbers, dashed travel, stuck and
 /// unreachable marked, a legend and a scale bar.
-std::string render_svg(const Scene& scene, const std::vector<geometry::Region>& cspace, const Plan* plan);
+std::string render_svg(const Scene& scene, const std::vector<geometry::Region>& cspace,
+                       const Plan* plan);
 
 /// Draws one stage of the pipeline or all four side by side, running the planner's stages.
 std::string render_stages_svg(const Scene& scene, Stage stage);

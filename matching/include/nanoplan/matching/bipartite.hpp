@@ -34,7 +34,8 @@ class BipartiteGraph {
 
   /// The paper's BipartiteGraph: an edge for every pair whose straight push `is_safe`, costed by
   /// `cost`. Quadratic in calls; the planner uses lazy checking instead for large scenes.
-  static BipartiteGraph direct(int objects, int destinations, const std::function<bool(int, int)>& is_safe,
+  static BipartiteGraph direct(int objects, int destinations,
+                               const std::function<bool(int, int)>& is_safe,
                                const std::function<double(int, int)>& cost);
 
   /// Adds an edge, or lowers the cost of an existing one.

@@ -14,9 +14,9 @@ inline constexpr double kForbidden = std::numeric_limits<double>::infinity();
 
 /// A dense rows x cols cost matrix, row-major; kForbidden marks an edge that does not exist.
 struct CostMatrix {
-  std::size_t rows = 0;       ///< number of rows
-  std::size_t cols = 0;       ///< number of columns
-  std::vector<double> cost;   ///< rows * cols entries, row-major
+  std::size_t rows = 0;      ///< number of rows
+  std::size_t cols = 0;      ///< number of columns
+  std::vector<double> cost;  ///< rows * cols entries, row-major
   /// Entry (r, c).
   double at(std::size_t r, std::size_t c) const { return cost[r * cols + c]; }
   /// Mutable entry (r, c).
@@ -33,12 +33,13 @@ enum class AssignmentStatus { Ok, Infeasible };
 /// An optimal assignment with its optimality certificate.
 struct Assignment {
   AssignmentStatus status = AssignmentStatus::Ok;  ///< infeasible only in Full mode
-  double cost = 0;                   ///< sum of the costs of the matched entries
-  std::vector<int> col_of_row;       ///< column per row, -1 when unmatched
-  std::vector<int> row_of_col;       ///< row per column, -1 when unmatched
-  std::vector<double> row_potential; ///< u: u_r + v_c <= cost(r, c) on allowed edges, tight on matched
-  std::vector<double> col_potential; ///< v
-  std::size_t matched = 0;           ///< number of matched rows
+  double cost = 0;                                 ///< sum of the costs of the matched entries
+  std::vector<int> col_of_row;                     ///< column per row, -1 when unmatched
+  std::vector<int> row_of_col;                     ///< row per column, -1 when unmatched
+  std::vector<double>
+      row_potential;  ///< u: u_r + v_c <= cost(r, c) on allowed edges, tight on matched
+  std::vector<double> col_potential;  ///< v
+  std::size_t matched = 0;            ///< number of matched rows
 };
 
 /// A solver that keeps its potentials between solves, so that after a few costs change only the

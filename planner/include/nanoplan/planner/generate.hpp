@@ -10,16 +10,16 @@ namespace nanoplan {
 
 /// Parameters of a generated scene; get defaults from default_generate_options().
 struct GenerateOptions {
-  std::string layout;     ///< uniform, lattice, cups, corridor, wires or discs
-  int objects;            ///< number of objects
-  int destinations;       ///< number of destinations (-1: as many as objects)
-  int obstacles;          ///< number of obstacles (-1: the layout's default)
-  std::uint64_t seed;     ///< random seed: same seed, same scene, same bytes
-  double size;            ///< side of the square scene (0: chosen from the counts)
-  double radius;          ///< object radius
-  double clearance_min;   ///< smallest obstacle clearance
-  double clearance_max;   ///< largest obstacle clearance
-  double density;         ///< discs layout: fraction of the workspace the discs cover
+  std::string layout;    ///< uniform, lattice, cups, corridor, wires or discs
+  int objects;           ///< number of objects
+  int destinations;      ///< number of destinations (-1: as many as objects)
+  int obstacles;         ///< number of obstacles (-1: the layout's default)
+  std::uint64_t seed;    ///< random seed: same seed, same scene, same bytes
+  double size;           ///< side of the square scene (0: chosen from the counts)
+  double radius;         ///< object radius
+  double clearance_min;  ///< smallest obstacle clearance
+  double clearance_max;  ///< largest obstacle clearance
+  double density;        ///< discs layout: fraction of the workspace the discs cover
 };
 
 /// The documented defaults: uniform, 50 objects and destinations, 10 obstacles, seed 1.

@@ -46,14 +46,14 @@ enum class PathFinderKind { Visibility, Prm };
 
 /// Planner options; get defaults from default_planner_options().
 struct PlannerOptions {
-  double max_arc_angle_deg;      ///< in (0, 180]: angular span of each tangent segment at corners
-  AssignmentMode assignment;     ///< paper (direct first) or geodesic
-  PathFinderKind path_finder;    ///< visibility graph or PRM
-  std::uint64_t seed;            ///< seed for everything random
-  int prm_max_samples;           ///< PRM: samples per destination before giving up
-  double prm_growth;             ///< PRM: factor by which the sampling neighbourhood grows
-  int repair_rounds;             ///< bound on the never-moved-object repair loop
-  bool resolve_cycles;           ///< break precedence cycles (exchange, reroute, buffer)
+  double max_arc_angle_deg;    ///< in (0, 180]: angular span of each tangent segment at corners
+  AssignmentMode assignment;   ///< paper (direct first) or geodesic
+  PathFinderKind path_finder;  ///< visibility graph or PRM
+  std::uint64_t seed;          ///< seed for everything random
+  int prm_max_samples;         ///< PRM: samples per destination before giving up
+  double prm_growth;           ///< PRM: factor by which the sampling neighbourhood grows
+  int repair_rounds;           ///< bound on the never-moved-object repair loop
+  bool resolve_cycles;         ///< break precedence cycles (exchange, reroute, buffer)
 };
 
 /// The documented defaults of every planner option.
@@ -64,29 +64,29 @@ inline PlannerOptions default_planner_options() {
 
 /// An object type with its radius.
 struct ObjectType {
-  std::string name;    ///< unique name
-  double radius = 1;   ///< radius of objects of this type
+  std::string name;   ///< unique name
+  double radius = 1;  ///< radius of objects of this type
 };
 
 /// A movable object at its current centre.
 struct Object {
-  std::string id;               ///< unique among objects
-  Point at;                     ///< current centre
-  std::string type = "default"; ///< type name
+  std::string id;                ///< unique among objects
+  Point at;                      ///< current centre
+  std::string type = "default";  ///< type name
 };
 
 /// A target centre.
 struct Destination {
-  std::string id;               ///< unique among destinations
-  Point at;                     ///< target centre
-  std::string type = "default"; ///< type name
+  std::string id;                ///< unique among destinations
+  Point at;                      ///< target centre
+  std::string type = "default";  ///< type name
 };
 
 /// An immovable obstacle: polygon normalised (repeats dropped, counter-clockwise) and clearance.
 struct Obstacle {
-  std::string id;                ///< unique among obstacles
-  double clearance = 0;          ///< minimum safe distance
-  std::vector<Point> polygon;    ///< 1 = point, 2 = segment, 3+ = simple polygon (CCW)
+  std::string id;              ///< unique among obstacles
+  double clearance = 0;        ///< minimum safe distance
+  std::vector<Point> polygon;  ///< 1 = point, 2 = segment, 3+ = simple polygon (CCW)
 };
 
 /// The closed rectangle every path point must stay inside.
@@ -97,17 +97,17 @@ struct Workspace {
 
 /// A whole scene (`nanoplan-scene/1`).
 struct Scene {
-  std::string units = "nm";            ///< informational length unit
-  double object_radius = 1;            ///< radius of types without their own
-  std::optional<double> interference;  ///< fixed interference distance, else contact distance
-  std::vector<ObjectType> types;       ///< declared types
-  std::vector<Object> objects;         ///< movable objects
+  std::string units = "nm";               ///< informational length unit
+  double object_radius = 1;               ///< radius of types without their own
+  std::optional<double> interference;     ///< fixed interference distance, else contact distance
+  std::vector<ObjectType> types;          ///< declared types
+  std::vector<Object> objects;            ///< movable objects
   std::vector<Destination> destinations;  ///< target centres
-  std::vector<Obstacle> obstacles;     ///< immovable obstacles
-  std::optional<Point> robot_start;    ///< where the tip starts
-  std::optional<Workspace> workspace;  ///< bounds of every path
+  std::vector<Obstacle> obstacles;        ///< immovable obstacles
+  std::optional<Point> robot_start;       ///< where the tip starts
+  std::optional<Workspace> workspace;     ///< bounds of every path
   PlannerOptions options = default_planner_options();  ///< options from the scene's `options`
-  std::string extra_json;              ///< the top-level `extra` object, verbatim, or empty
+  std::string extra_json;  ///< the top-level `extra` object, verbatim, or empty
 };
 
 /// Radius of objects of `type` in `scene` (its declared radius, else `object_radius`).
@@ -138,14 +138,14 @@ struct Cost {
 
 /// A whole plan (`nanoplan-plan/1`).
 struct Plan {
-  PlanStatus status = PlanStatus::Ok;  ///< ok or infeasible
-  std::string message;                 ///< why, in plain words
-  std::vector<std::string> unreachable;  ///< destinations left unfilled
+  PlanStatus status = PlanStatus::Ok;                        ///< ok or infeasible
+  std::string message;                                       ///< why, in plain words
+  std::vector<std::string> unreachable;                      ///< destinations left unfilled
   std::vector<std::pair<std::string, std::string>> reasons;  ///< destination -> reason code
-  std::vector<std::string> stuck;      ///< objects whose centre is forbidden
-  std::vector<Step> steps;             ///< in execution order
-  Cost cost;                           ///< costs
-  std::vector<std::pair<std::string, double>> stats;  ///< counts and per-stage milliseconds
+  std::vector<std::string> stuck;                            ///< objects whose centre is forbidden
+  std::vector<Step> steps;                                   ///< in execution order
+  Cost cost;                                                 ///< costs
+  std::vector<std::pair<std::string, double>> stats;         ///< counts and per-stage milliseconds
 };
 
 /// Name of a step kind as written in JSON.

@@ -16,7 +16,7 @@ struct PlanStages {
   std::vector<Step> direct;    ///< pushes after the direct assignment, unordered
   std::vector<Step> extended;  ///< pushes after the extended assignment and repair, unordered
   std::vector<geometry::Region> cspace;  ///< C-space regions the planner worked on
-  Plan plan;                   ///< the final plan
+  Plan plan;                             ///< the final plan
 };
 
 /// Receives progress lines from long stages (may be empty).

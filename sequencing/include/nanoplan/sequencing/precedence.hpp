@@ -28,16 +28,16 @@ struct OrderResult {
 /// Topological order that picks, among the ready nodes, the one nearest the tip (the paper's
 /// heuristic); ties, and the first pick when `has_start` is false, go to the lowest `rank`.
 /// \pre rank.size() == graph.nodes and ranks are distinct.
-OrderResult order_nearest_next(const PrecedenceGraph& graph, const TravelCost& travel, const std::vector<int>& rank,
-                               bool has_start);
+OrderResult order_nearest_next(const PrecedenceGraph& graph, const TravelCost& travel,
+                               const std::vector<int>& rank, bool has_start);
 
 /// The strongly connected components with more than one node (each sorted), in a fixed order.
 std::vector<std::vector<int>> cyclic_components(const PrecedenceGraph& graph);
 
 /// A smallest set of nodes of `component` whose removal leaves it acyclic: exact (dynamic
 /// programming over subsets) up to `exact_limit` nodes, greedy above.
-std::vector<int> feedback_vertex_set(const PrecedenceGraph& graph, const std::vector<int>& component,
-                                     int exact_limit = 16);
+std::vector<int> feedback_vertex_set(const PrecedenceGraph& graph,
+                                     const std::vector<int>& component, int exact_limit = 16);
 
 /// Total travel of an order under `travel` (from the robot start when `has_start`).
 double order_travel(const std::vector<int>& order, const TravelCost& travel, bool has_start);

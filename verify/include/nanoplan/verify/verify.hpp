@@ -15,7 +15,9 @@ struct VerifyOptions {
 };
 
 /// Exact verification, no tolerance.
-inline VerifyOptions default_verify_options() { return VerifyOptions{0.0}; }
+inline VerifyOptions default_verify_options() {
+  return VerifyOptions{0.0};
+}
 
 /// The verdict: valid when no rule is broken; one line per violation otherwise.
 struct Report {
@@ -24,6 +26,7 @@ struct Report {
 };
 
 /// Replays `plan` on `scene` and checks rules 1-6 of the contract (infeasible plans included).
-Report verify_plan(const Scene& scene, const Plan& plan, const VerifyOptions& options = default_verify_options());
+Report verify_plan(const Scene& scene, const Plan& plan,
+                   const VerifyOptions& options = default_verify_options());
 
 }  // namespace nanoplan::verify

@@ -1,0 +1,215 @@
+// The nanoplan command as users and scripts see it: exit codes, one-line messages naming the
+// field, nothing written on bad input, and the bad-input catalogue in tests/data/bad/.
+#include <gtest/gtest.h>
+
+#include <nanoplan/io/json.hpp>
+
+#include <sys/wait.h>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Outcome {
+  int code;
+  std::string out, err;
+};
+
+fs::path scratch() {
+  static fs::path dir = [] {
+    fs::path d = fs::temp_directory_path() / ("nanoplan-cli-test-" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Outcome run(const std::string& args) {
+  fs::path out = scratch() / "stdout", err = scratch() / "stderr";
+  std::string cmd = std::string("'") + NANOPLAN_BINARY + "' " + args + " >'" + out.string() +
+                    "' 2>'" + err.string() + "' </dev/null";
+  int status = std::system(cmd.c_str());
+  return Outcome{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+}
+
+std::string data(const std::string& name) {
+  return std::string(NANOPLAN_TEST_DATA) + "/" + name;
+}
+
+int lines(const std::string& s) {
+  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
+}
+
+}  // namespace
+
+TEST(Cli, PlanWritesAPlanThatVerifies) {
+  fs::path plan = scratch() / "ok.plan.json", svg = scratch() / "ok.svg";
+  Outcome r = run("plan '" + data("repair.json") + "' -o '" + plan.string() + "' --svg '" +
+                  svg.string() + "'");
+  EXPECT_EQ(r.code, 0) << r.err;
+  ASSERT_TRUE(fs::exists(plan));
+  EXPECT_NE(slurp(svg).find("<svg"), std::string::npos);
+  Outcome v = run("verify '" + data("repair.json") + "' '" + plan.string() + "'");
+  EXPECT_EQ(v.code, 0) << v.out;
+  EXPECT_EQ(v.out.rfind("valid:", 0), 0u);
+  Outcome stdout_plan = run("plan '" + data("repair.json") + "'");
+  EXPECT_EQ(stdout_plan.code, 0);
+  EXPECT_EQ(nanoplan::io::parse_plan(stdout_plan.out).steps.size(), 1u);
+}
+
+TEST(Cli, InfeasibleExitsTwoAndStillWritesThePlan) {
+  fs::path plan = scratch() / "inf.plan.json";
+  Outcome r = run("plan '" + data("enclosed-infeasible.json") + "' -o '" + plan.string() + "'");
+  EXPECT_EQ(r.code, 2);
+  auto p = nanoplan::io::read_plan_file(plan.string());
+  EXPECT_EQ(p.status, nanoplan::PlanStatus::Infeasible);
+  EXPECT_EQ(run("verify '" + data("enclosed-infeasible.json") + "' '" + plan.string() + "'").code,
+            0);
+}
+
+TEST(Cli, VerifyReportsViolationsOnePerLineAndExitsThree) {
+  fs::path plan = scratch() / "bad.plan.json";
+  std::ofstream(plan)
+      << R"({"format":"nanoplan-plan/1","status":"ok","steps":[{"object":"A","destination":"d","kind":"direct","path":[[0,0],[10,0]]},{"object":"ghost","destination":"d","kind":"direct","path":[[1,1],[2,2]]}],"cost":{"push":10,"travel":0,"total":10}})";
+  Outcome r = run("verify '" + data("repair.json") + "' '" + plan.string() + "'");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.out.find("step 0 (object A): disturbs object C"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("step 1 (object ghost): unknown object id"), std::string::npos) << r.out;
+  EXPECT_GE(lines(r.out), 2);
+}
+
+TEST(Cli, OptionsAndUsageErrors) {
+  Outcome unknown = run("plan '" + data("repair.json") + "' --frobnicate 3");
+  EXPECT_EQ(unknown.code, 1);
+  EXPECT_EQ(lines(unknown.err), 1) << unknown.err;
+  Outcome missing = run("verify '" + data("repair.json") + "'");
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_EQ(lines(missing.err), 1) << missing.err;
+  Outcome bad_option = run("plan '" + data("repair.json") + "' --max_arc_angle_deg 200");
+  EXPECT_EQ(bad_option.code, 1);
+  EXPECT_NE(bad_option.err.find("--max_arc_angle_deg: max_arc_angle_deg must be in (0, 180]"),
+            std::string::npos)
+      << bad_option.err;
+  EXPECT_EQ(run("").code, 1);
+  EXPECT_EQ(run("--help").code, 0);
+  Outcome prm = run("plan '" + data("repair.json") + "' --path_finder prm --seed 3");
+  EXPECT_EQ(prm.code, 0) << prm.err;
+}
+
+TEST(Cli, GenerateIsReproducibleByteForByte) {
+  Outcome a = run("generate --layout cups --objects 12 --seed 9");
+  Outcome b = run("generate --layout cups --objects 12 --seed 9");
+  Outcome c = run("generate --layout cups --objects 12 --seed 10");
+  EXPECT_EQ(a.code, 0);
+  EXPECT_EQ(a.out, b.out);
+  EXPECT_NE(a.out, c.out);
+  for (const char* layout : {"uniform", "lattice", "cups", "corridor", "wires", "discs"}) {
+    fs::path scene = scratch() / (std::string(layout) + ".json");
+    ASSERT_EQ(run(std::string("generate --layout ") + layout + " --objects 30 -o '" +
+                  scene.string() + "'")
+                  .code,
+              0)
+        << layout;
+    Outcome p = run("plan '" + scene.string() + "' -o '" + (scratch() / "g.plan").string() + "'");
+    EXPECT_LE(p.code, 2) << layout << p.err;
+    EXPECT_EQ(run("verify '" + scene.string() + "' '" + (scratch() / "g.plan").string() + "'").code,
+              0)
+        << layout;
+  }
+  Outcome bad = run("generate --layout spiral");
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("unknown layout"), std::string::npos);
+}
+
+TEST(Cli, AssignSolvesTheMatrixFormat) {
+  fs::path m = scratch() / "m.txt";
+  std::ofstream(m) << "2 3\n4 1 inf\n2 8 3\n";
+  Outcome r = run("assign '" + m.string() + "'");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"assignment\":[1,0]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"cost\":3.0"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"solve_seconds\":"), std::string::npos);
+  std::ofstream(m) << "2 2\ninf inf\n1 2\n";
+  Outcome inf = run("assign '" + m.string() + "'");
+  EXPECT_EQ(inf.code, 2);
+  EXPECT_EQ(inf.out, "{\"status\":\"infeasible\"}\n");
+}
+
+TEST(Cli, RenderDrawsEverySceneAndStage) {
+  std::vector<fs::path> scenes;
+  for (const auto& e : fs::directory_iterator(NANOPLAN_TEST_DATA))
+    if (e.path().extension() == ".json") scenes.push_back(e.path());
+  if (fs::exists(NANOPLAN_SHARED_SCENES))
+    for (const auto& e : fs::directory_iterator(NANOPLAN_SHARED_SCENES)) scenes.push_back(e.path());
+  bool rsvg = std::system("command -v rsvg-convert >/dev/null 2>&1") == 0;
+  for (const auto& s : scenes) {
+    fs::path svg = scratch() / "r.svg";
+    Outcome r = run("render '" + s.string() + "' -o '" + svg.string() + "' --stage all");
+    ASSERT_EQ(r.code, 0) << s << r.err;
+    std::string text = slurp(svg);
+    EXPECT_NE(text.find("(d) final sequence"), std::string::npos);
+    EXPECT_LT(text.size(), 5u << 20);
+    if (rsvg) {
+      std::string cmd = "rsvg-convert '" + svg.string() + "' -o '" +
+                        (scratch() / "r.png").string() + "' 2>/dev/null";
+      EXPECT_EQ(std::system(cmd.c_str()), 0) << s;  // parses as XML and rasterises
+    }
+  }
+  Outcome bad = run("render '" + data("repair.json") + "' -o '" + (scratch() / "x.svg").string() +
+                    "' --stage middle");
+  EXPECT_EQ(bad.code, 1);
+}
+
+TEST(Cli, BadInputCatalogue) {
+  std::ifstream manifest(data("bad/manifest.tsv"));
+  std::string line;
+  int count = 0;
+  while (std::getline(manifest, line)) {
+    std::istringstream ls(line);
+    std::string name, kind, expected;
+    std::getline(ls, name, '\t'), std::getline(ls, kind, '\t'), std::getline(ls, expected);
+    SCOPED_TRACE(name);
+    fs::path out = scratch() / ("out-" + name);
+    fs::remove(out);
+    std::string file = "'" + data("bad/" + name) + "'";
+    Outcome r = kind == "scene"  ? run("plan " + file + " -o '" + out.string() + "'")
+                : kind == "plan" ? run("verify '" + data("repair.json") + "' " + file)
+                                 : run("assign " + file);
+    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(expected), std::string::npos)
+        << "expected \"" << expected << "\" in: " << r.err;
+    EXPECT_NE(r.err.find(name), std::string::npos) << "the message names the file: " << r.err;
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_TRUE(r.out.empty() || kind == "matrix");
+    ++count;
+  }
+  EXPECT_GE(count, 30);
+}
+
+TEST(Cli, HugeArraysAreReadInBoundedTimeAndMemory) {
+  // Generated here rather than stored: a polygon of 200000 vertices that crosses itself.
+  fs::path big = scratch() / "huge.json";
+  {
+    std::ofstream o(big);
+    o << R"({"objects":[],"destinations":[],"obstacles":[{"id":"w","clearance":1,"polygon":[)";
+    for (int i = 0; i < 200000; ++i)
+      o << (i ? "," : "") << "[" << (i % 2 ? i : -i) << "," << (i % 3) << "]";
+    o << "]}]}";
+  }
+  Outcome r = run("plan '" + big.string() + "' -o '" + (scratch() / "huge.plan").string() + "'");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("obstacles[0].polygon"), std::string::npos) << r.err;
+}

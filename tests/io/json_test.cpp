@@ -1,0 +1,113 @@
+// The contract's JSON, read and written exactly.
+#include <nanoplan/io/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+
+using namespace nanoplan;
+
+namespace {
+std::string scene_with(const std::string& obstacles, const std::string& extra = "") {
+  return R"({"format":"nanoplan-scene/1","objects":[{"id":"o1","at":[0,0]}],"destinations":[{"id":"d1","at":[5,0]}],"obstacles":)" +
+         obstacles + extra + "}";
+}
+std::string error_of(const std::string& text) {
+  try {
+    io::parse_scene(text, "s.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(Json, PlanRoundTripIsBitExact) {
+  std::mt19937_64 rng(1);
+  Plan p;
+  p.status = PlanStatus::Infeasible;
+  p.message = "why";
+  p.unreachable = {"d2"};
+  p.reasons = {{"d2", "crowded"}};
+  p.stuck = {"o9"};
+  for (int i = 0; i < 200; ++i) {
+    double x, y;
+    std::uint64_t a = rng(), b = rng();
+    std::memcpy(&x, &a, 8), std::memcpy(&y, &b, 8);
+    if (!std::isfinite(x) || std::fabs(x) > 1e15) x = std::ldexp(static_cast<double>(a >> 11), -40);
+    if (!std::isfinite(y) || std::fabs(y) > 1e15)
+      y = -std::ldexp(static_cast<double>(b >> 11), -45);
+    p.steps.push_back(
+        Step{"o" + std::to_string(i),
+             i % 3 ? std::optional<std::string>("d" + std::to_string(i)) : std::nullopt,
+             i % 3 ? StepKind::Detour : StepKind::Buffer,
+             {{x, y}, {y, x}, {0.1, 1.0 / 3}}});
+  }
+  p.cost = {1.0 / 3, 2.0 / 7, 1.0 / 3 + 2.0 / 7};
+  Plan q = io::parse_plan(io::write_plan(p));
+  ASSERT_EQ(q.steps.size(), p.steps.size());
+  for (size_t i = 0; i < p.steps.size(); ++i) {
+    EXPECT_EQ(q.steps[i].object, p.steps[i].object);
+    EXPECT_EQ(q.steps[i].destination, p.steps[i].destination);
+    EXPECT_EQ(q.steps[i].kind, p.steps[i].kind);
+    for (size_t k = 0; k < p.steps[i].path.size(); ++k)
+      EXPECT_EQ(q.steps[i].path[k], p.steps[i].path[k]);
+  }
+  EXPECT_EQ(q.cost.total, p.cost.total);
+  EXPECT_EQ(q.reasons, p.reasons);
+  EXPECT_EQ(q.stuck, p.stuck);
+  EXPECT_EQ(q.status, PlanStatus::Infeasible);
+}
+
+TEST(Json, SceneReaderNormalisesAndDefaults) {
+  Scene s = io::parse_scene(scene_with(
+      R"([{"id":"w","clearance":1,"polygon":[[0,0],[0,0],[0,4],[4,4],[4,0],[0,0]]}])",
+      R"(,"types":[{"name":"big","radius":3}],"extra":{"anything":[1,2]},"options":{"seed":7,"max_arc_angle_deg":45})"));
+  ASSERT_EQ(s.obstacles[0].polygon.size(), 4u);         // repeats and the closing vertex dropped
+  EXPECT_EQ(s.obstacles[0].polygon[0], (Point{4, 0}));  // clockwise input turned counter-clockwise
+  EXPECT_EQ(s.obstacles[0].polygon[1], (Point{4, 4}));
+  EXPECT_EQ(s.options.seed, 7u);
+  EXPECT_EQ(s.options.max_arc_angle_deg, 45);
+  EXPECT_EQ(type_radius(s, "big"), 3);
+  EXPECT_EQ(type_radius(s, "default"), 1);
+  EXPECT_EQ(interference_distance(s, "big", "default"), 4);
+  EXPECT_NE(s.extra_json.find("anything"), std::string::npos);
+  Scene back = io::parse_scene(io::write_scene(s));
+  EXPECT_EQ(back.obstacles[0].polygon.size(), 4u);
+  EXPECT_EQ(back.types[0].radius, 3);
+}
+
+TEST(Json, BadInputNamesTheFieldPath) {
+  EXPECT_EQ(
+      error_of(scene_with(R"([{"id":"w","clearance":1,"polygon":[[0,0],[2,2],[2,0],[0,2]]}])")),
+      "s.json: obstacles[0].polygon: polygon is not simple: edge 0 and edge 2 touch or cross");
+  EXPECT_EQ(error_of(scene_with(R"([{"id":"w","clearance":1,"polygon":[[0,0],[1,"x"]]}])")),
+            "s.json: obstacles[0].polygon[1][1]: expected a number, got a string");
+  EXPECT_EQ(error_of(scene_with(R"([{"id":"w","clearance":0,"polygon":[[0,0]]}])")),
+            "s.json: obstacles[0].clearance: must be > 0 for a point or segment obstacle");
+  EXPECT_EQ(error_of(scene_with(R"([{"id":"w","clearence":1,"polygon":[[0,0]]}])")),
+            "s.json: obstacles[0].clearence: unknown field \"clearence\"");
+  EXPECT_EQ(error_of(scene_with(R"([{"id":"w","clearance":1,"polygon":[[0,0]],"clearance":2}])")),
+            "s.json: obstacles[0].clearance: duplicate key \"clearance\"");
+  EXPECT_EQ(
+      error_of(R"({"objects":[],"destinations":[{"id":"a","at":[0,0]},{"id":"a","at":[1,0]}]})"),
+      "s.json: destinations[1].id: duplicate id \"a\"");
+  EXPECT_EQ(
+      error_of(
+          R"({"objects":[],"destinations":[{"id":"a","at":[0,0]},{"id":"b","at":[0,1e-12]}],"obstacles":[{"id":"w","clearance":1,"polygon":[[0,0],[100,0]]}]})"),
+      "s.json: destinations[1].at: destination \"b\" lies within 1e-9 x scene size of \"a\"");
+  EXPECT_NE(error_of(R"({"objects":[}")").find("malformed JSON"), std::string::npos);
+  EXPECT_EQ(error_of(R"({"objects":[{"id":"o","at":[1e999,0]}],"destinations":[]})"),
+            "s.json: objects[0].at[0]: number out of range");
+  EXPECT_EQ(error_of(R"({"objects":[{"id":"o","at":[2e15,0]}],"destinations":[]})"),
+            "s.json: objects[0].at[0]: magnitude above 1e15");
+  EXPECT_EQ(error_of(R"({"destinations":[]})"),
+            "s.json: objects: missing required field \"objects\"");
+  EXPECT_EQ(error_of(R"({"objects":[{"id":"o","at":[0,0],"type":"gold"}],"destinations":[]})"),
+            "s.json: objects[0].type: type \"gold\" is not declared");
+  EXPECT_EQ(error_of(R"({"objects":[],"destinations":[],"options":{"max_arc_angle_deg":0}})"),
+            "s.json: options.max_arc_angle_deg: max_arc_angle_deg must be in (0, 180]");
+  EXPECT_EQ(error_of(R"({"objects":[],"destinations":[],"object_radius":-1})"),
+            "s.json: object_radius: must be > 0");
+}

@@ -1,0 +1,339 @@
+// The planner end to end: every scene plans and verifies, infeasible scenes name the right
+// destinations, optimality against brute force, detours against the naive graph, repair,
+// sequencing arcs, cycles, PRM, dense discs, and metamorphic invariance.
+#include <nanoplan/geometry/cspace.hpp>
+#include <nanoplan/geometry/paths.hpp>
+#include <nanoplan/io/json.hpp>
+#include <nanoplan/matching/hungarian.hpp>
+#include <nanoplan/planner/generate.hpp>
+#include <nanoplan/planner/planner.hpp>
+#include <nanoplan/verify/verify.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+using namespace nanoplan;
+namespace fs = std::filesystem;
+
+namespace {
+
+Scene load(const std::string& name) {
+  return io::read_scene_file(std::string(NANOPLAN_TEST_DATA) + "/" + name);
+}
+
+double stat(const Plan& p, const std::string& key) {
+  for (const auto& [k, v] : p.stats)
+    if (k == key) return v;
+  ADD_FAILURE() << "no stat " << key;
+  return 0;
+}
+
+std::string reason(const Plan& p, const std::string& dest) {
+  for (const auto& [d, r] : p.reasons)
+    if (d == dest) return r;
+  return "";
+}
+
+void expect_valid(const Scene& s, const Plan& p, const std::string& what) {
+  auto r = verify::verify_plan(s, p);
+  std::string lines;
+  for (const auto& v : r.violations) lines += v + "\n";
+  EXPECT_TRUE(r.valid) << what << "\n" << lines;
+}
+
+Scene generated(const char* layout, int objects, int obstacles, std::uint64_t seed,
+                double density = 0.2) {
+  GenerateOptions g = default_generate_options();
+  g.layout = layout, g.objects = objects, g.obstacles = obstacles, g.seed = seed,
+  g.density = density;
+  return generate_scene(g);
+}
+
+int step_index(const Plan& p, const std::string& dest) {
+  for (size_t i = 0; i < p.steps.size(); ++i)
+    if (p.steps[i].destination == dest) return static_cast<int>(i);
+  return -1;
+}
+
+}  // namespace
+
+TEST(Planner, EverySceneOfOursAndTheSharedOnesPlansAndVerifies) {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(NANOPLAN_TEST_DATA))
+    if (e.path().extension() == ".json") files.push_back(e.path());
+  if (fs::exists(NANOPLAN_SHARED_SCENES))  // a user's clone has no shared/: then only ours
+    for (const auto& e : fs::directory_iterator(NANOPLAN_SHARED_SCENES))
+      if (e.path().extension() == ".json") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  ASSERT_GE(files.size(), 7u);
+  for (const auto& f : files) {
+    Scene s = io::read_scene_file(f.string());
+    Plan p = plan_scene(s);
+    expect_valid(s, p, f.string());
+    bool infeasible = f.filename().string().find("infeasible") != std::string::npos;
+    EXPECT_EQ(p.status, infeasible ? PlanStatus::Infeasible : PlanStatus::Ok)
+        << f << ": " << p.message;
+    if (infeasible) {
+      EXPECT_FALSE(p.message.empty());
+    }
+  }
+}
+
+TEST(Planner, EnclosedAndForbiddenDestinationsAreNamed) {
+  Scene s = load("enclosed-infeasible.json");
+  Plan p = plan_scene(s);
+  EXPECT_EQ(p.status, PlanStatus::Infeasible);
+  EXPECT_EQ(p.unreachable, (std::vector<std::string>{"d0", "d3"}));
+  EXPECT_EQ(reason(p, "d0"), "disconnected");
+  EXPECT_EQ(reason(p, "d3"), "forbidden");
+  EXPECT_EQ(p.steps.size(), 2u);
+  expect_valid(s, p, "enclosed");
+  if (fs::exists(std::string(NANOPLAN_SHARED_SCENES) + "/enclosed-infeasible.json")) {
+    Scene shared =
+        io::read_scene_file(std::string(NANOPLAN_SHARED_SCENES) + "/enclosed-infeasible.json");
+    Plan q = plan_scene(shared);
+    EXPECT_EQ(q.unreachable, (std::vector<std::string>{"d0", "d3"}));
+    EXPECT_EQ(reason(q, "d3"), "forbidden");
+  }
+}
+
+TEST(Planner, CrowdedDestinationsAndStuckObjects) {
+  Scene s = load("crowded-stuck-infeasible.json");
+  Plan p = plan_scene(s);
+  EXPECT_EQ(reason(p, "d1"), "crowded");
+  EXPECT_EQ(p.stuck, (std::vector<std::string>{"stuck"}));
+  for (const auto& st : p.steps) EXPECT_NE(st.object, "stuck");
+  expect_valid(s, p, "crowded");
+  // Too few objects of a type.
+  Scene few = s;
+  few.destinations = {
+      {"x", {0, -20}, "default"}, {"y", {0, -30}, "default"}, {"z", {0, -40}, "default"}};
+  Plan q = plan_scene(few);
+  EXPECT_EQ(q.unreachable.size(), 1u);
+  EXPECT_EQ(reason(q, q.unreachable[0]), "too_few");
+  expect_valid(few, q, "too few");
+}
+
+TEST(Planner, WithoutObstaclesThePushCostIsTheOptimalAssignment) {
+  int compared = 0;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    GenerateOptions g = default_generate_options();
+    g.objects = 7, g.destinations = 5, g.obstacles = 0, g.seed = seed, g.size = 120;
+    Scene s = generate_scene(g);
+    Plan p = plan_scene(s);
+    expect_valid(s, p, "no obstacles");
+    if (stat(p, "exchanges") + stat(p, "buffer_moves") + stat(p, "reroutes") > 0 ||
+        p.status != PlanStatus::Ok)
+      continue;
+    if (stat(p, "repair_rounds") > 0) continue;  // a resting object forced another choice
+    // Brute force over all injections of 5 destinations into 7 objects.
+    std::vector<int> idx(7);
+    for (int i = 0; i < 7; ++i) idx[i] = i;
+    double best = INFINITY;
+    do {
+      double c = 0;
+      for (int d = 0; d < 5; ++d)
+        c += std::hypot(s.objects[idx[d]].at.x - s.destinations[d].at.x,
+                        s.objects[idx[d]].at.y - s.destinations[d].at.y);
+      best = std::min(best, c);
+    } while (std::next_permutation(idx.begin(), idx.end()));
+    EXPECT_NEAR(p.cost.push, best, 1e-9 * best) << "seed " << seed;
+    ++compared;
+  }
+  EXPECT_GE(compared, 15);
+}
+
+TEST(Planner, WithDirectPathsEverywhereThePushCostIsTheSafeDirectOptimum) {
+  int compared = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    Scene s = generated("uniform", 30, 4, seed);
+    Plan p = plan_scene(s);
+    expect_valid(s, p, "uniform");
+    if (stat(p, "detours") + stat(p, "exchanges") + stat(p, "buffer_moves") + stat(p, "reroutes") +
+            stat(p, "repair_rounds") >
+        0)
+      continue;
+    geometry::CSpace cs(obstacle_shapes(s), geometry::default_cspace_options());
+    matching::CostMatrix m{s.destinations.size(), s.objects.size(), {}};
+    for (const auto& d : s.destinations)
+      for (const auto& o : s.objects)
+        m.cost.push_back(cs.segment_is_safe(o.at, d.at)
+                             ? std::hypot(o.at.x - d.at.x, o.at.y - d.at.y)
+                             : matching::kForbidden);
+    auto a = matching::solve_assignment(m);
+    ASSERT_EQ(a.status, matching::AssignmentStatus::Ok);
+    EXPECT_NEAR(p.cost.push, a.cost, 1e-9 * a.cost) << "seed " << seed;
+    ++compared;
+  }
+  EXPECT_GE(compared, 4);
+}
+
+TEST(Planner, DetoursAreNoLongerThanTheNaiveGraphsShortestPath) {
+  int detours = 0;
+  std::vector<Scene> scenes{generated("cups", 9, -1, 2), generated("corridor", 12, -1, 3)};
+  if (fs::exists(std::string(NANOPLAN_SHARED_SCENES) + "/cups-only-hidden-9.json"))
+    scenes.push_back(
+        io::read_scene_file(std::string(NANOPLAN_SHARED_SCENES) + "/cups-only-hidden-9.json"));
+  for (const Scene& s : scenes) {
+    Plan p = plan_scene(s);
+    expect_valid(s, p, "detours");
+    geometry::CSpace cs(obstacle_shapes(s), geometry::default_cspace_options());
+    for (const auto& st : p.steps) {
+      if (st.kind != StepKind::Detour) continue;
+      auto naive = geometry::naive_shortest_path(cs, st.path.front(), st.path.back());
+      ASSERT_TRUE(naive.has_value());
+      double mine = geometry::path_length(st.path), best = geometry::path_length(*naive);
+      if (stat(p, "reroutes") == 0) {
+        EXPECT_LE(mine, best * (1 + 1e-9));
+      }
+      ++detours;
+    }
+  }
+  EXPECT_GE(detours, 5);
+}
+
+TEST(Planner, RepairAvoidsASurplusObjectOnTheOptimalDirectPath) {
+  Scene s = load("repair.json");
+  Plan p = plan_scene(s);
+  ASSERT_EQ(p.status, PlanStatus::Ok);
+  expect_valid(s, p, "repair");
+  ASSERT_EQ(p.steps.size(), 1u);
+  // Straight from A would pass C at 0.5; the plan goes around C or takes B.
+  EXPECT_TRUE(p.steps[0].object == "B" || p.steps[0].path.size() > 2);
+  EXPECT_FALSE(geometry::disturbs({5, 0.5}, p.steps[0].path, 2.0));
+}
+
+TEST(Planner, ADestinationOnAnotherPathAndAStartOnAnotherPathOrderThePushes) {
+  Plan dest = plan_scene(load("destination-on-path.json"));
+  ASSERT_EQ(dest.status, PlanStatus::Ok);
+  EXPECT_LT(step_index(dest, "d0"), step_index(dest, "d1"));  // fill d1 only once o0 has passed
+  EXPECT_GE(stat(dest, "precedence_arcs"), 1);
+  Plan start = plan_scene(load("start-on-path.json"));
+  ASSERT_EQ(start.status, PlanStatus::Ok);
+  EXPECT_LT(step_index(start, "d1"), step_index(start, "d0"));  // o1 must leave o0's way first
+}
+
+TEST(Planner, CyclesAreResolvedOrReportedWithTheirPushes) {
+  for (const char* name : {"two-cycle.json", "three-cycle.json"}) {
+    Scene s = load(name);
+    Plan p = plan_scene(s);
+    EXPECT_EQ(p.status, PlanStatus::Ok) << name << ": " << p.message;
+    EXPECT_GE(stat(p, "buffer_moves"), 1) << name;
+    EXPECT_EQ(stat(p, "initial_fvs"), 1) << name;
+    EXPECT_LE(stat(p, "buffer_moves"), 2 * stat(p, "initial_fvs")) << name;
+    bool has_buffer = false;
+    for (const auto& st : p.steps)
+      has_buffer = has_buffer || (st.kind == StepKind::Buffer && !st.destination);
+    EXPECT_TRUE(has_buffer);
+    expect_valid(s, p, name);
+    PlannerOptions off = s.options;
+    off.resolve_cycles = false;
+    Plan q = plan_scene(s, off);
+    EXPECT_EQ(q.status, PlanStatus::Infeasible);
+    for (const auto& d : s.destinations) EXPECT_EQ(reason(q, d.id), "cycle") << name;
+    EXPECT_NE(q.message.find("precedence cycle"), std::string::npos);
+    expect_valid(s, q, name);
+  }
+}
+
+TEST(Planner, PrmPlansTheCorridor) {
+  Scene s = generated("corridor", 20, -1, 5);
+  PlannerOptions o = s.options;
+  o.path_finder = PathFinderKind::Prm;
+  Plan p = plan_scene(s, o);
+  EXPECT_EQ(p.status, PlanStatus::Ok) << p.message;
+  expect_valid(s, p, "prm corridor");
+  EXPECT_GE(stat(p, "detours"), 1);
+  Plan again = plan_scene(s, o);
+  EXPECT_EQ(again.cost.total, p.cost.total);  // seeded, reproducible
+  if (fs::exists(std::string(NANOPLAN_SHARED_SCENES) + "/corridor-40.json")) {
+    Scene c = io::read_scene_file(std::string(NANOPLAN_SHARED_SCENES) + "/corridor-40.json");
+    Plan q = plan_scene(c, o);
+    EXPECT_EQ(q.status, PlanStatus::Ok) << q.message;
+    expect_valid(c, q, "prm shared corridor");
+  }
+}
+
+TEST(Planner, GeodesicAssignmentIsValidAndNoLongerThanPaper) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    Scene s = generated("cups", 12, -1, seed);
+    PlannerOptions geo = s.options;
+    geo.assignment = AssignmentMode::Geodesic;
+    Plan g = plan_scene(s, geo), p = plan_scene(s);
+    expect_valid(s, g, "geodesic");
+    if (stat(g, "exchanges") + stat(g, "buffer_moves") + stat(p, "exchanges") +
+                stat(p, "buffer_moves") + stat(g, "reroutes") + stat(p, "reroutes") ==
+            0 &&
+        g.status == PlanStatus::Ok && p.status == PlanStatus::Ok) {
+      EXPECT_LE(g.cost.push, p.cost.push * (1 + 1e-12)) << "seed " << seed;
+    }
+  }
+}
+
+TEST(Planner, DenseDiscRearrangementsAreSolvedOrHonestlyInfeasible) {
+  for (double density : {0.2, 0.3}) {
+    int ok = 0;
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      Scene s = generated("discs", 40, -1, seed, density);
+      Plan p = plan_scene(s);
+      expect_valid(s, p, "discs");
+      if (p.status == PlanStatus::Ok) {
+        ++ok;
+        EXPECT_LE(stat(p, "buffer_moves"), 2 * stat(p, "initial_fvs"));
+      } else {
+        EXPECT_FALSE(p.reasons.empty());
+      }
+    }
+    if (density == 0.2) {
+      EXPECT_GE(ok, 4);
+    }
+    RecordProperty("discs_ok_at_" + std::to_string(static_cast<int>(density * 100)), ok);
+  }
+}
+
+TEST(Planner, PushCostSurvivesQuarterTurnsMirrorsAndDyadicTranslations) {
+  auto transform = [](Scene s, auto f) {
+    for (auto& o : s.objects) o.at = f(o.at);
+    for (auto& d : s.destinations) d.at = f(d.at);
+    for (auto& ob : s.obstacles) {
+      for (auto& q : ob.polygon) q = f(q);
+      if (ob.polygon.size() >= 3) {
+        double a = 0;
+        for (size_t i = 0; i < ob.polygon.size(); ++i) {
+          const Point &p = ob.polygon[i], &q = ob.polygon[(i + 1) % ob.polygon.size()];
+          a += p.x * q.y - q.x * p.y;
+        }
+        if (a < 0) std::reverse(ob.polygon.begin(), ob.polygon.end());
+      }
+    }
+    return s;
+  };
+  int compared = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    Scene s = generated(seed % 2 ? "uniform" : "cups", 25, 6, seed);
+    Plan base = plan_scene(s);
+    ASSERT_EQ(base.status, PlanStatus::Ok);
+    std::vector<Scene> variants{transform(s,
+                                          [](Point p) {
+                                            return Point{-p.y, p.x};
+                                          }),
+                                transform(s,
+                                          [](Point p) {
+                                            return Point{-p.x, p.y};
+                                          }),
+                                transform(s, [](Point p) {
+                                  return Point{p.x + 4096, p.y - 1024};
+                                })};
+    for (const Scene& v : variants) {
+      Plan q = plan_scene(v);
+      expect_valid(v, q, "variant");
+      EXPECT_NEAR(q.cost.push, base.cost.push, 1e-12 * base.cost.push) << "seed " << seed;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 12);
+}
