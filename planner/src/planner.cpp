@@ -71,6 +71,10 @@ geometry::Box box_of(const Polyline& path) {
 }
 
 enum class Entry : std::uint8_t { Unknown, Direct, Detour, Forbidden };
+constexpr size_t kPretested = 8;    // nearest objects tested per destination before solving
+constexpr size_t kLookahead = 128;  // cheapest alternatives tested when a used edge is blocked
+// (measured on the 1000 x 1000 reference scene: 16 -> 1.6 s, 64 -> 0.86 s, 128 -> 0.78 s,
+// 256 -> 0.79 s; the tests trade re-solves for cheap safe-segment queries)
 
 // One object type's assignment problem: rows are destinations, columns usable objects.
 struct TypeProblem {
@@ -196,6 +200,28 @@ void Pipeline::solve_lazily(TypeProblem& tp, bool geodesic) {
   const int nd = static_cast<int>(tp.dests.size()), no = static_cast<int>(tp.objs.size());
   if (nd == 0) return;
   std::vector<std::pair<double, int>> lookahead;
+  if (!tp.solver) {
+    // Before the first (cold) solve, test each destination's nearest few objects: most of the
+    // edges an optimal assignment uses are among them, and a blocked edge known now costs
+    // nothing, where found later it costs a warm re-solve.
+    auto t = Clock::now();
+    std::vector<std::pair<double, int>> nearest;
+    for (int r = 0; r < nd; ++r) {
+      nearest.clear();
+      for (int c = 0; c < no; ++c)
+        if (tp.entry[tp.idx(r, c)] == Entry::Unknown) nearest.push_back({tp.cost[tp.idx(r, c)], c});
+      const size_t keep = std::min<size_t>(nearest.size(), kPretested);
+      std::partial_sort(nearest.begin(), nearest.begin() + keep, nearest.end());
+      for (size_t q = 0; q < keep; ++q) {
+        size_t k = tp.idx(r, nearest[q].second);
+        if (safe(s_.objects[tp.objs[nearest[q].second]].at, s_.destinations[tp.dests[r]].at))
+          tp.entry[k] = Entry::Direct;
+        else if (!geodesic)
+          tp.entry[k] = Entry::Forbidden, tp.cost[k] = matching::kForbidden;
+      }
+    }
+    direct_ms_ += ms_since(t);
+  }
   while (true) {
     auto t = Clock::now();
     if (!tp.solver)
@@ -232,7 +258,7 @@ void Pipeline::solve_lazily(TypeProblem& tp, bool geodesic) {
           if (tp.entry[kj] == Entry::Unknown)
             lookahead.push_back({tp.cost[kj] - a.row_potential[r] - a.col_potential[j], j});
         }
-        const size_t keep = std::min<size_t>(lookahead.size(), 16);
+        const size_t keep = std::min<size_t>(lookahead.size(), kLookahead);
         std::partial_sort(lookahead.begin(), lookahead.begin() + keep, lookahead.end());
         for (size_t q = 0; q < keep; ++q) {
           size_t kj = tp.idx(r, lookahead[q].second);

@@ -30,13 +30,6 @@ geometry::Box box_of(const Polyline& p) {
   return b;
 }
 
-bool boxes_near(const geometry::Box& a, const geometry::Box& b, double gap) {
-  double g = gap * (1 + 1e-9) + 1e-12 * (std::fabs(a.min.x) + std::fabs(a.max.x) +
-                                         std::fabs(a.min.y) + std::fabs(a.max.y));
-  return !(a.min.x - b.max.x > g || b.min.x - a.max.x > g || a.min.y - b.max.y > g ||
-           b.min.y - a.max.y > g);
-}
-
 // Where an object rests, and between which of its pushes (-1: the start / forever).
 struct Rest {
   Point at;
