@@ -41,10 +41,12 @@ double dummy_cost_for(const CostMatrix& m) {
 struct IncrementalAssignment::State {
   static constexpr int kSlack = -2;
   std::size_t n = 0, m = 0;
-  std::vector<double> c;
-  double dummy = 0;  // <= 0: no dummies
+  std::vector<double> owned;  // the costs, when this solver owns them
+  const double* c = nullptr;  // the costs read by the searches (owned, or the caller's)
+  double dummy = 0;           // <= 0: no dummies
   double slack = 0;
   bool started = false;
+  bool edited = false;
   std::size_t searches = 0;
   std::vector<double> u, v, shortest;
   std::vector<int> row_of, col_of, pred, remaining, final_cols, scanned_rows;
@@ -58,7 +60,7 @@ struct IncrementalAssignment::State {
 
   void greedy_start() {
     for (std::size_t r = 0; r < n; ++r) {
-      const double* row = c.data() + r * m;
+      const double* row = c + r * m;
       double best = dummy > 0 ? dummy : kForbidden;
       int arg = dummy > 0 ? static_cast<int>(m + r) : -1;
       for (std::size_t j = 0; j < m; ++j)
@@ -73,6 +75,7 @@ struct IncrementalAssignment::State {
     int j = col_of[r];
     if (j < 0) return;
     col_of[r] = -1, row_of[j] = -1;
+    edited = true;  // a freed column may sit below the slack level
   }
 
   void change_cost(std::size_t r, std::size_t j, double value) {
@@ -104,30 +107,43 @@ struct IncrementalAssignment::State {
     while (sink < 0) {
       double lowest = kForbidden;
       std::size_t index = t;
+      // Ties go to the first free column in scan order, so that paths stay short and results
+      // are deterministic.
+      bool lowest_free = false;
       if (scan_row) {
         scanned_rows.push_back(static_cast<int>(i));
-        if (dummy > 0 && !pooled[m + i])
-          pooled[m + i] = 1, remaining[num_remaining++] = static_cast<int>(m + i);
-        const double* row = c.data() + i * m;
+        const double* row = c + i * m;
         const double base = min_val - u[i];
-        const int own_dummy = static_cast<int>(m + i);
-        for (std::size_t k = 0; k < num_remaining; ++k) {
-          const int j = remaining[k];
-          const double cij =
-              j < static_cast<int>(m) ? row[j] : (j == own_dummy ? dummy : kForbidden);
-          const double r = base + cij - v[j];
-          if (r < shortest[j]) pred[j] = static_cast<int>(i), shortest[j] = r;
-          // Ties go to a free column, so that paths stay short; the scan order is fixed.
-          if (shortest[j] < lowest || (shortest[j] == lowest && row_of[j] < 0 && index < t &&
-                                       row_of[remaining[index]] >= 0))
-            lowest = shortest[j], index = k;
+        if (dummy > 0) {
+          if (!pooled[m + i])
+            pooled[m + i] = 1, remaining[num_remaining++] = static_cast<int>(m + i);
+          const int own_dummy = static_cast<int>(m + i);
+          for (std::size_t k = 0; k < num_remaining; ++k) {
+            const int j = remaining[k];
+            const double cij =
+                j < static_cast<int>(m) ? row[j] : (j == own_dummy ? dummy : kForbidden);
+            double sj = shortest[j];
+            const double r = base + cij - v[j];
+            if (r < sj) pred[j] = static_cast<int>(i), shortest[j] = sj = r;
+            if (sj < lowest || (sj == lowest && !lowest_free && row_of[j] < 0))
+              lowest = sj, index = k, lowest_free = row_of[j] < 0;
+          }
+        } else {
+          for (std::size_t k = 0; k < num_remaining; ++k) {
+            const int j = remaining[k];
+            double sj = shortest[j];
+            const double r = base + row[j] - v[j];
+            if (r < sj) pred[j] = static_cast<int>(i), shortest[j] = sj = r;
+            if (sj < lowest || (sj == lowest && !lowest_free && row_of[j] < 0))
+              lowest = sj, index = k, lowest_free = row_of[j] < 0;
+          }
         }
       } else {
         for (std::size_t k = 0; k < num_remaining; ++k) {
           const int j = remaining[k];
-          if (shortest[j] < lowest || (shortest[j] == lowest && row_of[j] < 0 && index < t &&
-                                       row_of[remaining[index]] >= 0))
-            lowest = shortest[j], index = k;
+          const double sj = shortest[j];
+          if (sj < lowest || (sj == lowest && !lowest_free && row_of[j] < 0))
+            lowest = sj, index = k, lowest_free = row_of[j] < 0;
         }
       }
       if (index == t || lowest == kForbidden) return false;  // potentials untouched: still valid
@@ -184,14 +200,27 @@ struct IncrementalAssignment::State {
 };
 
 IncrementalAssignment::IncrementalAssignment(CostMatrix costs, AssignmentMode mode)
+    : IncrementalAssignment(std::move(costs), mode, nullptr) {}
+
+IncrementalAssignment::IncrementalAssignment(const CostMatrix* borrowed, AssignmentMode mode)
+    : IncrementalAssignment(CostMatrix{}, mode, borrowed) {}
+
+IncrementalAssignment::IncrementalAssignment(CostMatrix costs, AssignmentMode mode,
+                                             const CostMatrix* borrowed)
     : state_(std::make_unique<State>()) {
-  check_entries(costs);
-  if (mode == AssignmentMode::Full && costs.rows > costs.cols)
+  const CostMatrix& m = borrowed ? *borrowed : costs;
+  check_entries(m);
+  if (mode == AssignmentMode::Full && m.rows > m.cols)
     throw std::invalid_argument("IncrementalAssignment in Full mode needs rows <= cols");
   State& s = *state_;
-  s.n = costs.rows, s.m = costs.cols;
-  s.dummy = mode == AssignmentMode::Maximum ? dummy_cost_for(costs) : 0;
-  s.c = std::move(costs.cost);
+  s.n = m.rows, s.m = m.cols;
+  s.dummy = mode == AssignmentMode::Maximum ? dummy_cost_for(m) : 0;
+  if (borrowed) {
+    s.c = borrowed->cost.data();  // read in place until an edit copies it
+  } else {
+    s.owned = std::move(costs.cost);
+    s.c = s.owned.data();
+  }
   const std::size_t total = s.m + (s.dummy > 0 ? s.n : 0);
   s.u.assign(s.n, 0), s.v.assign(total, 0), s.shortest.assign(total, 0);
   s.row_of.assign(total, -1), s.col_of.assign(s.n, -1), s.pred.assign(total, -1);
@@ -219,7 +248,9 @@ void IncrementalAssignment::set_cost(std::size_t r, std::size_t c, double value)
     if (s.started)
       for (std::size_t r2 = 0; r2 < s.n; ++r2) s.change_cost(r2, s.m + r2, s.dummy);
   }
-  double& slot = s.c[r * s.m + c];
+  if (s.owned.empty() && s.n * s.m > 0)
+    s.owned.assign(s.c, s.c + s.n * s.m), s.c = s.owned.data();  // copy on write
+  double& slot = s.owned[r * s.m + c];
   if (slot == value) return;
   slot = value;
   s.change_cost(r, c, value);
@@ -232,9 +263,14 @@ Assignment IncrementalAssignment::solve() {
     s.started = true;
     if (s.m > 0) s.greedy_start();
   }
-  std::size_t free_rows = 0, truly_free = 0;
+  // Truly free columns (free, below the slack level) only come from edits; a cold solve has none.
+  auto count_truly_free = [&s] {
+    std::size_t k = 0;
+    for (std::size_t j = 0; j < s.total(); ++j) k += s.row_of[j] < 0 && s.v[j] < s.slack;
+    return k;
+  };
+  std::size_t free_rows = 0, truly_free = s.edited ? count_truly_free() : 0;
   for (std::size_t r = 0; r < s.n; ++r) free_rows += s.col_of[r] < 0;
-  for (std::size_t j = 0; j < s.total(); ++j) truly_free += s.row_of[j] < 0 && s.v[j] < s.slack;
   for (std::size_t r = 0; r < s.n; ++r) {
     if (s.col_of[r] >= 0) continue;
     // With as many truly free columns as free rows, every other free column is held by a slack
@@ -247,15 +283,15 @@ Assignment IncrementalAssignment::solve() {
       return out;
     }
     --free_rows;
-    truly_free = 0;
-    for (std::size_t j = 0; j < s.total(); ++j) truly_free += s.row_of[j] < 0 && s.v[j] < s.slack;
+    if (truly_free > 0) truly_free = count_truly_free();
   }
+  s.edited = false;
   out.col_of_row.assign(s.n, -1), out.row_of_col.assign(s.m, -1);
   for (std::size_t r = 0; r < s.n; ++r) {
     const int c = s.col_of[r];
     if (c < 0 || static_cast<std::size_t>(c) >= s.m) continue;  // a dummy: uncovered
     out.col_of_row[r] = c, out.row_of_col[c] = static_cast<int>(r);
-    out.cost += s.c[r * s.m + c];
+    out.cost += s.c[r * s.m + static_cast<std::size_t>(c)];
     ++out.matched;
   }
   // Shift to the usual rectangular duals (free columns at 0, every v <= 0); sums are unchanged.
@@ -287,7 +323,7 @@ Assignment solve_assignment(const CostMatrix& costs, AssignmentMode mode) {
     }
     return a;
   }
-  return IncrementalAssignment(costs, mode).solve();
+  return IncrementalAssignment(&costs, mode).solve();  // reads the caller's matrix, no copy
 }
 
 }  // namespace nanoplan::matching

@@ -61,6 +61,9 @@ class IncrementalAssignment {
   std::size_t searches() const;
 
  private:
+  friend Assignment solve_assignment(const CostMatrix&, AssignmentMode);
+  IncrementalAssignment(const CostMatrix* borrowed, AssignmentMode mode);  // no copy until an edit
+  IncrementalAssignment(CostMatrix costs, AssignmentMode mode, const CostMatrix* borrowed);
   struct State;
   std::unique_ptr<State> state_;
 };
