@@ -16,7 +16,14 @@ endfunction()
 function(nanoplan_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra)
   if(NANOPLAN_SANITIZE)
-    target_compile_options(${target} PRIVATE -fsanitize=${NANOPLAN_SANITIZE} -fno-omit-frame-pointer)
-    target_link_options(${target} PUBLIC -fsanitize=${NANOPLAN_SANITIZE})
+    # UBSan's vptr check misfires on CGAL's intrusive arrangement lists (they cast list nodes to
+    # the derived face type); every other undefined-behaviour check stays on.
+    set(no_vptr "")
+    if(NANOPLAN_SANITIZE MATCHES "undefined")
+      set(no_vptr -fno-sanitize=vptr)
+    endif()
+    target_compile_options(${target} PRIVATE -fsanitize=${NANOPLAN_SANITIZE} ${no_vptr}
+                                             -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+    target_link_options(${target} PUBLIC -fsanitize=${NANOPLAN_SANITIZE} ${no_vptr})
   endif()
 endfunction()

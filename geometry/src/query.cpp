@@ -172,10 +172,13 @@ void CSpace::Impl::build_index() {
 template <class F>
 void CSpace::Impl::for_each_cell_on_segment(const Point& p, const Point& q, F&& f) const {
   if (nx == 0) return;
-  // Row by row, the cells the segment can touch, widened by one cell on each side so that
-  // rounding in this conservative walk can never drop a candidate.
+  // Row by row, the cells the segment can touch. Each range is widened by a hair far above the
+  // rounding of these few operations, so the walk can never drop a candidate; the exact
+  // predicates decide.
+  const double hair =
+      1e-9 * cell + 1e-12 * (std::fabs(p.x) + std::fabs(p.y) + std::fabs(q.x) + std::fabs(q.y));
   double ylo = std::min(p.y, q.y), yhi = std::max(p.y, q.y);
-  int r0 = std::max(cell_y(ylo) - 1, 0), r1 = std::min(cell_y(yhi) + 1, ny - 1);
+  int r0 = cell_y(ylo - hair), r1 = cell_y(yhi + hair);
   double dy = q.y - p.y, dx = q.x - p.x;
   for (int r = r0; r <= r1; ++r) {
     double xa, xb;
@@ -186,8 +189,12 @@ void CSpace::Impl::for_each_cell_on_segment(const Point& p, const Point& q, F&& 
       double ta = (ya - p.y) / dy, tb = (yb - p.y) / dy;
       xa = p.x + ta * dx, xb = p.x + tb * dx;
       if (xa > xb) std::swap(xa, xb);
+      // A steep segment's x moves fast with y: widen by what a hair of y is worth in x.
+      double slack = hair * (1 + std::fabs(dx / dy));
+      xa = std::max(xa - slack, std::min(p.x, q.x) - hair),
+      xb = std::min(xb + slack, std::max(p.x, q.x) + hair);
     }
-    int c0 = std::max(0, cell_x(xa) - 1), c1 = std::min(nx - 1, cell_x(xb) + 1);
+    int c0 = cell_x(xa - hair), c1 = cell_x(xb + hair);
     for (int c = c0; c <= c1; ++c) f(static_cast<size_t>(r) * nx + c);
   }
 }

@@ -589,7 +589,7 @@ PlanStages Pipeline::run() {
         {"disconnected", "cannot be reached by any usable object of their type"},
         {"too_few", "lack an object: too few usable objects of their type can reach them"},
         {"crowded", "lie closer than the interference distance to another destination"},
-        {"cycle", "are pushed on a precedence cycle the planner could not break"},
+        {"cycle", "wait on a precedence cycle the planner could not break"},
         {"gave_up", "hit a planner limit (path search or repair rounds)"}};
     std::ostringstream m;
     bool first = true;

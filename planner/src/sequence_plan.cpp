@@ -228,7 +228,11 @@ SequenceResult sequence_pushes(const SequenceContext& ctx, std::vector<PlannedPu
 
   if (ctx.resolve_cycles) {
     int trials = 0;
-    for (int iter = 0; iter < 200; ++iter) {
+    // A deterministic work budget: each trial rebuilds the precedence graph, so the number of
+    // trials bounds the time; cycles that survive it are reported, never hidden.
+    const int budget = std::max(200, 200000 / std::max<int>(1, static_cast<int>(pushes.size())));
+    int builds = 0;
+    for (int iter = 0; iter < 200 && builds < budget; ++iter) {
       auto comps = sequencing::cyclic_components(g.pg);
       if (comps.empty()) break;
       int cyclic = 0;
@@ -237,8 +241,8 @@ SequenceResult sequence_pushes(const SequenceContext& ctx, std::vector<PlannedPu
       // 1. Exchange: objects of one type are interchangeable; swap two destinations on a cycle.
       for (const auto& comp : comps) {
         if (progress) break;
-        for (size_t x = 0; x < comp.size() && !progress && trials < 400; ++x)
-          for (size_t y = x + 1; y < comp.size() && !progress && trials < 400; ++y) {
+        for (size_t x = 0; x < comp.size() && !progress && trials < 400 && builds < budget; ++x)
+          for (size_t y = x + 1; y < comp.size() && !progress && trials < 400 && builds < budget; ++y) {
             PlannedPush &a = pushes[comp[x]], &b = pushes[comp[y]];
             if (a.destination < 0 || b.destination < 0 || a.object == b.object) continue;
             if (s.objects[a.object].type != s.objects[b.object].type) continue;
@@ -250,6 +254,7 @@ SequenceResult sequence_pushes(const SequenceContext& ctx, std::vector<PlannedPu
             trial[comp[x]].path = *pa, trial[comp[x]].destination = b.destination;
             trial[comp[y]].path = *pb, trial[comp[y]].destination = a.destination;
             Graph tg = builder.build(trial);
+            ++builds;
             if (!tg.conflicts.empty() || Builder::cyclic_nodes(tg) >= cyclic) continue;
             pushes.swap(trial);
             g = std::move(tg);
@@ -262,12 +267,15 @@ SequenceResult sequence_pushes(const SequenceContext& ctx, std::vector<PlannedPu
       // graph has fewer pushes on cycles and disturbs no never-moved object.
       for (const auto& comp : comps) {
         for (int f : sequencing::feedback_vertex_set(g.pg, comp)) {
+          if (builds >= budget) break;
           for (auto& bp : builder.buffer_candidates(pushes, f, 12)) {
+            if (builds >= budget) break;
             std::vector<PlannedPush> trial = pushes;
             PlannedPush second{pushes[f].object, pushes[f].destination, bp.second};
             trial[f] = PlannedPush{pushes[f].object, -1, bp.first};
             trial.insert(trial.begin() + f + 1, second);
             Graph tg = builder.build(trial);
+            ++builds;
             if (!tg.conflicts.empty() || Builder::cyclic_nodes(tg) >= cyclic) continue;
             pushes.swap(trial);
             g = std::move(tg);
