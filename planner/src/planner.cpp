@@ -527,6 +527,17 @@ PlanStages Pipeline::run() {
     if (!found[0]) return std::nullopt;
     return found[0]->path;
   };
+  sc.find_path_avoiding =
+      [this](const Point& from, const Point& to,
+             const std::vector<std::pair<Point, double>>& avoid) -> std::optional<Polyline> {
+    std::vector<geometry::ObstacleShape> discs;
+    for (const auto& [at, radius] : avoid) discs.push_back({{at}, radius});
+    CSpace around = cs_->with_extra_obstacles(discs);
+    if (around.segment_is_safe(from, to)) return Polyline{from, to};
+    auto found = geometry::VisibilityGraph(around).shortest_paths(to, {from}, 1);
+    if (!found[0]) return std::nullopt;
+    return found[0]->path;
+  };
   detail::SequenceResult seq = detail::sequence_pushes(sc, std::move(planned));
   const double sequencing_ms = ms_since(t);
 
@@ -625,7 +636,7 @@ PlanStages Pipeline::run() {
                 {"safe_queries", double(safe_queries_)},
                 {"assignment_solves", double(assignment_solves_)},
                 {"repair_rounds", double(rounds)},
-                {"reroutes", double(reroutes_)},
+                {"reroutes", double(reroutes_ + seq.reroutes)},
                 {"cspace_ms", cspace_ms},
                 {"direct_graph_ms", direct_ms_},
                 {"assignment_ms", assign_ms_},

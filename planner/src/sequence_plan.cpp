@@ -242,7 +242,8 @@ SequenceResult sequence_pushes(const SequenceContext& ctx, std::vector<PlannedPu
       for (const auto& comp : comps) {
         if (progress) break;
         for (size_t x = 0; x < comp.size() && !progress && trials < 400 && builds < budget; ++x)
-          for (size_t y = x + 1; y < comp.size() && !progress && trials < 400 && builds < budget; ++y) {
+          for (size_t y = x + 1; y < comp.size() && !progress && trials < 400 && builds < budget;
+               ++y) {
             PlannedPush &a = pushes[comp[x]], &b = pushes[comp[y]];
             if (a.destination < 0 || b.destination < 0 || a.object == b.object) continue;
             if (s.objects[a.object].type != s.objects[b.object].type) continue;
@@ -263,10 +264,48 @@ SequenceResult sequence_pushes(const SequenceContext& ctx, std::vector<PlannedPu
           }
       }
       if (progress) continue;
-      // 2. Buffer moves for a minimum feedback vertex set: the first candidate spot whose trial
+      // 2. Reroute: send a push on a cycle around the resting places it passes too closely,
+      // which become discs of radius `interference` for this path only.
+      for (const auto& comp : comps) {
+        if (progress || !ctx.find_path_avoiding) break;
+        for (int f : comp) {
+          if (builds >= budget) break;
+          const PlannedPush& p = pushes[f];
+          std::vector<std::pair<Point, double>> avoid;
+          for (const Rest& r : builder.rests(pushes)) {
+            if (r.object == p.object) continue;
+            double lim = builder.interference(p.object, r.object);
+            // Neighbours touching the start or the end cannot be avoided by any path.
+            if (geometry::closer_than(r.at, {p.path.front()}, 1.25 * lim) ||
+                geometry::closer_than(r.at, {p.path.back()}, 1.25 * lim))
+              continue;
+            if (geometry::disturbs(r.at, p.path, lim)) avoid.push_back({r.at, lim});
+          }
+          if (avoid.empty()) continue;
+          auto around = ctx.find_path_avoiding(p.path.front(), p.path.back(), avoid);
+          if (!around) continue;
+          std::vector<PlannedPush> trial = pushes;
+          trial[f].path = *around;
+          Graph tg = builder.build(trial);
+          ++builds;
+          if (!tg.conflicts.empty() || Builder::cyclic_nodes(tg) >= cyclic) continue;
+          pushes.swap(trial);
+          g = std::move(tg);
+          ++res.reroutes;
+          progress = true;
+          break;
+        }
+      }
+      if (progress) continue;
+      // 3. Buffer moves for a minimum feedback vertex set: the first candidate spot whose trial
       // graph has fewer pushes on cycles and disturbs no never-moved object.
       for (const auto& comp : comps) {
-        for (int f : sequencing::feedback_vertex_set(g.pg, comp)) {
+        // The minimum feedback vertex set first; when none of its pushes has a workable spot,
+        // the component's other pushes.
+        std::vector<int> order = sequencing::feedback_vertex_set(g.pg, comp);
+        for (int v : comp)
+          if (std::find(order.begin(), order.end(), v) == order.end()) order.push_back(v);
+        for (int f : order) {
           if (builds >= budget) break;
           for (auto& bp : builder.buffer_candidates(pushes, f, 12)) {
             if (builds >= budget) break;

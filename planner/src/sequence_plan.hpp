@@ -25,6 +25,11 @@ struct SequenceContext {
   const geometry::CSpace* cspace = nullptr;
   /// A safe path from `from` to `to` (straight when possible), or none.
   std::function<std::optional<geometry::Polyline>(const Point& from, const Point& to)> find_path;
+  /// A safe path from `from` to `to` that keeps each avoided point farther than its radius (the
+  /// points become discs for this path only), or none.
+  std::function<std::optional<geometry::Polyline>(const Point& from, const Point& to,
+                                                  const std::vector<std::pair<Point, double>>& avoid)>
+      find_path_avoiding;
   bool resolve_cycles = true;
 };
 
@@ -36,6 +41,7 @@ struct SequenceResult {
   bool ok = true;
   int initial_fvs = 0;   ///< feedback vertex set size of the graph as first built
   int exchanges = 0;     ///< destination swaps kept
+  int reroutes = 0;      ///< pushes sent around the resting places they disturbed
   int buffer_moves = 0;  ///< temporary moves added
   std::size_t arcs = 0;  ///< precedence arcs of the final graph
 };

@@ -218,17 +218,16 @@ TEST(Planner, ADestinationOnAnotherPathAndAStartOnAnotherPathOrderThePushes) {
 }
 
 TEST(Planner, CyclesAreResolvedOrReportedWithTheirPushes) {
-  for (const char* name : {"two-cycle.json", "three-cycle.json"}) {
+  // Starts on each other's paths (two and three pushes), destinations on each other's paths,
+  // and a one-lane corridor where only a buffer move into a side pocket helps.
+  for (const char* name :
+       {"two-cycle.json", "three-cycle.json", "destination-cycle.json", "one-lane-pocket.json"}) {
     Scene s = load(name);
     Plan p = plan_scene(s);
     EXPECT_EQ(p.status, PlanStatus::Ok) << name << ": " << p.message;
-    EXPECT_GE(stat(p, "buffer_moves"), 1) << name;
     EXPECT_EQ(stat(p, "initial_fvs"), 1) << name;
+    EXPECT_GE(stat(p, "reroutes") + stat(p, "buffer_moves"), 1) << name;
     EXPECT_LE(stat(p, "buffer_moves"), 2 * stat(p, "initial_fvs")) << name;
-    bool has_buffer = false;
-    for (const auto& st : p.steps)
-      has_buffer = has_buffer || (st.kind == StepKind::Buffer && !st.destination);
-    EXPECT_TRUE(has_buffer);
     expect_valid(s, p, name);
     PlannerOptions off = s.options;
     off.resolve_cycles = false;
@@ -238,6 +237,20 @@ TEST(Planner, CyclesAreResolvedOrReportedWithTheirPushes) {
     EXPECT_NE(q.message.find("precedence cycle"), std::string::npos);
     expect_valid(s, q, name);
   }
+}
+
+TEST(Planner, ABufferMoveStepsAsideWhenNoDetourExists) {
+  Scene s = load("one-lane-pocket.json");
+  Plan p = plan_scene(s);
+  ASSERT_EQ(p.status, PlanStatus::Ok) << p.message;
+  EXPECT_EQ(stat(p, "reroutes"), 0);
+  EXPECT_EQ(stat(p, "buffer_moves"), 1);
+  ASSERT_EQ(p.steps.size(), 3u);
+  EXPECT_EQ(p.steps[0].kind, StepKind::Buffer);
+  EXPECT_FALSE(p.steps[0].destination.has_value());
+  EXPECT_EQ(p.steps[0].object, p.steps[2].object);  // the same object finishes later
+  EXPECT_EQ(p.steps[2].path.front(), p.steps[0].path.back());
+  expect_valid(s, p, "pocket");
 }
 
 TEST(Planner, PrmPlansTheCorridor) {
