@@ -18,8 +18,8 @@ namespace {
 using namespace nanoplan;
 
 const char* const kPlannerOptions[] = {
-    "max_arc_angle_deg", "assignment", "path_finder",   "seed",
-    "prm_max_samples",   "prm_growth", "repair_rounds", "resolve_cycles"};
+    "max_arc_angle_deg", "assignment",    "path_finder",    "seed", "prm_max_samples",
+    "prm_growth",        "repair_rounds", "resolve_cycles", "cost", "turn_penalty"};
 
 int run_plan(const std::string& scene_path, const std::string& out, const std::string& svg,
              const std::map<std::string, std::string>& overrides, bool progress) {

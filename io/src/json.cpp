@@ -252,6 +252,17 @@ void apply_option(PlannerOptions& o, const std::string& name, const std::string&
       o.resolve_cycles = false;
     else
       bad("resolve_cycles must be true or false");
+  } else if (name == "cost") {
+    if (value == "length")
+      o.cost = CostKind::Length;
+    else if (value == "squared")
+      o.cost = CostKind::SquaredLength;
+    else if (value == "turns")
+      o.cost = CostKind::LengthPlusTurns;
+    else
+      bad("cost must be \"length\", \"squared\" or \"turns\", got \"" + value + "\"");
+  } else if (name == "turn_penalty") {
+    o.turn_penalty = to_double(-1e-300, 1e15);
   } else {
     bad("unknown option \"" + name + "\"");
   }

@@ -27,9 +27,6 @@ using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
 }
-double dist(const Point& a, const Point& b) {
-  return std::hypot(a.x - b.x, a.y - b.y);
-}
 
 // Points sorted by x, for "which of these lie near this box" queries.
 class PointIndex {
@@ -126,6 +123,19 @@ class Pipeline {
     }
     return *vg_;
   }
+  // The pluggable push cost. Its value on the straight segment is a lower bound of its value on
+  // every safe path between the same points, which keeps the lazy edge tests exact.
+  double cost_of(const Polyline& path) const {
+    double len = geometry::path_length(path);
+    switch (o_.cost) {
+      case CostKind::SquaredLength:
+        return len * len;
+      case CostKind::LengthPlusTurns:
+        return len + o_.turn_penalty * static_cast<double>(path.size() > 2 ? path.size() - 2 : 0);
+      default:
+        return len;
+    }
+  }
   bool safe(const Point& a, const Point& b) {
     ++safe_queries_;
     return cs_->segment_is_safe(a, b);
@@ -161,9 +171,9 @@ void Pipeline::search_row(TypeProblem& tp, int r, const std::vector<char>* taken
     size_t k = tp.idx(r, c);
     if (tp.banned[k]) return;
     if (fp.path.size() <= 2) {
-      tp.entry[k] = Entry::Direct, tp.set_cost(k, dist(d, targets[c]));
+      tp.entry[k] = Entry::Direct, tp.set_cost(k, cost_of(Polyline{targets[c], d}));
     } else {
-      tp.entry[k] = Entry::Detour, tp.set_cost(k, fp.length);
+      tp.entry[k] = Entry::Detour, tp.set_cost(k, cost_of(fp.path));
       tp.path[k] = static_cast<int>(detours_.size());
       detours_.push_back(fp.path);
     }
@@ -387,7 +397,7 @@ bool Pipeline::repair_round(int round) {
         });
         if (!still_bad) {
           tp.entry[k] = found[0]->path.size() > 2 ? Entry::Detour : Entry::Direct;
-          tp.set_cost(k, found[0]->length);
+          tp.set_cost(k, cost_of(found[0]->path));
           tp.path[k] = static_cast<int>(detours_.size());
           detours_.push_back(found[0]->path);
           ++reroutes_;
@@ -470,7 +480,7 @@ PlanStages Pipeline::run() {
     for (size_t r = 0; r < nd; ++r)
       for (size_t c = 0; c < no; ++c)
         tp.cost[tp.idx(static_cast<int>(r), static_cast<int>(c))] =
-            dist(s_.destinations[tp.dests[r]].at, s_.objects[tp.objs[c]].at);
+            cost_of(Polyline{s_.objects[tp.objs[c]].at, s_.destinations[tp.dests[r]].at});
     assign_type(tp, true);
   }
   say("assignment: " + std::to_string(assignment_solves_) + " solves, " +

@@ -147,6 +147,37 @@ TEST(Planner, WithoutObstaclesThePushCostIsTheOptimalAssignment) {
   EXPECT_GE(compared, 15);
 }
 
+TEST(Planner, SquaredLengthCostMinimisesTheSumOfSquares) {
+  int compared = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    GenerateOptions g = default_generate_options();
+    g.objects = 6, g.destinations = 4, g.obstacles = 0, g.seed = seed, g.size = 100;
+    Scene s = generate_scene(g);
+    PlannerOptions o = s.options;
+    o.cost = CostKind::SquaredLength;
+    Plan p = plan_scene(s, o);
+    expect_valid(s, p, "squared");
+    if (stat(p, "exchanges") + stat(p, "buffer_moves") + stat(p, "reroutes") +
+            stat(p, "repair_rounds") >
+        0)
+      continue;
+    double mine = 0;
+    for (const auto& st : p.steps) mine += std::pow(geometry::path_length(st.path), 2);
+    std::vector<int> idx{0, 1, 2, 3, 4, 5};
+    double best = INFINITY;
+    do {
+      double c = 0;
+      for (int d = 0; d < 4; ++d)
+        c += std::pow(s.objects[idx[d]].at.x - s.destinations[d].at.x, 2) +
+             std::pow(s.objects[idx[d]].at.y - s.destinations[d].at.y, 2);
+      best = std::min(best, c);
+    } while (std::next_permutation(idx.begin(), idx.end()));
+    EXPECT_NEAR(mine, best, 1e-9 * best) << "seed " << seed;
+    ++compared;
+  }
+  EXPECT_GE(compared, 10);
+}
+
 TEST(Planner, WithDirectPathsEverywhereThePushCostIsTheSafeDirectOptimum) {
   int compared = 0;
   for (std::uint64_t seed = 1; seed <= 12; ++seed) {

@@ -41,6 +41,8 @@ class InputError : public std::runtime_error {
 
 /// Which assignment strategy the planner uses.
 enum class AssignmentMode { Paper, Geodesic };
+/// How a push is costed in the assignment.
+enum class CostKind { Length, SquaredLength, LengthPlusTurns };
 /// Which path finder produces detours.
 enum class PathFinderKind { Visibility, Prm };
 
@@ -54,12 +56,22 @@ struct PlannerOptions {
   double prm_growth;           ///< PRM: factor by which the sampling neighbourhood grows
   int repair_rounds;           ///< bound on the never-moved-object repair loop
   bool resolve_cycles;         ///< break precedence cycles (exchange, reroute, buffer)
+  CostKind cost;               ///< length, squared length, or length plus a penalty per turn
+  double turn_penalty;         ///< added per turn of a detour when cost is LengthPlusTurns
 };
 
 /// The documented defaults of every planner option.
 inline PlannerOptions default_planner_options() {
-  return PlannerOptions{22.5, AssignmentMode::Paper, PathFinderKind::Visibility, 1, 4000, 1.6, 8,
-                        true};
+  return PlannerOptions{22.5,
+                        AssignmentMode::Paper,
+                        PathFinderKind::Visibility,
+                        1,
+                        4000,
+                        1.6,
+                        8,
+                        true,
+                        CostKind::Length,
+                        0.0};
 }
 
 /// An object type with its radius.
