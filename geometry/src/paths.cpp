@@ -82,7 +82,8 @@ std::vector<std::optional<FoundPath>> VisibilityGraph::shortest_paths(
   queue.push({0.0, src});
   std::size_t found = 0;
   while (!queue.empty() && found < max_targets) {
-    auto [dx, x] = queue.top();
+    const double dx = queue.top().first;
+    const int x = queue.top().second;
     queue.pop();
     if (settled[x]) continue;
     settled[x] = 1;
