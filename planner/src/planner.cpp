@@ -58,15 +58,6 @@ class PointIndex {
   std::vector<Item> items_;
 };
 
-geometry::Box box_of(const Polyline& path) {
-  geometry::Box b{{INFINITY, INFINITY}, {-INFINITY, -INFINITY}};
-  for (const Point& p : path) {
-    b.min.x = std::min(b.min.x, p.x), b.min.y = std::min(b.min.y, p.y);
-    b.max.x = std::max(b.max.x, p.x), b.max.y = std::max(b.max.y, p.y);
-  }
-  return b;
-}
-
 enum class Entry : std::uint8_t { Unknown, Direct, Detour, Forbidden };
 constexpr size_t kPretested = 8;    // nearest objects tested per destination before solving
 constexpr size_t kLookahead = 128;  // cheapest alternatives tested when a used edge is blocked
@@ -366,7 +357,7 @@ bool Pipeline::repair_round(int round) {
   std::map<std::string, std::optional<CSpace>> avoid_space;  // per pushed type
   for (const auto& p : pushes) {
     bool bad = false;
-    unmoved.near(box_of(p.path), max_interference, [&](int u) {
+    unmoved.near(geometry::bounding_box(p.path), max_interference, [&](int u) {
       if (!bad && geometry::disturbs(s_.objects[u].at, p.path, interference(p.object, u)))
         bad = true;
     });
@@ -390,7 +381,7 @@ bool Pipeline::repair_round(int round) {
           g.shortest_paths(s_.destinations[p.destination].at, {s_.objects[p.object].at}, 1);
       if (found[0]) {
         bool still_bad = false;
-        unmoved.near(box_of(found[0]->path), max_interference, [&](int u) {
+        unmoved.near(geometry::bounding_box(found[0]->path), max_interference, [&](int u) {
           if (!still_bad &&
               geometry::disturbs(s_.objects[u].at, found[0]->path, interference(p.object, u)))
             still_bad = true;

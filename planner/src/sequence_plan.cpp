@@ -21,15 +21,6 @@ double dist(const Point& a, const Point& b) {
   return std::hypot(a.x - b.x, a.y - b.y);
 }
 
-geometry::Box box_of(const Polyline& p) {
-  geometry::Box b{{INFINITY, INFINITY}, {-INFINITY, -INFINITY}};
-  for (const Point& q : p) {
-    b.min.x = std::min(b.min.x, q.x), b.min.y = std::min(b.min.y, q.y);
-    b.max.x = std::max(b.max.x, q.x), b.max.y = std::max(b.max.y, q.y);
-  }
-  return b;
-}
-
 // Where an object rests, and between which of its pushes (-1: the start / forever).
 struct Rest {
   Point at;
@@ -81,7 +72,7 @@ class Builder {
     std::vector<char> conflict(pushes.size(), 0);
     for (size_t i = 0; i < pushes.size(); ++i) {
       const PlannedPush& p = pushes[i];
-      geometry::Box b = box_of(p.path);
+      geometry::Box b = geometry::bounding_box(p.path);
       double m = max_i_ * (1 + 1e-9) + 1e-12 * (std::fabs(b.min.x) + std::fabs(b.max.x)) + 1e-300;
       auto it = std::lower_bound(by_x.begin(), by_x.end(), b.min.x - m,
                                  [&](size_t r, double x) { return rs[r].at.x < x; });
@@ -238,6 +229,17 @@ SequenceResult sequence_pushes(const SequenceContext& ctx, std::vector<PlannedPu
       int cyclic = 0;
       for (const auto& c : comps) cyclic += static_cast<int>(c.size());
       bool progress = false;
+      // Keeps a trial when its graph has fewer pushes on cycles and disturbs no never-moved
+      // object; counts toward the budget either way.
+      auto accept = [&](std::vector<PlannedPush>& trial, int& counter) {
+        Graph tg = builder.build(trial);
+        ++builds;
+        if (!tg.conflicts.empty() || Builder::cyclic_nodes(tg) >= cyclic) return false;
+        pushes.swap(trial);
+        g = std::move(tg);
+        ++counter;
+        return progress = true;
+      };
       // 1. Exchange: objects of one type are interchangeable; swap two destinations on a cycle.
       for (const auto& comp : comps) {
         if (progress) break;
@@ -254,13 +256,7 @@ SequenceResult sequence_pushes(const SequenceContext& ctx, std::vector<PlannedPu
             std::vector<PlannedPush> trial = pushes;
             trial[comp[x]].path = *pa, trial[comp[x]].destination = b.destination;
             trial[comp[y]].path = *pb, trial[comp[y]].destination = a.destination;
-            Graph tg = builder.build(trial);
-            ++builds;
-            if (!tg.conflicts.empty() || Builder::cyclic_nodes(tg) >= cyclic) continue;
-            pushes.swap(trial);
-            g = std::move(tg);
-            ++res.exchanges;
-            progress = true;
+            accept(trial, res.exchanges);
           }
       }
       if (progress) continue;
@@ -286,14 +282,7 @@ SequenceResult sequence_pushes(const SequenceContext& ctx, std::vector<PlannedPu
           if (!around) continue;
           std::vector<PlannedPush> trial = pushes;
           trial[f].path = *around;
-          Graph tg = builder.build(trial);
-          ++builds;
-          if (!tg.conflicts.empty() || Builder::cyclic_nodes(tg) >= cyclic) continue;
-          pushes.swap(trial);
-          g = std::move(tg);
-          ++res.reroutes;
-          progress = true;
-          break;
+          if (accept(trial, res.reroutes)) break;
         }
       }
       if (progress) continue;
@@ -313,14 +302,7 @@ SequenceResult sequence_pushes(const SequenceContext& ctx, std::vector<PlannedPu
             PlannedPush second{pushes[f].object, pushes[f].destination, bp.second};
             trial[f] = PlannedPush{pushes[f].object, -1, bp.first};
             trial.insert(trial.begin() + f + 1, second);
-            Graph tg = builder.build(trial);
-            ++builds;
-            if (!tg.conflicts.empty() || Builder::cyclic_nodes(tg) >= cyclic) continue;
-            pushes.swap(trial);
-            g = std::move(tg);
-            ++res.buffer_moves;
-            progress = true;
-            break;
+            if (accept(trial, res.buffer_moves)) break;
           }
           if (progress) break;
         }

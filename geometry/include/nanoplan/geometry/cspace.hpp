@@ -80,4 +80,7 @@ bool closer_than(const Point& o, const Polyline& path, double limit);
 /// Euclidean length of a polyline (double arithmetic).
 double path_length(const Polyline& path);
 
+/// The bounding box of a polyline's points. \pre path is not empty.
+Box bounding_box(const Polyline& path);
+
 }  // namespace nanoplan::geometry
