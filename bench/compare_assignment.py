@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """nanoplan's Hungarian solver against scipy.optimize.linear_sum_assignment on the very same
-instances (written by make_assignment_instances). Each time is the median of three solves,
-the solver call alone. Checks that the optima agree to 1e-9 relative, and that `nanoplan assign`
+instances (written by make_assignment_instances). Each time is the median of three solves (one
+at 5000 x 5000), the solver call alone. Checks that the optima agree to 1e-9 relative, and that `nanoplan assign`
 on the text format finds the same optimum for the smaller instances."""
 import json, os, subprocess, sys, tempfile, time
 
@@ -13,6 +13,8 @@ quick = os.environ.get("NANOPLAN_BENCH_QUICK") == "1"
 cases = []
 for family in ["uniform", "clustered", "lattice", "forbidden30"]:
     for d in ([100, 500, 1000] if quick else [100, 500, 1000, 2000, 5000]):
+        if d == 5000 and family == "lattice":
+            continue  # about three minutes per solver alone: keeps a full run near 15 minutes
         cases.append((family, d, d))
         if d <= 2500:
             cases.append((family, d, 2 * d))  # n = 2d: objects twice the destinations
@@ -28,11 +30,12 @@ for family, d, n in cases:
     raw = np.fromfile(binf, dtype=np.int64, count=2)
     m = np.fromfile(binf, dtype=np.float64, offset=16).reshape(int(raw[0]), int(raw[1]))
     times = []
-    for _ in range(3):
+    for _ in range(1 if d >= 5000 else 3):
         t0 = time.perf_counter()
         r, c = linear_sum_assignment(m)
         times.append(time.perf_counter() - t0)
     times.sort()
+    median = times[len(times) // 2]
     peer = float(m[r, c].sum())
     agree = abs(peer - ours["cost"]) <= 1e-9 * max(1.0, abs(peer))
     cli = ""
@@ -40,9 +43,9 @@ for family, d, n in cases:
         res = subprocess.run([os.path.join(bin_dir, "nanoplan"), "assign", txt], capture_output=True, text=True)
         cli_cost = json.loads(res.stdout)["cost"]
         cli = "yes" if abs(cli_cost - peer) <= 1e-9 * max(1.0, abs(peer)) else "NO"
-    rows.append((family, n, d, ours["seconds"], times[1], ours["seconds"] / times[1], agree, cli))
-    print(f"{family:12s} {n:5d} x {d:5d}  nanoplan {ours['seconds']:.4f} s  scipy {times[1]:.4f} s  "
-          f"ratio {ours['seconds'] / times[1]:.2f}  optima agree: {agree}", flush=True)
+    rows.append((family, n, d, ours["seconds"], median, ours["seconds"] / median, agree, cli))
+    print(f"{family:12s} {n:5d} x {d:5d}  nanoplan {ours['seconds']:.4f} s  scipy {median:.4f} s  "
+          f"ratio {ours['seconds'] / median:.2f}  optima agree: {agree}", flush=True)
     os.remove(binf)
     if os.path.exists(txt):
         os.remove(txt)

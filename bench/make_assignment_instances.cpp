@@ -46,13 +46,14 @@ int main(int argc, char** argv) {
   if (argc == 7) std::ofstream(argv[6]) << bench::matrix_text(m);
   std::vector<double> seconds;
   double cost = 0;
-  for (int rep = 0; rep < 3; ++rep) {
+  const int reps = m.rows * m.cols >= 25'000'000 ? 1 : 3;
+  for (int rep = 0; rep < reps; ++rep) {
     auto t0 = std::chrono::steady_clock::now();
     auto a = matching::solve_assignment(m);
     seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     cost = a.status == matching::AssignmentStatus::Ok ? a.cost : -1;
   }
   std::sort(seconds.begin(), seconds.end());
-  std::printf("{\"cost\": %.17g, \"seconds\": %.9f}\n", cost, seconds[1]);
+  std::printf("{\"cost\": %.17g, \"seconds\": %.9f}\n", cost, seconds[seconds.size() / 2]);
   return 0;
 }
