@@ -631,7 +631,6 @@ PlanStages Pipeline::run() {
                 {"buffer_moves", double(seq.buffer_moves)},
                 {"exchanges", double(seq.exchanges)},
                 {"initial_fvs", double(seq.initial_fvs)},
-                {"extra_push_length", plan.cost.push - assigned_push},
                 {"cspace_edges", double(cs_->edge_count())},
                 {"visibility_nodes", vg_ ? double(vg_->node_count()) : 0.0},
                 {"safe_queries", double(safe_queries_)},
@@ -644,6 +643,9 @@ PlanStages Pipeline::run() {
                 {"path_finding_ms", paths_ms_ + graph_ms_},
                 {"sequencing_ms", sequencing_ms},
                 {"planning_ms", ms_since(t_start)}};
+  // What resolving cycles cost in push length; only meaningful when every push is in the plan.
+  if (plan.status == PlanStatus::Ok)
+    plan.stats.push_back({"extra_push_length", plan.cost.push - assigned_push});
   out_.cspace = cs_->regions();
   return std::move(out_);
 }

@@ -10,7 +10,9 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 #include <string>
+#include <tuple>
 
 namespace nanoplan::detail {
 namespace {
@@ -61,6 +63,30 @@ class Builder {
     return out;
   }
 
+  // The arc (or conflict) that push i passing rest r too closely implies, if any.
+  void relate(const std::vector<PlannedPush>& pushes, int i, const Rest& r, Graph& g,
+              std::vector<char>& conflict) const {
+    const PlannedPush& p = pushes[i];
+    if (r.object == p.object || !geometry::disturbs(r.at, p.path, interference(p.object, r.object)))
+      return;
+    if (r.after < 0 && r.before < 0)
+      conflict[i] = 1;  // never moves
+    else if (r.after < 0)
+      g.pg.arcs.push_back({r.before, i});  // wait until it leaves
+    else if (r.before < 0)
+      g.pg.arcs.push_back({i, r.after});  // before it arrives
+    else
+      g.pg.arcs.push_back({r.before, i});  // after it leaves its buffer spot
+  }
+
+  static bool near_box(const geometry::Box& b, const Point& q, double margin) {
+    double m = margin * (1 + 1e-9) +
+               1e-12 * (std::fabs(b.min.x) + std::fabs(b.max.x) + std::fabs(b.min.y) +
+                        std::fabs(b.max.y)) +
+               1e-300;
+    return q.x >= b.min.x - m && q.x <= b.max.x + m && q.y >= b.min.y - m && q.y <= b.max.y + m;
+  }
+
   Graph build(const std::vector<PlannedPush>& pushes) const {
     Graph g;
     g.pg.nodes = static_cast<int>(pushes.size());
@@ -71,28 +97,50 @@ class Builder {
               [&](size_t a, size_t b) { return rs[a].at.x < rs[b].at.x; });
     std::vector<char> conflict(pushes.size(), 0);
     for (size_t i = 0; i < pushes.size(); ++i) {
-      const PlannedPush& p = pushes[i];
-      geometry::Box b = geometry::bounding_box(p.path);
+      geometry::Box b = geometry::bounding_box(pushes[i].path);
       double m = max_i_ * (1 + 1e-9) + 1e-12 * (std::fabs(b.min.x) + std::fabs(b.max.x)) + 1e-300;
       auto it = std::lower_bound(by_x.begin(), by_x.end(), b.min.x - m,
                                  [&](size_t r, double x) { return rs[r].at.x < x; });
-      for (; it != by_x.end() && rs[*it].at.x <= b.max.x + m; ++it) {
-        const Rest& r = rs[*it];
-        if (r.object == p.object || r.at.y < b.min.y - m || r.at.y > b.max.y + m) continue;
-        if (!geometry::disturbs(r.at, p.path, interference(p.object, r.object))) continue;
-        if (r.after < 0 && r.before < 0)
-          conflict[i] = 1;  // never moves
-        else if (r.after < 0)
-          g.pg.arcs.push_back({r.before, static_cast<int>(i)});  // wait until it leaves
-        else if (r.before < 0)
-          g.pg.arcs.push_back({static_cast<int>(i), r.after});  // before it arrives
-        else
-          g.pg.arcs.push_back({r.before, static_cast<int>(i)});  // after it leaves its buffer spot
-      }
+      for (; it != by_x.end() && rs[*it].at.x <= b.max.x + m; ++it)
+        if (near_box(b, rs[*it].at, max_i_))
+          relate(pushes, static_cast<int>(i), rs[*it], g, conflict);
     }
     for (const Rest& r : rs)
       if (r.after >= 0 && r.before >= 0)
         g.pg.arcs.push_back({r.after, r.before});  // an object's own order
+    for (size_t i = 0; i < pushes.size(); ++i)
+      if (conflict[i]) g.conflicts.push_back(static_cast<int>(i));
+    return g;
+  }
+
+  // The graph after pushes `changed` got new paths or destinations (same objects, same number
+  // of pushes): only arcs touching them can differ, so only those are recomputed.
+  Graph rebuild(const Graph& old, const std::vector<PlannedPush>& pushes,
+                const std::vector<int>& changed) const {
+    Graph g;
+    g.pg.nodes = old.pg.nodes;
+    std::vector<char> in_changed(pushes.size(), 0), object_changed(s_.objects.size(), 0);
+    for (int c : changed) in_changed[c] = 1, object_changed[pushes[c].object] = 1;
+    for (auto arc : old.pg.arcs)
+      if (!in_changed[arc.first] && !in_changed[arc.second]) g.pg.arcs.push_back(arc);
+    std::vector<char> conflict(pushes.size(), 0);
+    for (int c : old.conflicts)
+      if (!in_changed[c]) conflict[c] = 1;
+    std::vector<Rest> rs = rests(pushes);
+    for (int c : changed) {
+      geometry::Box b = geometry::bounding_box(pushes[c].path);
+      for (const Rest& r : rs)
+        if (near_box(b, r.at, max_i_)) relate(pushes, c, r, g, conflict);
+    }
+    std::vector<geometry::Box> boxes(pushes.size());
+    for (size_t i = 0; i < pushes.size(); ++i) boxes[i] = geometry::bounding_box(pushes[i].path);
+    for (const Rest& r : rs) {
+      if (!object_changed[r.object]) continue;
+      if (r.after >= 0 && r.before >= 0) g.pg.arcs.push_back({r.after, r.before});
+      for (size_t i = 0; i < pushes.size(); ++i)
+        if (!in_changed[i] && near_box(boxes[i], r.at, max_i_))
+          relate(pushes, static_cast<int>(i), r, g, conflict);
+    }
     for (size_t i = 0; i < pushes.size(); ++i)
       if (conflict[i]) g.conflicts.push_back(static_cast<int>(i));
     return g;
@@ -219,11 +267,16 @@ SequenceResult sequence_pushes(const SequenceContext& ctx, std::vector<PlannedPu
 
   if (ctx.resolve_cycles) {
     int trials = 0;
+    // (push, push, destination, destination) swaps already judged; the graph only changes
+    // when a trial is kept, and then the pair's destinations differ.
+    std::set<std::tuple<int, int, int, int>> tried;
     // A deterministic work budget: each trial rebuilds the precedence graph, so the number of
     // trials bounds the time; cycles that survive it are reported, never hidden.
-    const int budget = std::max(200, 200000 / std::max<int>(1, static_cast<int>(pushes.size())));
+    // An incremental rebuild (one or two pushes changed) counts one unit, a full one twenty.
+    const int budget =
+        20 * std::max(200, 200000 / std::max<int>(1, static_cast<int>(pushes.size())));
     int builds = 0;
-    for (int iter = 0; iter < 200 && builds < budget; ++iter) {
+    while (builds < budget) {  // each pass keeps one change or ends
       auto comps = sequencing::cyclic_components(g.pg);
       if (comps.empty()) break;
       int cyclic = 0;
@@ -231,9 +284,10 @@ SequenceResult sequence_pushes(const SequenceContext& ctx, std::vector<PlannedPu
       bool progress = false;
       // Keeps a trial when its graph has fewer pushes on cycles and disturbs no never-moved
       // object; counts toward the budget either way.
-      auto accept = [&](std::vector<PlannedPush>& trial, int& counter) {
-        Graph tg = builder.build(trial);
-        ++builds;
+      auto accept = [&](std::vector<PlannedPush>& trial, int& counter,
+                        const std::vector<int>& changed = {}) {
+        Graph tg = changed.empty() ? builder.build(trial) : builder.rebuild(g, trial, changed);
+        builds += changed.empty() ? 20 : 1;
         if (!tg.conflicts.empty() || Builder::cyclic_nodes(tg) >= cyclic) return false;
         pushes.swap(trial);
         g = std::move(tg);
@@ -241,22 +295,38 @@ SequenceResult sequence_pushes(const SequenceContext& ctx, std::vector<PlannedPu
         return progress = true;
       };
       // 1. Exchange: objects of one type are interchangeable; swap two destinations on a cycle.
+      // Pairs with arcs both ways (two-cycles) first, then the other pairs of the component.
+      auto try_exchange = [&](int i, int j) {
+        PlannedPush &a = pushes[i], &b = pushes[j];
+        if (a.destination < 0 || b.destination < 0 || a.object == b.object) return;
+        if (s.objects[a.object].type != s.objects[b.object].type) return;
+        if (!tried
+                 .insert(
+                     {std::min(i, j), std::max(i, j), pushes[i].destination, pushes[j].destination})
+                 .second)
+          return;  // this very swap was judged already
+        auto pa = ctx.find_path(a.path.front(), b.path.back());
+        auto pb = ctx.find_path(b.path.front(), a.path.back());
+        if (!pa || !pb) return;
+        std::vector<PlannedPush> trial = pushes;
+        trial[i].path = *pa, trial[i].destination = b.destination;
+        trial[j].path = *pb, trial[j].destination = a.destination;
+        accept(trial, res.exchanges, {i, j});
+      };
+      std::vector<std::pair<int, int>> arcs = g.pg.arcs;
+      std::sort(arcs.begin(), arcs.end());
+      for (auto [i, j] : arcs) {
+        if (progress || builds >= budget) break;
+        if (i < j && std::binary_search(arcs.begin(), arcs.end(), std::make_pair(j, i)))
+          try_exchange(i, j);
+      }
       for (const auto& comp : comps) {
         if (progress) break;
-        for (size_t x = 0; x < comp.size() && !progress && trials < 400 && builds < budget; ++x)
-          for (size_t y = x + 1; y < comp.size() && !progress && trials < 400 && builds < budget;
+        for (size_t x = 0; x < comp.size() && !progress && trials < 4000 && builds < budget; ++x)
+          for (size_t y = x + 1; y < comp.size() && !progress && trials < 4000 && builds < budget;
                ++y) {
-            PlannedPush &a = pushes[comp[x]], &b = pushes[comp[y]];
-            if (a.destination < 0 || b.destination < 0 || a.object == b.object) continue;
-            if (s.objects[a.object].type != s.objects[b.object].type) continue;
             ++trials;
-            auto pa = ctx.find_path(a.path.front(), b.path.back());
-            auto pb = ctx.find_path(b.path.front(), a.path.back());
-            if (!pa || !pb) continue;
-            std::vector<PlannedPush> trial = pushes;
-            trial[comp[x]].path = *pa, trial[comp[x]].destination = b.destination;
-            trial[comp[y]].path = *pb, trial[comp[y]].destination = a.destination;
-            accept(trial, res.exchanges);
+            try_exchange(comp[x], comp[y]);
           }
       }
       if (progress) continue;
@@ -278,11 +348,12 @@ SequenceResult sequence_pushes(const SequenceContext& ctx, std::vector<PlannedPu
             if (geometry::disturbs(r.at, p.path, lim)) avoid.push_back({r.at, lim});
           }
           if (avoid.empty()) continue;
+          builds += 20;  // a C-space with the avoided discs and a search: as dear as a full build
           auto around = ctx.find_path_avoiding(p.path.front(), p.path.back(), avoid);
           if (!around) continue;
           std::vector<PlannedPush> trial = pushes;
           trial[f].path = *around;
-          if (accept(trial, res.reroutes)) break;
+          if (accept(trial, res.reroutes, {f})) break;
         }
       }
       if (progress) continue;
