@@ -1,5 +1,6 @@
 #include <nanoplan/planner/model.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace nanoplan {
@@ -13,6 +14,15 @@ double type_radius(const Scene& scene, const std::string& type) {
 double interference_distance(const Scene& scene, const std::string& a, const std::string& b) {
   if (scene.interference) return *scene.interference;
   return type_radius(scene, a) + type_radius(scene, b);
+}
+
+double max_interference_distance(const Scene& scene) {
+  std::vector<std::string> names{"default"};
+  for (const auto& t : scene.types) names.push_back(t.name);
+  double m = 0;
+  for (const auto& a : names)
+    for (const auto& b : names) m = std::max(m, interference_distance(scene, a, b));
+  return m;
 }
 
 const char* to_string(StepKind kind) {

@@ -344,14 +344,9 @@ bool Pipeline::repair_round(int round) {
   std::vector<char> moved(s_.objects.size(), 0);
   for (const auto& p : pushes) moved[p.object] = 1;
   PointIndex unmoved;
-  double max_interference = 0;
+  const double max_interference = max_interference_distance(s_);
   for (size_t i = 0; i < s_.objects.size(); ++i)
     if (!moved[i]) unmoved.add(s_.objects[i].at, static_cast<int>(i));
-  for (size_t i = 0; i < s_.objects.size(); ++i)
-    for (size_t j = 0; j < s_.types.size() + 1; ++j) {
-      const std::string& t = j < s_.types.size() ? s_.types[j].name : std::string("default");
-      max_interference = std::max(max_interference, interference_types(s_.objects[i].type, t));
-    }
   unmoved.finish();
   bool changed = false;
   std::map<std::string, std::optional<CSpace>> avoid_space;  // per pushed type
@@ -422,14 +417,7 @@ PlanStages Pipeline::run() {
   // Crowded: filling the later of two close destinations would disturb the earlier.
   {
     PointIndex kept;
-    std::vector<int> order;
-    double max_i = 0;
-    for (size_t d = 0; d < n_dest; ++d)
-      for (size_t e = 0; e < n_dest && e < 64; ++e)
-        max_i =
-            std::max(max_i, interference_types(s_.destinations[d].type, s_.destinations[e].type));
-    for (const auto& ty : s_.types) max_i = std::max(max_i, interference_types(ty.name, ty.name));
-    max_i = std::max(max_i, interference_types("default", "default"));
+    const double max_i = max_interference_distance(s_);
     for (size_t d = 0; d < n_dest; ++d) kept.add(s_.destinations[d].at, static_cast<int>(d));
     kept.finish();
     for (size_t d = 0; d < n_dest; ++d) {

@@ -37,12 +37,8 @@ struct Graph {
 
 class Builder {
  public:
-  Builder(const SequenceContext& ctx) : ctx_(ctx), s_(*ctx.scene) {
-    for (const auto& t : s_.types) types_.push_back(t.name);
-    types_.push_back("default");
-    for (const auto& a : types_)
-      for (const auto& b : types_) max_i_ = std::max(max_i_, interference_distance(s_, a, b));
-  }
+  explicit Builder(const SequenceContext& ctx)
+      : ctx_(ctx), s_(*ctx.scene), max_i_(max_interference_distance(s_)) {}
 
   double interference(int pushed, int resting) const {
     return interference_distance(s_, s_.objects[pushed].type, s_.objects[resting].type);
@@ -237,8 +233,7 @@ class Builder {
  private:
   const SequenceContext& ctx_;
   const Scene& s_;
-  std::vector<std::string> types_;
-  double max_i_ = 0;
+  double max_i_;
 };
 
 std::vector<int> ranks(const Scene& s, const std::vector<PlannedPush>& pushes) {

@@ -128,6 +128,9 @@ double type_radius(const Scene& scene, const std::string& type);
 /// The interference distance between a pushed object of type `a` and a resting one of type `b`.
 double interference_distance(const Scene& scene, const std::string& a, const std::string& b);
 
+/// The largest interference distance between any two types of the scene (declared or default).
+double max_interference_distance(const Scene& scene);
+
 /// Plan outcome.
 enum class PlanStatus { Ok, Infeasible };
 /// What a step does.
