@@ -481,12 +481,18 @@ PlanStages Pipeline::run() {
     std::vector<char> moved(n_obj, 0);
     for (size_t i = 0; i < pushes.size(); ++i)
       if (!dropped[i]) moved[pushes[i].object] = 1;
+    PointIndex resting;
+    for (size_t u = 0; u < n_obj; ++u)
+      if (!moved[u]) resting.add(s_.objects[u].at, static_cast<int>(u));
+    resting.finish();
+    const double max_i = max_interference_distance(s_);
     for (size_t i = 0; i < pushes.size(); ++i) {
       if (dropped[i]) continue;
-      for (size_t u = 0; u < n_obj && !dropped[i]; ++u)
-        if (!moved[u] && geometry::disturbs(s_.objects[u].at, pushes[i].path,
-                                            interference(pushes[i].object, static_cast<int>(u))))
+      resting.near(geometry::bounding_box(pushes[i].path), max_i, [&](int u) {
+        if (!dropped[i] &&
+            geometry::disturbs(s_.objects[u].at, pushes[i].path, interference(pushes[i].object, u)))
           dropped[i] = 1, drop_reason[pushes[i].destination] = "gave_up", again = true;
+      });
     }
   }
   for (size_t i = 0; i < pushes.size(); ++i) {
