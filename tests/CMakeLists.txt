@@ -8,7 +8,7 @@ set(NANOPLAN_TEST_SUITES
   sequencing/precedence_test.cpp
   io/json_test.cpp
   verify/verify_test.cpp
-  planner/planner_test.cpp
+  planner/planner_test.cpp planner/plan_digest_test.cpp
   cli/cli_test.cpp)
 foreach(source ${NANOPLAN_TEST_SUITES})
   get_filename_component(name ${source} NAME_WE)

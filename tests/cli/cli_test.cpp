@@ -149,10 +149,9 @@ TEST(Cli, AssignSolvesTheMatrixFormat) {
 
 TEST(Cli, RenderDrawsEverySceneAndStage) {
   std::vector<fs::path> scenes;
-  for (const auto& e : fs::directory_iterator(NANOPLAN_TEST_DATA))
-    if (e.path().extension() == ".json") scenes.push_back(e.path());
-  if (fs::exists(NANOPLAN_SHARED_SCENES))
-    for (const auto& e : fs::directory_iterator(NANOPLAN_SHARED_SCENES)) scenes.push_back(e.path());
+  for (const char* folder : {"", "/reference"})
+    for (const auto& e : fs::directory_iterator(std::string(NANOPLAN_TEST_DATA) + folder))
+      if (e.path().extension() == ".json") scenes.push_back(e.path());
   bool rsvg = std::system("command -v rsvg-convert >/dev/null 2>&1") == 0;
   for (const auto& s : scenes) {
     fs::path svg = scratch() / "r.svg";

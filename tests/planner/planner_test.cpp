@@ -15,6 +15,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <sstream>
 
 using namespace nanoplan;
 namespace fs = std::filesystem;
@@ -53,6 +54,26 @@ Scene generated(const char* layout, int objects, int obstacles, std::uint64_t se
   return generate_scene(g);
 }
 
+struct ManifestEntry {
+  std::string file, status, reasons;
+};
+
+// tests/data/manifest.tsv: each scene with the status and reasons its plan must have.
+std::vector<ManifestEntry> manifest() {
+  std::istringstream in(io::read_text_file(std::string(NANOPLAN_TEST_DATA) + "/manifest.tsv"));
+  std::vector<ManifestEntry> out;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    ManifestEntry e;
+    std::istringstream fields(line);
+    std::getline(fields, e.file, '\t');
+    std::getline(fields, e.status, '\t');
+    std::getline(fields, e.reasons, '\t');
+    out.push_back(e);
+  }
+  return out;
+}
+
 int step_index(const Plan& p, const std::string& dest) {
   for (size_t i = 0; i < p.steps.size(); ++i)
     if (p.steps[i].destination == dest) return static_cast<int>(i);
@@ -61,25 +82,37 @@ int step_index(const Plan& p, const std::string& dest) {
 
 }  // namespace
 
-TEST(Planner, EverySceneOfOursAndTheSharedOnesPlansAndVerifies) {
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(NANOPLAN_TEST_DATA))
-    if (e.path().extension() == ".json") files.push_back(e.path());
-  if (fs::exists(NANOPLAN_SHARED_SCENES))  // a user's clone has no shared/: then only ours
-    for (const auto& e : fs::directory_iterator(NANOPLAN_SHARED_SCENES))
-      if (e.path().extension() == ".json") files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  ASSERT_GE(files.size(), 7u);
-  for (const auto& f : files) {
-    Scene s = io::read_scene_file(f.string());
+TEST(Planner, EverySceneInTheManifestPlansAndVerifiesWithItsStatusAndReasons) {
+  const auto cases = manifest();
+  ASSERT_GE(cases.size(), 20u);
+  // Every scene file of tests/data is in the manifest, so none is skipped by accident.
+  size_t files = 0;
+  for (const char* folder : {"", "/reference"})
+    for (const auto& e : fs::directory_iterator(std::string(NANOPLAN_TEST_DATA) + folder))
+      files += e.path().extension() == ".json";
+  EXPECT_EQ(files, cases.size());
+  for (const auto& c : cases) {
+    Scene s = load(c.file);
     Plan p = plan_scene(s);
-    expect_valid(s, p, f.string());
-    bool infeasible = f.filename().string().find("infeasible") != std::string::npos;
-    EXPECT_EQ(p.status, infeasible ? PlanStatus::Infeasible : PlanStatus::Ok)
-        << f << ": " << p.message;
-    if (infeasible) {
-      EXPECT_FALSE(p.message.empty());
-    }
+    expect_valid(s, p, c.file);
+    EXPECT_EQ(to_string(p.status), c.status) << c.file << ": " << p.message;
+    std::string reasons;
+    for (const auto& [d, why] : p.reasons) reasons += (reasons.empty() ? "" : ",") + d + "=" + why;
+    EXPECT_EQ(reasons, c.reasons) << c.file;
+    EXPECT_EQ(p.message.empty(), p.status == PlanStatus::Ok) << c.file;
+  }
+}
+
+TEST(Planner, TheSharedReferenceScenesAreTheCopiesInTestData) {
+  if (!fs::exists(NANOPLAN_SHARED_SCENES))
+    GTEST_SKIP() << "no " << NANOPLAN_SHARED_SCENES << " (a user's clone has none); "
+                 << "tests/data/reference holds the copies every other test uses";
+  for (const auto& e : fs::directory_iterator(NANOPLAN_SHARED_SCENES)) {
+    if (e.path().extension() != ".json") continue;
+    const std::string copy =
+        std::string(NANOPLAN_TEST_DATA) + "/reference/" + e.path().filename().string();
+    ASSERT_TRUE(fs::exists(copy)) << e.path() << " has no copy in tests/data/reference";
+    EXPECT_EQ(io::read_text_file(e.path().string()), io::read_text_file(copy)) << copy;
   }
 }
 
@@ -92,13 +125,9 @@ TEST(Planner, EnclosedAndForbiddenDestinationsAreNamed) {
   EXPECT_EQ(reason(p, "d3"), "forbidden");
   EXPECT_EQ(p.steps.size(), 2u);
   expect_valid(s, p, "enclosed");
-  if (fs::exists(std::string(NANOPLAN_SHARED_SCENES) + "/enclosed-infeasible.json")) {
-    Scene shared =
-        io::read_scene_file(std::string(NANOPLAN_SHARED_SCENES) + "/enclosed-infeasible.json");
-    Plan q = plan_scene(shared);
-    EXPECT_EQ(q.unreachable, (std::vector<std::string>{"d0", "d3"}));
-    EXPECT_EQ(reason(q, "d3"), "forbidden");
-  }
+  Plan q = plan_scene(load("reference/enclosed-infeasible.json"));
+  EXPECT_EQ(q.unreachable, (std::vector<std::string>{"d0", "d3"}));
+  EXPECT_EQ(reason(q, "d3"), "forbidden");
 }
 
 TEST(Planner, CrowdedDestinationsAndStuckObjects) {
@@ -205,10 +234,8 @@ TEST(Planner, WithDirectPathsEverywhereThePushCostIsTheSafeDirectOptimum) {
 
 TEST(Planner, DetoursAreNoLongerThanTheNaiveGraphsShortestPath) {
   int detours = 0;
-  std::vector<Scene> scenes{generated("cups", 9, -1, 2), generated("corridor", 12, -1, 3)};
-  if (fs::exists(std::string(NANOPLAN_SHARED_SCENES) + "/cups-only-hidden-9.json"))
-    scenes.push_back(
-        io::read_scene_file(std::string(NANOPLAN_SHARED_SCENES) + "/cups-only-hidden-9.json"));
+  std::vector<Scene> scenes{generated("cups", 9, -1, 2), generated("corridor", 12, -1, 3),
+                            load("reference/cups-only-hidden-9.json")};
   for (const Scene& s : scenes) {
     Plan p = plan_scene(s);
     expect_valid(s, p, "detours");
@@ -294,12 +321,10 @@ TEST(Planner, PrmPlansTheCorridor) {
   EXPECT_GE(stat(p, "detours"), 1);
   Plan again = plan_scene(s, o);
   EXPECT_EQ(again.cost.total, p.cost.total);  // seeded, reproducible
-  if (fs::exists(std::string(NANOPLAN_SHARED_SCENES) + "/corridor-40.json")) {
-    Scene c = io::read_scene_file(std::string(NANOPLAN_SHARED_SCENES) + "/corridor-40.json");
-    Plan q = plan_scene(c, o);
-    EXPECT_EQ(q.status, PlanStatus::Ok) << q.message;
-    expect_valid(c, q, "prm shared corridor");
-  }
+  Scene c = load("reference/corridor-40.json");
+  Plan q = plan_scene(c, o);
+  EXPECT_EQ(q.status, PlanStatus::Ok) << q.message;
+  expect_valid(c, q, "prm reference corridor");
 }
 
 TEST(Planner, GeodesicAssignmentIsValidAndNoLongerThanPaper) {
