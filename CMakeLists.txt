@@ -31,7 +31,9 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET gmpxx)
+pkg_check_modules(MPFR REQUIRED IMPORTED_TARGET mpfr)
 
+add_subdirectory(model)
 add_subdirectory(geometry)
 add_subdirectory(matching)
 add_subdirectory(sequencing)
@@ -41,7 +43,7 @@ add_subdirectory(verify)
 
 add_library(nanoplan INTERFACE)
 add_library(nanoplan::nanoplan ALIAS nanoplan)
-target_link_libraries(nanoplan INTERFACE nanoplan_geometry nanoplan_matching nanoplan_sequencing
+target_link_libraries(nanoplan INTERFACE nanoplan_model nanoplan_geometry nanoplan_matching nanoplan_sequencing
                                          nanoplan_planner nanoplan_io nanoplan_verify)
 set_target_properties(nanoplan PROPERTIES EXPORT_NAME nanoplan)
 
@@ -70,7 +72,7 @@ install(TARGETS nanoplan nanoplan_geometry nanoplan_matching nanoplan_sequencing
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-foreach(module geometry matching sequencing planner io verify)
+foreach(module model geometry matching sequencing planner io verify)
   install(DIRECTORY ${module}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
 install(EXPORT nanoplanTargets NAMESPACE nanoplan:: FILE nanoplanTargets.cmake

@@ -1,4 +1,5 @@
 // End to end: nanoplan generate scenes of growing size through the whole planner.
+#include <nanoplan/model/names.hpp>
 #include <nanoplan/planner/generate.hpp>
 #include <nanoplan/planner/planner.hpp>
 
@@ -20,8 +21,10 @@ static void BM_PlanEndToEnd(benchmark::State& state) {
   Scene s = generate_scene(g);
   Plan last;
   for (auto _ : state) last = plan_scene(s);
-  for (const auto& [k, v] : last.stats)
-    if (k.size() > 3 && k.compare(k.size() - 3, 3, "_ms") == 0) state.counters[k] = v;
+  for_each_stat(last.stats, [&state](const char* name, double value, bool is_count) {
+    if (!is_count && std::string(name).find("_ms") != std::string::npos)
+      state.counters[name] = value;
+  });
   state.counters["ok"] = last.status == PlanStatus::Ok;
   state.SetLabel(g.layout + " " + std::to_string(g.objects));
 }

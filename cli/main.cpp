@@ -4,6 +4,8 @@
 
 #include <nanoplan/io/json.hpp>
 #include <nanoplan/io/svg.hpp>
+#include <nanoplan/model/names.hpp>
+#include <nanoplan/model/options.hpp>
 #include <nanoplan/planner/generate.hpp>
 #include <nanoplan/planner/planner.hpp>
 #include <nanoplan/verify/verify.hpp>
@@ -17,16 +19,12 @@ namespace {
 
 using namespace nanoplan;
 
-const char* const kPlannerOptions[] = {
-    "max_arc_angle_deg", "assignment",    "path_finder",    "seed", "prm_max_samples",
-    "prm_growth",        "repair_rounds", "resolve_cycles", "cost", "turn_penalty"};
-
 int run_plan(const std::string& scene_path, const std::string& out, const std::string& svg,
              const std::map<std::string, std::string>& overrides, bool progress) {
   Scene scene = io::read_scene_file(scene_path);
   PlannerOptions options = scene.options;
   for (const auto& [name, value] : overrides)
-    io::apply_option(options, name, value, "<command line>", "--" + name);
+    set_planner_option(options, name, value, "<command line>", "--" + name);
   scene.options = options;
   ProgressFn say;
   if (progress) say = [](const std::string& m) { std::cerr << "nanoplan: " << m << "\n"; };
@@ -99,12 +97,10 @@ int main(int argc, char** argv) {
   plan->add_option("-o,--output", out, "Plan JSON to write (default: standard output)");
   plan->add_option("--svg", svg, "Also draw the plan as SVG");
   plan->add_flag("--progress", progress, "Report stages on standard error");
-  for (const char* name : kPlannerOptions) {
-    std::string n = name;
+  for (const std::string& n : planner_option_names())
     plan->add_option_function<std::string>(
         "--" + n, [n, &overrides](const std::string& v) { overrides[n] = v; },
-        "Planner option " + n + " (see FORMATS.md)");
-  }
+        planner_option_help(n));
 
   double tolerance = 0;
   auto* verify = app.add_subcommand(

@@ -3,4 +3,4 @@ nanoplan_library(geometry SOURCES
   src/cspace.cpp
   src/query.cpp
   src/paths.cpp)
-target_link_libraries(nanoplan_geometry PRIVATE CGAL::CGAL)
+target_link_libraries(nanoplan_geometry PUBLIC nanoplan_model PRIVATE CGAL::CGAL)

@@ -1,8 +1,3 @@
-nanoplan_library(model SOURCES src/model.cpp)
-target_include_directories(nanoplan_model PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/geometry/include>)
-
 nanoplan_library(planner SOURCES
   src/planner.cpp
   src/generate.cpp

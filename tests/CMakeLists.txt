@@ -6,6 +6,7 @@ set(NANOPLAN_TEST_SUITES
   geometry/cspace_test.cpp geometry/oracle_test.cpp
   matching/hungarian_test.cpp
   sequencing/precedence_test.cpp
+  model/model_test.cpp
   io/json_test.cpp
   verify/verify_test.cpp
   planner/planner_test.cpp planner/plan_digest_test.cpp

@@ -1,5 +1,5 @@
-# The verifier shares the model and the reader with the planner and nothing else: exact
-# rationals (GMP), none of the planner's C-space or path code.
+# The verifier stands on the model alone: exact rationals (GMP) and certified square roots
+# (MPFR), none of the planner's C-space, path or cost code.
 nanoplan_library(verify SOURCES
   src/verify.cpp)
-target_link_libraries(nanoplan_verify PUBLIC nanoplan_model PRIVATE PkgConfig::GMPXX)
+target_link_libraries(nanoplan_verify PUBLIC nanoplan_model PRIVATE PkgConfig::GMPXX PkgConfig::MPFR)

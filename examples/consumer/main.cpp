@@ -1,5 +1,6 @@
 // Builds a scene in code, plans it, checks the plan with the independent verifier.
 #include <nanoplan/io/json.hpp>
+#include <nanoplan/model/names.hpp>
 #include <nanoplan/planner/planner.hpp>
 #include <nanoplan/verify/verify.hpp>
 

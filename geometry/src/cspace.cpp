@@ -22,7 +22,6 @@ using EPoint = EK::Point_2;
 using ESegment = EK::Segment_2;
 using EPolygon = CGAL::Polygon_2<EK>;
 using EPolygonWithHoles = CGAL::Polygon_with_holes_2<EK>;
-constexpr double kPi = 3.14159265358979323846;
 
 EPoint ep(const Point& p) {
   return EPoint(p.x, p.y);

@@ -206,7 +206,7 @@ std::optional<FoundPath> prm_path(const CSpace& cspace, const Point& source,
   constexpr int kBatch = 16, kNeighbours = 24;
   while (samples < options.max_samples) {
     for (int b = 0; b < kBatch && samples < options.max_samples; ++b, ++samples) {
-      double ang = 2 * 3.14159265358979323846 * unit(rng), rr = radius * std::sqrt(unit(rng));
+      double ang = 2 * kPi * unit(rng), rr = radius * std::sqrt(unit(rng));
       Point s{source.x + rr * std::cos(ang), source.y + rr * std::sin(ang)};
       if (!cspace.point_is_free(s)) continue;
       int id = static_cast<int>(pos.size());

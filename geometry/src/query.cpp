@@ -312,20 +312,4 @@ bool CSpace::path_is_safe(const Polyline& path) const {
   return !path.empty();
 }
 
-Box bounding_box(const Polyline& path) {
-  Box b{path.front(), path.front()};
-  for (const Point& p : path) {
-    b.min.x = std::min(b.min.x, p.x), b.min.y = std::min(b.min.y, p.y);
-    b.max.x = std::max(b.max.x, p.x), b.max.y = std::max(b.max.y, p.y);
-  }
-  return b;
-}
-
-double path_length(const Polyline& path) {
-  double s = 0;
-  for (size_t i = 1; i < path.size(); ++i)
-    s += std::hypot(path[i].x - path[i - 1].x, path[i].y - path[i - 1].y);
-  return s;
-}
-
 }  // namespace nanoplan::geometry

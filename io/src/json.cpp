@@ -1,5 +1,7 @@
 #include <nanoplan/geometry/polygon.hpp>
 #include <nanoplan/io/json.hpp>
+#include <nanoplan/model/names.hpp>
+#include <nanoplan/model/options.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -202,72 +204,6 @@ void check_unique_ids(const Reader& r, const std::vector<Item>& items, const std
 
 }  // namespace
 
-void apply_option(PlannerOptions& o, const std::string& name, const std::string& value,
-                  const std::string& file, const std::string& path) {
-  auto bad = [&](const std::string& why) { throw InputError(file, path, why); };
-  auto to_double = [&](double lo_exclusive, double hi) {
-    char* end = nullptr;
-    double d = std::strtod(value.c_str(), &end);
-    if (value.empty() || *end != '\0' || !std::isfinite(d))
-      bad("expected a number, got \"" + value + "\"");
-    if (!(d > lo_exclusive && d <= hi))
-      bad(name + " must be in (" + format_number(lo_exclusive) + ", " + format_number(hi) + "]");
-    return d;
-  };
-  auto to_int = [&](long long lo, long long hi) {
-    char* end = nullptr;
-    long long v = std::strtoll(value.c_str(), &end, 10);
-    if (value.empty() || *end != '\0') bad("expected an integer, got \"" + value + "\"");
-    if (v < lo || v > hi) bad(name + " out of range");
-    return v;
-  };
-  if (name == "max_arc_angle_deg") {
-    o.max_arc_angle_deg = to_double(0, 180);
-  } else if (name == "assignment") {
-    if (value == "paper")
-      o.assignment = AssignmentMode::Paper;
-    else if (value == "geodesic")
-      o.assignment = AssignmentMode::Geodesic;
-    else
-      bad("assignment must be \"paper\" or \"geodesic\", got \"" + value + "\"");
-  } else if (name == "path_finder") {
-    if (value == "visibility")
-      o.path_finder = PathFinderKind::Visibility;
-    else if (value == "prm")
-      o.path_finder = PathFinderKind::Prm;
-    else
-      bad("path_finder must be \"visibility\" or \"prm\", got \"" + value + "\"");
-  } else if (name == "seed") {
-    o.seed = static_cast<std::uint64_t>(to_int(0, std::numeric_limits<long long>::max()));
-  } else if (name == "prm_max_samples") {
-    o.prm_max_samples = static_cast<int>(to_int(1, 10'000'000));
-  } else if (name == "prm_growth") {
-    o.prm_growth = to_double(1, 100);
-  } else if (name == "repair_rounds") {
-    o.repair_rounds = static_cast<int>(to_int(0, 1000));
-  } else if (name == "resolve_cycles") {
-    if (value == "true")
-      o.resolve_cycles = true;
-    else if (value == "false")
-      o.resolve_cycles = false;
-    else
-      bad("resolve_cycles must be true or false");
-  } else if (name == "cost") {
-    if (value == "length")
-      o.cost = CostKind::Length;
-    else if (value == "squared")
-      o.cost = CostKind::SquaredLength;
-    else if (value == "turns")
-      o.cost = CostKind::LengthPlusTurns;
-    else
-      bad("cost must be \"length\", \"squared\" or \"turns\", got \"" + value + "\"");
-  } else if (name == "turn_penalty") {
-    o.turn_penalty = to_double(-1e-300, 1e15);
-  } else {
-    bad("unknown option \"" + name + "\"");
-  }
-}
-
 Scene parse_scene(const std::string& text, const std::string& file) {
   Reader r(file);
   json doc = parse_strict(text, file);
@@ -390,7 +326,7 @@ Scene parse_scene(const std::string& text, const std::string& file) {
         value = format_number(r.number(*o, path));
       else
         r.fail(path, std::string("unexpected ") + r.type_name(*o));
-      apply_option(s.options, o.key(), value, file, path);
+      set_planner_option(s.options, o.key(), value, file, path);
     }
   }
   if (auto it = doc.find("extra"); it != doc.end()) s.extra_json = it->dump();
@@ -511,7 +447,7 @@ std::string write_plan(const Plan& p) {
   doc["message"] = p.message;
   doc["unreachable"] = p.unreachable;
   json reasons = json::object();
-  for (const auto& [d, why] : p.reasons) reasons[d] = why;
+  for (const auto& [d, why] : p.reasons) reasons[d] = to_string(why);
   doc["reasons"] = reasons;
   doc["stuck"] = p.stuck;
   json steps = json::array();
@@ -526,7 +462,12 @@ std::string write_plan(const Plan& p) {
   doc["steps"] = steps;
   doc["cost"] = {{"push", p.cost.push}, {"travel", p.cost.travel}, {"total", p.cost.total}};
   json stats = json::object();
-  for (const auto& [k, v] : p.stats) stats[k] = v;
+  for_each_stat(p.stats, [&stats](const char* name, double value, bool is_count) {
+    if (is_count)
+      stats[name] = static_cast<long>(value);
+    else
+      stats[name] = value;
+  });
   doc["stats"] = stats;
   return doc.dump(1) + "\n";
 }
@@ -539,13 +480,9 @@ Plan parse_plan(const std::string& text, const std::string& file) {
     if (!it->is_string() || it->get<std::string>() != "nanoplan-plan/1")
       r.fail("format", "expected \"nanoplan-plan/1\"");
   Plan p;
-  std::string status = r.string(r.require(doc, "", "status"), "status");
-  if (status == "ok")
-    p.status = PlanStatus::Ok;
-  else if (status == "infeasible")
-    p.status = PlanStatus::Infeasible;
-  else
-    r.fail("status", "expected \"ok\" or \"infeasible\"");
+  auto status = parse_plan_status(r.string(r.require(doc, "", "status"), "status"));
+  if (!status) r.fail("status", "expected \"ok\" or \"infeasible\"");
+  p.status = *status;
   if (auto it = doc.find("message"); it != doc.end()) p.message = r.string(*it, "message");
   auto strings = [&](const char* field, std::vector<std::string>& out) {
     if (auto it = doc.find(field); it != doc.end()) {
@@ -557,8 +494,15 @@ Plan parse_plan(const std::string& text, const std::string& file) {
   strings("stuck", p.stuck);
   if (auto it = doc.find("reasons"); it != doc.end()) {
     if (!it->is_object()) r.fail("reasons", "expected an object");
-    for (auto e = it->begin(); e != it->end(); ++e)
-      p.reasons.emplace_back(e.key(), r.string(*e, "reasons." + e.key()));
+    for (auto e = it->begin(); e != it->end(); ++e) {
+      const std::string path = "reasons." + e.key();
+      auto why = parse_reason(r.string(*e, path));
+      if (!why)
+        r.fail(path,
+               "unknown reason \"" + e->get<std::string>() +
+                   "\"; expected forbidden, disconnected, too_few, crowded, cycle or gave_up");
+      p.reasons.emplace_back(e.key(), *why);
+    }
   }
   const json& steps = r.array(r.require(doc, "", "steps"), "steps");
   for (size_t i = 0; i < steps.size(); ++i) {
@@ -568,15 +512,9 @@ Plan parse_plan(const std::string& text, const std::string& file) {
     st.object = r.string(r.require(steps[i], sp, "object"), sp + ".object");
     const json& d = r.require(steps[i], sp, "destination");
     if (!d.is_null()) st.destination = r.string(d, sp + ".destination");
-    std::string kind = r.string(r.require(steps[i], sp, "kind"), sp + ".kind");
-    if (kind == "direct")
-      st.kind = StepKind::Direct;
-    else if (kind == "detour")
-      st.kind = StepKind::Detour;
-    else if (kind == "buffer")
-      st.kind = StepKind::Buffer;
-    else
-      r.fail(sp + ".kind", "expected \"direct\", \"detour\" or \"buffer\"");
+    auto kind = parse_step_kind(r.string(r.require(steps[i], sp, "kind"), sp + ".kind"));
+    if (!kind) r.fail(sp + ".kind", "expected \"direct\", \"detour\" or \"buffer\"");
+    st.kind = *kind;
     const json& path = r.array(r.require(steps[i], sp, "path"), sp + ".path");
     if (path.empty()) r.fail(sp + ".path", "needs at least 1 point");
     for (size_t k = 0; k < path.size(); ++k)
@@ -596,7 +534,7 @@ Plan parse_plan(const std::string& text, const std::string& file) {
   }
   if (auto it = doc.find("stats"); it != doc.end() && it->is_object())
     for (auto e = it->begin(); e != it->end(); ++e)
-      if (e->is_number()) p.stats.emplace_back(e.key(), e->get<double>());
+      if (e->is_number()) set_stat(p.stats, e.key(), e->get<double>());  // unknown: a newer plan
   return p;
 }
 

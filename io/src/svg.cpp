@@ -1,4 +1,5 @@
 #include <nanoplan/io/svg.hpp>
+#include <nanoplan/model/names.hpp>
 
 #include <algorithm>
 #include <cmath>

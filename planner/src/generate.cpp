@@ -10,8 +10,6 @@
 namespace nanoplan {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 // Own uniform draw: the standard distributions may differ between library versions, and a
 // scene must be byte-for-byte reproducible.
 class Rng {

@@ -4,6 +4,7 @@
 // explicit bounded repair loop keeps never-moved objects undisturbed.
 #include <nanoplan/geometry/paths.hpp>
 #include <nanoplan/matching/hungarian.hpp>
+#include <nanoplan/model/names.hpp>
 #include <nanoplan/planner/planner.hpp>
 #include <nanoplan/sequencing/precedence.hpp>
 
@@ -56,6 +57,13 @@ class PointIndex {
     int id;
   };
   std::vector<Item> items_;
+};
+
+// Reasons in the alphabetical order of their names, the order the message lists them in.
+struct ByName {
+  bool operator()(Reason a, Reason b) const {
+    return std::string(to_string(a)) < std::string(to_string(b));
+  }
 };
 
 enum class Entry : std::uint8_t { Unknown, Direct, Detour, Forbidden };
@@ -117,7 +125,7 @@ class Pipeline {
   // The pluggable push cost. Its value on the straight segment is a lower bound of its value on
   // every safe path between the same points, which keeps the lazy edge tests exact.
   double cost_of(const Polyline& path) const {
-    double len = geometry::path_length(path);
+    double len = path_length(path);
     switch (o_.cost) {
       case CostKind::SquaredLength:
         return len * len;
@@ -146,7 +154,7 @@ class Pipeline {
   std::vector<Polyline> detours_;
   std::vector<TypeProblem> problems_;
   std::vector<char> stuck_;
-  std::vector<std::string> dest_reason_;  // empty = eligible
+  std::vector<std::optional<Reason>> dest_reason_;  // none = eligible
   PlanStages out_;
   double graph_ms_ = 0, assign_ms_ = 0, direct_ms_ = 0, paths_ms_ = 0;
   long safe_queries_ = 0, assignment_solves_ = 0, reroutes_ = 0;
@@ -352,7 +360,7 @@ bool Pipeline::repair_round(int round) {
   std::map<std::string, std::optional<CSpace>> avoid_space;  // per pushed type
   for (const auto& p : pushes) {
     bool bad = false;
-    unmoved.near(geometry::bounding_box(p.path), max_interference, [&](int u) {
+    unmoved.near(bounding_box(p.path), max_interference, [&](int u) {
       if (!bad && geometry::disturbs(s_.objects[u].at, p.path, interference(p.object, u)))
         bad = true;
     });
@@ -376,7 +384,7 @@ bool Pipeline::repair_round(int round) {
           g.shortest_paths(s_.destinations[p.destination].at, {s_.objects[p.object].at}, 1);
       if (found[0]) {
         bool still_bad = false;
-        unmoved.near(geometry::bounding_box(found[0]->path), max_interference, [&](int u) {
+        unmoved.near(bounding_box(found[0]->path), max_interference, [&](int u) {
           if (!still_bad &&
               geometry::disturbs(s_.objects[u].at, found[0]->path, interference(p.object, u)))
             still_bad = true;
@@ -411,9 +419,9 @@ PlanStages Pipeline::run() {
   const size_t n_obj = s_.objects.size(), n_dest = s_.destinations.size();
   stuck_.assign(n_obj, 0);
   for (size_t i = 0; i < n_obj; ++i) stuck_[i] = !cs_->point_is_free(s_.objects[i].at);
-  dest_reason_.assign(n_dest, "");
+  dest_reason_.assign(n_dest, std::nullopt);
   for (size_t d = 0; d < n_dest; ++d)
-    if (!cs_->point_is_free(s_.destinations[d].at)) dest_reason_[d] = "forbidden";
+    if (!cs_->point_is_free(s_.destinations[d].at)) dest_reason_[d] = Reason::Forbidden;
   // Crowded: filling the later of two close destinations would disturb the earlier.
   {
     PointIndex kept;
@@ -421,14 +429,14 @@ PlanStages Pipeline::run() {
     for (size_t d = 0; d < n_dest; ++d) kept.add(s_.destinations[d].at, static_cast<int>(d));
     kept.finish();
     for (size_t d = 0; d < n_dest; ++d) {
-      if (!dest_reason_[d].empty()) continue;
+      if (dest_reason_[d]) continue;
       const Point& p = s_.destinations[d].at;
       kept.near(geometry::Box{p, p}, max_i, [&](int e) {
-        if (static_cast<size_t>(e) >= d || !dest_reason_[e].empty() || !dest_reason_[d].empty())
-          return;
+        if (static_cast<size_t>(e) >= d || dest_reason_[e] || dest_reason_[d]) return;
         double lim = std::max(interference_types(s_.destinations[d].type, s_.destinations[e].type),
                               interference_types(s_.destinations[e].type, s_.destinations[d].type));
-        if (geometry::closer_than(s_.destinations[e].at, {p}, lim)) dest_reason_[d] = "crowded";
+        if (geometry::closer_than(s_.destinations[e].at, {p}, lim))
+          dest_reason_[d] = Reason::Crowded;
       });
     }
   }
@@ -444,7 +452,7 @@ PlanStages Pipeline::run() {
     return static_cast<int>(problems_.size()) - 1;
   };
   for (size_t d = 0; d < n_dest; ++d)
-    if (dest_reason_[d].empty())
+    if (!dest_reason_[d])
       problems_[type_of(s_.destinations[d].type)].dests.push_back(static_cast<int>(d));
   for (size_t i = 0; i < n_obj; ++i)
     if (!stuck_[i] && type_index.count(s_.objects[i].type))
@@ -475,7 +483,7 @@ PlanStages Pipeline::run() {
   // so repeat until nothing left disturbs anything.
   std::vector<Push> pushes = collect_pushes();
   std::vector<char> dropped(pushes.size(), 0);
-  std::vector<std::string> drop_reason(n_dest, "");
+  std::vector<std::optional<Reason>> drop_reason(n_dest);
   for (bool again = true; again;) {
     again = false;
     std::vector<char> moved(n_obj, 0);
@@ -488,10 +496,10 @@ PlanStages Pipeline::run() {
     const double max_i = max_interference_distance(s_);
     for (size_t i = 0; i < pushes.size(); ++i) {
       if (dropped[i]) continue;
-      resting.near(geometry::bounding_box(pushes[i].path), max_i, [&](int u) {
+      resting.near(bounding_box(pushes[i].path), max_i, [&](int u) {
         if (!dropped[i] &&
             geometry::disturbs(s_.objects[u].at, pushes[i].path, interference(pushes[i].object, u)))
-          dropped[i] = 1, drop_reason[pushes[i].destination] = "gave_up", again = true;
+          dropped[i] = 1, drop_reason[pushes[i].destination] = Reason::GaveUp, again = true;
       });
     }
   }
@@ -510,7 +518,7 @@ PlanStages Pipeline::run() {
     if (!dropped[i]) {
       planned.push_back(
           detail::PlannedPush{pushes[i].object, pushes[i].destination, pushes[i].path});
-      assigned_push += geometry::path_length(pushes[i].path);
+      assigned_push += path_length(pushes[i].path);
     }
   detail::SequenceContext sc;
   sc.scene = &s_;
@@ -546,19 +554,19 @@ PlanStages Pipeline::run() {
     }
     plan.steps.push_back(std::move(st));
   }
-  std::vector<std::string> reason(n_dest, "");
+  std::vector<std::optional<Reason>> reason(n_dest);
   std::vector<char> filled(n_dest, 0);
   for (const auto& p : seq.pushes)
     if (p.destination >= 0) filled[p.destination] = 1;
   for (const auto& p : seq.unplaced)
-    if (p.destination >= 0) reason[p.destination] = "cycle";
+    if (p.destination >= 0) reason[p.destination] = Reason::Cycle;
   for (size_t d = 0; d < n_dest; ++d) {
-    if (filled[d] || !reason[d].empty()) continue;
-    if (!dest_reason_[d].empty()) {
+    if (filled[d] || reason[d]) continue;
+    if (dest_reason_[d]) {
       reason[d] = dest_reason_[d];
       continue;
     }
-    if (!drop_reason[d].empty()) {
+    if (drop_reason[d]) {
       reason[d] = drop_reason[d];
       continue;
     }
@@ -570,33 +578,33 @@ PlanStages Pipeline::run() {
     for (size_t c = 0; c < tp.objs.size() && !reachable; ++c)
       reachable = tp.entry[tp.idx(r, static_cast<int>(c))] != Entry::Forbidden;
     if (tp.gave_up[r])
-      reason[d] = "gave_up";
+      reason[d] = Reason::GaveUp;
     else if (tp.objs.size() < tp.dests.size())
-      reason[d] = "too_few";
+      reason[d] = Reason::TooFew;
     else if (!reachable)
-      reason[d] = "disconnected";
+      reason[d] = Reason::Disconnected;
     else
-      reason[d] = "too_few";
+      reason[d] = Reason::TooFew;
   }
-  std::map<std::string, std::vector<std::string>> by_reason;
+  std::map<Reason, std::vector<std::string>, ByName> by_reason;
   for (size_t d = 0; d < n_dest; ++d)
-    if (!reason[d].empty()) {
+    if (reason[d]) {
       plan.unreachable.push_back(s_.destinations[d].id);
-      plan.reasons.push_back({s_.destinations[d].id, reason[d]});
-      by_reason[reason[d]].push_back(s_.destinations[d].id);
+      plan.reasons.push_back({s_.destinations[d].id, *reason[d]});
+      by_reason[*reason[d]].push_back(s_.destinations[d].id);
     }
   for (size_t i = 0; i < n_obj; ++i)
     if (stuck_[i]) plan.stuck.push_back(s_.objects[i].id);
   plan.status = plan.unreachable.empty() ? PlanStatus::Ok : PlanStatus::Infeasible;
   plan.cost = compute_cost(s_, plan.steps);
   if (!plan.unreachable.empty()) {
-    static const std::map<std::string, std::string> kWhy{
-        {"forbidden", "lie in forbidden space"},
-        {"disconnected", "cannot be reached by any usable object of their type"},
-        {"too_few", "lack an object: too few usable objects of their type can reach them"},
-        {"crowded", "lie closer than the interference distance to another destination"},
-        {"cycle", "wait on a precedence cycle the planner could not break"},
-        {"gave_up", "hit a planner limit (path search or repair rounds)"}};
+    static const std::map<Reason, std::string> kWhy{
+        {Reason::Forbidden, "lie in forbidden space"},
+        {Reason::Disconnected, "cannot be reached by any usable object of their type"},
+        {Reason::TooFew, "lack an object: too few usable objects of their type can reach them"},
+        {Reason::Crowded, "lie closer than the interference distance to another destination"},
+        {Reason::Cycle, "wait on a precedence cycle the planner could not break"},
+        {Reason::GaveUp, "hit a planner limit (path search or repair rounds)"}};
     std::ostringstream m;
     bool first = true;
     for (const auto& [why, ids] : by_reason) {
@@ -615,31 +623,22 @@ PlanStages Pipeline::run() {
   }
   long detours = 0;
   for (const auto& st : plan.steps) detours += st.kind == StepKind::Detour;
-  plan.stats = {{"objects", double(n_obj)},
-                {"destinations", double(n_dest)},
-                {"obstacles", double(s_.obstacles.size())},
-                {"pushes", double(plan.steps.size())},
-                {"detours", double(detours)},
-                {"stuck", double(plan.stuck.size())},
-                {"precedence_arcs", double(seq.arcs)},
-                {"buffer_moves", double(seq.buffer_moves)},
-                {"exchanges", double(seq.exchanges)},
-                {"initial_fvs", double(seq.initial_fvs)},
-                {"cspace_edges", double(cs_->edge_count())},
-                {"visibility_nodes", vg_ ? double(vg_->node_count()) : 0.0},
-                {"safe_queries", double(safe_queries_)},
-                {"assignment_solves", double(assignment_solves_)},
-                {"repair_rounds", double(rounds)},
-                {"reroutes", double(reroutes_ + seq.reroutes)},
-                {"cspace_ms", cspace_ms},
-                {"direct_graph_ms", direct_ms_},
-                {"assignment_ms", assign_ms_},
-                {"path_finding_ms", paths_ms_ + graph_ms_},
-                {"sequencing_ms", sequencing_ms},
-                {"planning_ms", ms_since(t_start)}};
+  PlanStats& st = plan.stats;
+  st.objects = static_cast<long>(n_obj), st.destinations = static_cast<long>(n_dest);
+  st.obstacles = static_cast<long>(s_.obstacles.size());
+  st.pushes = static_cast<long>(plan.steps.size()), st.detours = detours;
+  st.stuck = static_cast<long>(plan.stuck.size());
+  st.precedence_arcs = static_cast<long>(seq.arcs), st.buffer_moves = seq.buffer_moves;
+  st.exchanges = seq.exchanges, st.initial_fvs = seq.initial_fvs;
+  st.cspace_edges = static_cast<long>(cs_->edge_count());
+  st.visibility_nodes = vg_ ? static_cast<long>(vg_->node_count()) : 0;
+  st.safe_queries = safe_queries_, st.assignment_solves = assignment_solves_;
+  st.repair_rounds = rounds, st.reroutes = reroutes_ + seq.reroutes;
+  st.cspace_ms = cspace_ms, st.direct_graph_ms = direct_ms_, st.assignment_ms = assign_ms_;
+  st.path_finding_ms = paths_ms_ + graph_ms_, st.sequencing_ms = sequencing_ms;
+  st.planning_ms = ms_since(t_start);
   // What resolving cycles cost in push length; only meaningful when every push is in the plan.
-  if (plan.status == PlanStatus::Ok)
-    plan.stats.push_back({"extra_push_length", plan.cost.push - assigned_push});
+  if (plan.status == PlanStatus::Ok) st.extra_push_length = plan.cost.push - assigned_push;
   out_.cspace = cs_->regions();
   return std::move(out_);
 }

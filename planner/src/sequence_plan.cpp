@@ -93,7 +93,7 @@ class Builder {
               [&](size_t a, size_t b) { return rs[a].at.x < rs[b].at.x; });
     std::vector<char> conflict(pushes.size(), 0);
     for (size_t i = 0; i < pushes.size(); ++i) {
-      geometry::Box b = geometry::bounding_box(pushes[i].path);
+      geometry::Box b = bounding_box(pushes[i].path);
       double m = max_i_ * (1 + 1e-9) + 1e-12 * (std::fabs(b.min.x) + std::fabs(b.max.x)) + 1e-300;
       auto it = std::lower_bound(by_x.begin(), by_x.end(), b.min.x - m,
                                  [&](size_t r, double x) { return rs[r].at.x < x; });
@@ -124,12 +124,12 @@ class Builder {
       if (!in_changed[c]) conflict[c] = 1;
     std::vector<Rest> rs = rests(pushes);
     for (int c : changed) {
-      geometry::Box b = geometry::bounding_box(pushes[c].path);
+      geometry::Box b = bounding_box(pushes[c].path);
       for (const Rest& r : rs)
         if (near_box(b, r.at, max_i_)) relate(pushes, c, r, g, conflict);
     }
     std::vector<geometry::Box> boxes(pushes.size());
-    for (size_t i = 0; i < pushes.size(); ++i) boxes[i] = geometry::bounding_box(pushes[i].path);
+    for (size_t i = 0; i < pushes.size(); ++i) boxes[i] = bounding_box(pushes[i].path);
     for (const Rest& r : rs) {
       if (!object_changed[r.object]) continue;
       if (r.after >= 0 && r.before >= 0) g.pg.arcs.push_back({r.after, r.before});
@@ -168,7 +168,7 @@ class Builder {
     for (int ring = 0; ring < 40; ++ring) {
       double radius = max_i_ * (1.25 + 0.75 * ring);
       for (int a = 0; a < 24; ++a) {
-        double ang = 2 * 3.14159265358979323846 * (a + 0.5 * (ring % 2)) / 24;
+        double ang = 2 * kPi * (a + 0.5 * (ring % 2)) / 24;
         Point b{s.x + radius * std::cos(ang), s.y + radius * std::sin(ang)};
         if (b.x < bounds.min.x || b.x > bounds.max.x || b.y < bounds.min.y || b.y > bounds.max.y)
           continue;

@@ -29,7 +29,7 @@ TEST(Json, PlanRoundTripIsBitExact) {
   p.status = PlanStatus::Infeasible;
   p.message = "why";
   p.unreachable = {"d2"};
-  p.reasons = {{"d2", "crowded"}};
+  p.reasons = {{"d2", Reason::Crowded}};
   p.stuck = {"o9"};
   for (int i = 0; i < 200; ++i) {
     double x, y;
@@ -58,6 +58,15 @@ TEST(Json, PlanRoundTripIsBitExact) {
   EXPECT_EQ(q.reasons, p.reasons);
   EXPECT_EQ(q.stuck, p.stuck);
   EXPECT_EQ(q.status, PlanStatus::Infeasible);
+  // An unknown reason code is not a plan of the contract: bad input, with its field named.
+  std::string text = io::write_plan(p);
+  text.replace(text.find("\"crowded\""), 9, "\"because\"");
+  try {
+    io::parse_plan(text, "p.json");
+    ADD_FAILURE() << "an unknown reason was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), "reasons.d2");
+  }
 }
 
 TEST(Json, SceneReaderNormalisesAndDefaults) {

@@ -4,6 +4,7 @@
 // alters a plan on purpose re-blesses with tools/rebless-digests and says which plans changed
 // and why; any other change must leave every digest as it was.
 #include <nanoplan/io/json.hpp>
+#include <nanoplan/model/options.hpp>
 #include <nanoplan/planner/generate.hpp>
 #include <nanoplan/planner/planner.hpp>
 
@@ -32,9 +33,14 @@ std::string fnv1a(const std::string& text) {
   return buf;
 }
 
-std::string plan_digest(Plan plan) {
-  plan.stats = {};
-  return fnv1a(io::write_plan(plan));
+// The plan as written, with the stats object emptied (it holds timings).
+std::string plan_digest(const Plan& plan) {
+  std::string text = io::write_plan(plan);
+  const std::string open = "\n \"stats\": {";
+  const size_t from = text.find(open);
+  const size_t to = from == std::string::npos ? from : text.find("\n }", from + open.size());
+  if (to != std::string::npos) text.replace(from, to + 3 - from, open + "}");
+  return fnv1a(text);
 }
 
 Scene generated(const std::string& layout, int objects, std::uint64_t seed, double density = 0.2) {
@@ -57,18 +63,20 @@ std::map<std::string, std::string> current_digests() {
     out["plan " + fs::relative(f, data).string()] = plan_digest(plan_scene(s));
   }
   // The other modes, on scenes where they make a difference.
-  const std::vector<std::pair<const char*, const char*>> variants{
-      {"assignment", "geodesic"}, {"path_finder", "prm"}, {"cost", "squared"},
-      {"cost", "turns"},          {"resolve_cycles", "false"}};
+  const std::vector<std::pair<const char*, const char*>> variants{{"assignment", "geodesic"},
+                                                                  {"path_finder", "prm"},
+                                                                  {"cost", "squared"},
+                                                                  {"cost", "turns"},
+                                                                  {"resolve_cycles", "false"}};
   for (const char* name :
        {"reference/cups-9.json", "reference/corridor-40.json", "reference/wires-60.json",
         "reference/uniform-50x50-10obs.json", "two-cycle.json", "one-lane-pocket.json"})
     for (const auto& [option, value] : variants) {
       Scene s = io::read_scene_file(data + "/" + name);
       PlannerOptions o = s.options;
-      io::apply_option(o, option, value, "test", option);
+      set_planner_option(o, option, value, "test", option);
       if (std::string(option) == "cost" && std::string(value) == "turns")
-        io::apply_option(o, "turn_penalty", "3", "test", "turn_penalty");
+        set_planner_option(o, "turn_penalty", "3", "test", "turn_penalty");
       out[std::string("plan ") + name + " --" + option + " " + value] =
           plan_digest(plan_scene(s, o));
     }

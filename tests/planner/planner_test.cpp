@@ -5,6 +5,7 @@
 #include <nanoplan/geometry/paths.hpp>
 #include <nanoplan/io/json.hpp>
 #include <nanoplan/matching/hungarian.hpp>
+#include <nanoplan/model/names.hpp>
 #include <nanoplan/planner/generate.hpp>
 #include <nanoplan/planner/planner.hpp>
 #include <nanoplan/verify/verify.hpp>
@@ -27,15 +28,17 @@ Scene load(const std::string& name) {
 }
 
 double stat(const Plan& p, const std::string& key) {
-  for (const auto& [k, v] : p.stats)
-    if (k == key) return v;
-  ADD_FAILURE() << "no stat " << key;
-  return 0;
+  double found = NAN;
+  for_each_stat(p.stats, [&](const char* name, double value, bool) {
+    if (key == name) found = value;
+  });
+  if (std::isnan(found)) ADD_FAILURE() << "no stat " << key;
+  return found;
 }
 
 std::string reason(const Plan& p, const std::string& dest) {
   for (const auto& [d, r] : p.reasons)
-    if (d == dest) return r;
+    if (d == dest) return to_string(r);
   return "";
 }
 
@@ -97,7 +100,8 @@ TEST(Planner, EverySceneInTheManifestPlansAndVerifiesWithItsStatusAndReasons) {
     expect_valid(s, p, c.file);
     EXPECT_EQ(to_string(p.status), c.status) << c.file << ": " << p.message;
     std::string reasons;
-    for (const auto& [d, why] : p.reasons) reasons += (reasons.empty() ? "" : ",") + d + "=" + why;
+    for (const auto& [d, why] : p.reasons)
+      reasons += (reasons.empty() ? "" : ",") + d + "=" + to_string(why);
     EXPECT_EQ(reasons, c.reasons) << c.file;
     EXPECT_EQ(p.message.empty(), p.status == PlanStatus::Ok) << c.file;
   }
@@ -191,7 +195,7 @@ TEST(Planner, SquaredLengthCostMinimisesTheSumOfSquares) {
         0)
       continue;
     double mine = 0;
-    for (const auto& st : p.steps) mine += std::pow(geometry::path_length(st.path), 2);
+    for (const auto& st : p.steps) mine += std::pow(path_length(st.path), 2);
     std::vector<int> idx{0, 1, 2, 3, 4, 5};
     double best = INFINITY;
     do {
@@ -244,7 +248,7 @@ TEST(Planner, DetoursAreNoLongerThanTheNaiveGraphsShortestPath) {
       if (st.kind != StepKind::Detour) continue;
       auto naive = geometry::naive_shortest_path(cs, st.path.front(), st.path.back());
       ASSERT_TRUE(naive.has_value());
-      double mine = geometry::path_length(st.path), best = geometry::path_length(*naive);
+      double mine = path_length(st.path), best = path_length(*naive);
       if (stat(p, "reroutes") == 0) {
         EXPECT_LE(mine, best * (1 + 1e-9));
       }

@@ -153,11 +153,11 @@ TEST(Verify, UnknownIdsAndStatusConsistency) {
   Plan inf = plan_of(s, {valid_plan(s).steps[0]});
   inf.status = PlanStatus::Infeasible;
   inf.unreachable = {"d2"};
-  inf.reasons = {{"d2", "too_few"}};
+  inf.reasons = {{"d2", Reason::TooFew}};
   inf.message = "test";
   EXPECT_TRUE(verify::verify_plan(s, inf).valid);  // the partial plan fills all but d2
-  inf.reasons = {{"d2", "because"}};
-  EXPECT_TRUE(reports(verify::verify_plan(s, inf), "unknown reason"));
+  inf.reasons = {{"d1", Reason::TooFew}};
+  EXPECT_TRUE(reports(verify::verify_plan(s, inf), "\"d1\" is not listed as unreachable"));
   Plan lie = plan_of(s, {valid_plan(s).steps[0]});
   lie.unreachable = {"d2"};
   EXPECT_TRUE(reports(verify::verify_plan(s, lie), "status ok but destinations are unreachable"));
@@ -209,4 +209,31 @@ TEST(Verify, ToleranceForPlansFromOtherTools) {
   p.cost = compute_cost(s, p.steps);
   EXPECT_FALSE(verify::verify_plan(s, p).valid);
   EXPECT_TRUE(verify::verify_plan(s, p, verify::VerifyOptions{1e-6}).valid);
+}
+
+// Costs the verifier must compute itself: lengths known exactly by construction (3-4-5 and
+// 5-12-13 triangles; sqrt(65) for the travel), the contract's relative 1e-9 probed on each side.
+TEST(Verify, CostsAreCheckedAgainstCertifiedLengthsAtTheRelative1e9Rule) {
+  Scene s;
+  s.objects = {{"a", {0, 0}, "default"}, {"b", {10, 0}, "default"}};
+  s.destinations = {{"d1", {3, 4}, "default"}, {"d2", {15, 12}, "default"}};
+  Plan p;
+  p.steps = {Step{"a", std::string("d1"), StepKind::Direct, {{0, 0}, {3, 4}}},
+             Step{"b", std::string("d2"), StepKind::Direct, {{10, 0}, {15, 12}}}};
+  const double travel = std::sqrt(65.0);
+  auto with = [&](double push, double trav) {
+    Plan q = p;
+    q.cost = {push, trav, push + trav};
+    return verify::verify_plan(s, q);
+  };
+  EXPECT_TRUE(with(18, travel).valid);
+  EXPECT_TRUE(with(18 * (1 + 0.8e-9), travel).valid);
+  EXPECT_TRUE(with(18 * (1 - 0.8e-9), travel).valid);
+  EXPECT_TRUE(reports(with(18 * (1 + 1.2e-9), travel), "cost.push is"));
+  EXPECT_TRUE(reports(with(18 * (1 - 1.2e-9), travel), "cost.push is"));
+  EXPECT_TRUE(with(18, travel * (1 + 0.8e-9)).valid);
+  EXPECT_TRUE(reports(with(18, travel * (1 + 1.2e-9)), "cost.travel is"));
+  s.robot_start = Point{0, -5};  // 5 more travel to the first push
+  EXPECT_TRUE(reports(with(18, travel), "cost.travel is"));
+  EXPECT_TRUE(with(18, travel + 5).valid);
 }

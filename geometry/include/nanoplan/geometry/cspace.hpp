@@ -3,6 +3,7 @@
 /// clearance, corners replaced by tangent segments), and exact queries against it.
 
 #include <nanoplan/geometry/types.hpp>
+#include <nanoplan/model/measure.hpp>
 
 #include <memory>
 #include <optional>
@@ -76,11 +77,5 @@ bool disturbs(const Point& o, const Polyline& path, double limit);
 
 /// Exactly: is the distance from `o` to `path` strictly less than `limit`?
 bool closer_than(const Point& o, const Polyline& path, double limit);
-
-/// Euclidean length of a polyline (double arithmetic).
-double path_length(const Polyline& path);
-
-/// The bounding box of a polyline's points. \pre path is not empty.
-Box bounding_box(const Polyline& path);
 
 }  // namespace nanoplan::geometry

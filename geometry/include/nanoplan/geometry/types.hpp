@@ -1,33 +1,16 @@
 #pragma once
-/// \file Plain value types shared by every nanoplan module: no CGAL type ever appears here.
+/// \file The geometry kernel's plain value types (the model's points, plus obstacle shapes): no
+/// CGAL type ever appears here.
+
+#include <nanoplan/model/point.hpp>
 
 #include <vector>
 
 namespace nanoplan::geometry {
 
-/// A point in the plane; its double coordinates are taken as exact rationals by every predicate.
-struct Point {
-  double x = 0;  ///< abscissa
-  double y = 0;  ///< ordinate
-};
-
-/// Exact equality of coordinates (no tolerance).
-inline bool operator==(const Point& a, const Point& b) {
-  return a.x == b.x && a.y == b.y;
-}
-/// Exact inequality of coordinates.
-inline bool operator!=(const Point& a, const Point& b) {
-  return !(a == b);
-}
-
-/// A polyline: consecutive points joined by straight segments.
-using Polyline = std::vector<Point>;
-
-/// A closed axis-aligned rectangle.
-struct Box {
-  Point min;  ///< lower-left corner
-  Point max;  ///< upper-right corner
-};
+using nanoplan::Box;       ///< a closed axis-aligned rectangle (the model's)
+using nanoplan::Point;     ///< a point with exact double coordinates (the model's)
+using nanoplan::Polyline;  ///< consecutive points joined by segments (the model's)
 
 /// A polygonal obstacle with its clearance (1 vertex = point, 2 = segment, 3+ = simple polygon).
 struct ObstacleShape {

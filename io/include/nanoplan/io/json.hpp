@@ -1,8 +1,8 @@
 #pragma once
 /// \file Reading and writing the contract's JSON: scenes (`nanoplan-scene/1`) and plans
-/// (`nanoplan-plan/1`). Every rule of FORMATS.md is enforced; violations throw InputError.
+/// (`nanoplan-plan/1`). Every rule of docs/FORMATS.md is enforced; violations throw InputError.
 
-#include <nanoplan/planner/model.hpp>
+#include <nanoplan/model/model.hpp>
 
 #include <string>
 
@@ -27,10 +27,5 @@ std::string read_text_file(const std::string& path);
 /// Writes `content` to `path` through a temporary file and a rename, so that nothing is
 /// half-written; throws InputError when the file cannot be written.
 void write_text_file_atomically(const std::string& path, const std::string& content);
-
-/// Applies planner options given as JSON (`"options"` of a scene, or the command line), checking
-/// names and ranges; `path` prefixes error messages.
-void apply_option(PlannerOptions& options, const std::string& name, const std::string& value,
-                  const std::string& file, const std::string& path);
 
 }  // namespace nanoplan::io

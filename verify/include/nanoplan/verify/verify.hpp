@@ -2,7 +2,7 @@
 /// \file The independent plan verifier: replays a plan against its scene with every validity
 /// rule of FORMATS.md in exact rational arithmetic. Shares only the model with the planner.
 
-#include <nanoplan/planner/model.hpp>
+#include <nanoplan/model/model.hpp>
 
 #include <string>
 #include <vector>

@@ -1,4 +1,5 @@
-#include <nanoplan/planner/model.hpp>
+#include <nanoplan/model/measure.hpp>
+#include <nanoplan/model/model.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -25,30 +26,13 @@ double max_interference_distance(const Scene& scene) {
   return m;
 }
 
-const char* to_string(StepKind kind) {
-  switch (kind) {
-    case StepKind::Direct:
-      return "direct";
-    case StepKind::Detour:
-      return "detour";
-    case StepKind::Buffer:
-      return "buffer";
-  }
-  return "direct";
-}
-
-const char* to_string(PlanStatus status) {
-  return status == PlanStatus::Ok ? "ok" : "infeasible";
-}
-
 Cost compute_cost(const Scene& scene, const std::vector<Step>& steps) {
   Cost c;
   std::optional<Point> tip = scene.robot_start;
   for (const auto& s : steps) {
     if (s.path.empty()) continue;
-    if (tip) c.travel += std::hypot(s.path.front().x - tip->x, s.path.front().y - tip->y);
-    for (size_t i = 1; i < s.path.size(); ++i)
-      c.push += std::hypot(s.path[i].x - s.path[i - 1].x, s.path[i].y - s.path[i - 1].y);
+    if (tip) c.travel += distance(*tip, s.path.front());
+    for (size_t i = 1; i < s.path.size(); ++i) c.push += distance(s.path[i - 1], s.path[i]);
     tip = s.path.back();
   }
   c.total = c.push + c.travel;

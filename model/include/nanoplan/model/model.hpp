@@ -1,0 +1,204 @@
+#pragma once
+/// \file The scene and plan model of the contract (docs/FORMATS.md): plain values, no behaviour
+/// beyond checking themselves. The bottom of the module stack: everything else builds on it.
+
+#include <nanoplan/model/point.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace nanoplan {
+
+/// Bad input (tier 1 of the error model): carries the file, the JSON path and the problem.
+class InputError : public std::runtime_error {
+ public:
+  /// Builds the one-line message `file: path: problem`.
+  InputError(std::string file, std::string path, std::string problem)
+      : std::runtime_error(compose(file, path, problem)),
+        file_(std::move(file)),
+        path_(std::move(path)),
+        problem_(std::move(problem)) {}
+  /// The file that held the bad input (may be empty for in-memory input).
+  const std::string& file() const { return file_; }
+  /// The JSON path of the offending field, e.g. `obstacles[3].polygon[2]`.
+  const std::string& path() const { return path_; }
+  /// What is wrong, in plain words.
+  const std::string& problem() const { return problem_; }
+
+ private:
+  static std::string compose(const std::string& f, const std::string& p, const std::string& m) {
+    std::string s = f.empty() ? std::string("<input>") : f;
+    if (!p.empty()) s += ": " + p;
+    return s + ": " + m;
+  }
+  std::string file_, path_, problem_;
+};
+
+/// Which assignment strategy the planner uses.
+enum class AssignmentMode { Paper, Geodesic };
+/// How a push is costed in the assignment.
+enum class CostKind { Length, SquaredLength, LengthPlusTurns };
+/// Which path finder produces detours.
+enum class PathFinderKind { Visibility, Prm };
+
+/// Planner options; every member starts at its documented default (docs/FORMATS.md).
+struct PlannerOptions {
+  double max_arc_angle_deg = 22.5;  ///< in (0, 180]: angular span of each corner tangent segment
+  AssignmentMode assignment = AssignmentMode::Paper;        ///< paper (direct first) or geodesic
+  PathFinderKind path_finder = PathFinderKind::Visibility;  ///< visibility graph or PRM
+  std::uint64_t seed = 1;                                   ///< seed for everything random
+  int prm_max_samples = 4000;  ///< PRM: samples per destination before giving up, in [1, 1e7]
+  double prm_growth = 1.6;     ///< PRM: factor the sampling neighbourhood grows by, in (1, 100]
+  int repair_rounds = 8;       ///< bound on the never-moved-object repair loop, in [0, 1000]
+  bool resolve_cycles = true;  ///< break precedence cycles (exchange, reroute, buffer)
+  CostKind cost = CostKind::Length;  ///< length, squared length, or length plus turn penalties
+  double turn_penalty = 0.0;         ///< added per detour turn when cost is LengthPlusTurns, >= 0
+
+  /// Throws std::invalid_argument naming the first field out of its range.
+  void validate() const;
+};
+
+/// The documented defaults of every planner option (the same as a default-constructed struct).
+inline PlannerOptions default_planner_options() {
+  return PlannerOptions{};
+}
+
+/// An object type with its radius.
+struct ObjectType {
+  std::string name;   ///< unique name
+  double radius = 1;  ///< radius of objects of this type
+};
+
+/// A movable object at its current centre.
+struct Object {
+  std::string id;                ///< unique among objects
+  Point at;                      ///< current centre
+  std::string type = "default";  ///< type name
+};
+
+/// A target centre.
+struct Destination {
+  std::string id;                ///< unique among destinations
+  Point at;                      ///< target centre
+  std::string type = "default";  ///< type name
+};
+
+/// An immovable obstacle: polygon normalised (repeats dropped, counter-clockwise) and clearance.
+struct Obstacle {
+  std::string id;              ///< unique among obstacles
+  double clearance = 0;        ///< minimum safe distance
+  std::vector<Point> polygon;  ///< 1 = point, 2 = segment, 3+ = simple polygon (CCW)
+};
+
+/// The closed rectangle every path point must stay inside.
+struct Workspace {
+  Point min;  ///< lower-left corner
+  Point max;  ///< upper-right corner
+};
+
+/// A whole scene (`nanoplan-scene/1`).
+struct Scene {
+  std::string units = "nm";               ///< informational length unit
+  double object_radius = 1;               ///< radius of types without their own
+  std::optional<double> interference;     ///< fixed interference distance, else contact distance
+  std::vector<ObjectType> types;          ///< declared types
+  std::vector<Object> objects;            ///< movable objects
+  std::vector<Destination> destinations;  ///< target centres
+  std::vector<Obstacle> obstacles;        ///< immovable obstacles
+  std::optional<Point> robot_start;       ///< where the tip starts
+  std::optional<Workspace> workspace;     ///< bounds of every path
+  PlannerOptions options = default_planner_options();  ///< options from the scene's `options`
+  std::string extra_json;  ///< the top-level `extra` object, verbatim, or empty
+};
+
+/// Radius of objects of `type` in `scene` (its declared radius, else `object_radius`).
+double type_radius(const Scene& scene, const std::string& type);
+
+/// The interference distance between a pushed object of type `a` and a resting one of type `b`.
+double interference_distance(const Scene& scene, const std::string& a, const std::string& b);
+
+/// The largest interference distance between any two types of the scene (declared or default).
+double max_interference_distance(const Scene& scene);
+
+/// Plan outcome.
+enum class PlanStatus { Ok, Infeasible };
+/// What a step does.
+enum class StepKind { Direct, Detour, Buffer };
+/// Why a destination is left unfilled (the contract's reason codes).
+enum class Reason {
+  Forbidden,     ///< the destination lies in forbidden space
+  Disconnected,  ///< no usable object of its type can reach it
+  TooFew,        ///< its type has too few usable objects
+  Crowded,       ///< closer than the interference distance to another destination
+  Cycle,         ///< its push is on a precedence cycle the planner could not break
+  GaveUp         ///< a planner limit was hit (path search, repair rounds)
+};
+
+/// The kind of a push along `path` to a destination: one segment is direct, more a detour.
+inline StepKind push_kind(const Polyline& path) {
+  return path.size() > 2 ? StepKind::Detour : StepKind::Direct;
+}
+
+/// One push: the pushed object's centre follows `path`.
+struct Step {
+  std::string object;                      ///< object id
+  std::optional<std::string> destination;  ///< destination id, or none for a buffer move
+  StepKind kind = StepKind::Direct;        ///< direct, detour or buffer
+  std::vector<Point> path;                 ///< polyline of the pushed centre
+};
+
+/// The plan's costs.
+struct Cost {
+  double push = 0;    ///< sum of path lengths
+  double travel = 0;  ///< sum of inactive tip moves
+  double total = 0;   ///< push + travel
+};
+
+/// What the planner did and how long each stage took (`stats` of the plan; docs/FORMATS.md).
+struct PlanStats {
+  long objects = 0;            ///< objects in the scene
+  long destinations = 0;       ///< destinations in the scene
+  long obstacles = 0;          ///< obstacles in the scene
+  long pushes = 0;             ///< steps of the plan
+  long detours = 0;            ///< steps of kind detour
+  long stuck = 0;              ///< objects whose centre is forbidden
+  long precedence_arcs = 0;    ///< arcs of the final precedence graph
+  long buffer_moves = 0;       ///< temporary moves added to break cycles
+  long exchanges = 0;          ///< destination swaps kept to break cycles
+  long initial_fvs = 0;        ///< feedback vertex set size of the first precedence graph
+  long cspace_edges = 0;       ///< boundary edges of the C-space
+  long visibility_nodes = 0;   ///< nodes of the visibility graph (0 when none was built)
+  long safe_queries = 0;       ///< exact safe-segment queries of the assignment stages
+  long assignment_solves = 0;  ///< (warm) assignment solves
+  long repair_rounds = 0;      ///< rounds of the never-moved-object repair loop
+  long reroutes = 0;           ///< pushes sent around resting objects (repair and cycles)
+  double cspace_ms = 0;        ///< building the C-space
+  double direct_graph_ms = 0;  ///< testing straight pushes
+  double assignment_ms = 0;    ///< solving assignments
+  double path_finding_ms = 0;  ///< FindPaths and the visibility graph
+  double sequencing_ms = 0;    ///< precedence, cycle resolution and order
+  double planning_ms = 0;      ///< the whole plan_scene call
+  std::optional<double> extra_push_length;  ///< push length cycle resolution added (ok plans)
+};
+
+/// A whole plan (`nanoplan-plan/1`).
+struct Plan {
+  PlanStatus status = PlanStatus::Ok;                   ///< ok or infeasible
+  std::string message;                                  ///< why, in plain words
+  std::vector<std::string> unreachable;                 ///< destinations left unfilled
+  std::vector<std::pair<std::string, Reason>> reasons;  ///< destination -> reason
+  std::vector<std::string> stuck;                       ///< objects whose centre is forbidden
+  std::vector<Step> steps;                              ///< in execution order
+  Cost cost;                                            ///< costs
+  PlanStats stats;                                      ///< counts and per-stage milliseconds
+};
+
+/// The plan's travel and push costs from its steps and the scene's robot start, in doubles
+/// (the planner's own bookkeeping; the verifier recomputes them with certified bounds).
+Cost compute_cost(const Scene& scene, const std::vector<Step>& steps);
+
+}  // namespace nanoplan
