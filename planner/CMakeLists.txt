@@ -1,6 +1,15 @@
+# The pipeline, one file per stage of Planning(O, P, D) (see planner/src/planner.cpp).
 nanoplan_library(planner SOURCES
   src/planner.cpp
-  src/generate.cpp
-  src/sequence_plan.cpp)
+  src/context.cpp
+  src/eligibility.cpp
+  src/direct_assignment.cpp
+  src/detours.cpp
+  src/repair.cpp
+  src/precedence.cpp
+  src/cycles.cpp
+  src/sequence.cpp
+  src/report.cpp
+  src/generate.cpp)
 target_link_libraries(nanoplan_planner PUBLIC nanoplan_model nanoplan_geometry nanoplan_matching
                                               nanoplan_sequencing)

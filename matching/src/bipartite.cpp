@@ -1,62 +1,179 @@
+// The lazily tested bipartite graph over the warm Hungarian solver. Rows of the solver are
+// destinations, columns objects; every change of an edge's cost reaches the solver, which then
+// re-searches only the row that lost its edge.
 #include <nanoplan/matching/bipartite.hpp>
 
+#include <algorithm>
 #include <stdexcept>
+#include <string>
 
 namespace nanoplan::matching {
 
-namespace {
-constexpr int kNoEdge = -2;
+BipartiteGraph::BipartiteGraph(int objects, int destinations, const LowerBound& bound,
+                               AssignmentMode mode)
+    : objects_(objects), destinations_(destinations), mode_(mode), has_bound_(bool(bound)) {
+  if (objects < 0 || destinations < 0)
+    throw std::invalid_argument("BipartiteGraph: negative number of objects or destinations");
+  tested_.resize(static_cast<std::size_t>(destinations));
+  costs_.rows = static_cast<std::size_t>(destinations);
+  costs_.cols = static_cast<std::size_t>(objects);
+  costs_.cost.assign(costs_.rows * costs_.cols, kForbidden);
+  if (!bound) return;
+  for (int d = 0; d < destinations; ++d)
+    for (int o = 0; o < objects; ++o) costs_.at(d, o) = bound(o, d);
 }
 
-BipartiteGraph::BipartiteGraph(int objects, int destinations)
-    : objects_(objects),
-      destinations_(destinations),
-      dense_(static_cast<std::size_t>(objects) * destinations, Edge{-1, -1, kForbidden, kNoEdge}) {}
+BipartiteGraph::~BipartiteGraph() = default;
+BipartiteGraph::BipartiteGraph(BipartiteGraph&&) noexcept = default;
+BipartiteGraph& BipartiteGraph::operator=(BipartiteGraph&&) noexcept = default;
 
 BipartiteGraph BipartiteGraph::direct(int objects, int destinations,
                                       const std::function<bool(int, int)>& is_safe,
-                                      const std::function<double(int, int)>& cost) {
-  BipartiteGraph g(objects, destinations);
+                                      const std::function<double(int, int)>& cost,
+                                      AssignmentMode mode) {
+  BipartiteGraph g(objects, destinations, {}, mode);
   for (int d = 0; d < destinations; ++d)
     for (int o = 0; o < objects; ++o)
-      if (is_safe(o, d)) g.add(Edge{o, d, cost(o, d), -1});
+      if (is_safe(o, d))
+        g.open(Edge{o, d, cost(o, d), -1});
+      else
+        g.forbid(o, d);
   return g;
 }
 
-void BipartiteGraph::add(const Edge& e) {
-  if (e.object < 0 || e.object >= objects_ || e.destination < 0 || e.destination >= destinations_)
-    throw std::out_of_range("BipartiteGraph::add: node index out of range");
-  Edge& slot = dense_[static_cast<std::size_t>(e.destination) * objects_ + e.object];
-  if (slot.path == kNoEdge || e.cost < slot.cost) slot = e;
+void BipartiteGraph::check(int object, int destination) const {
+  if (object < 0 || object >= objects_ || destination < 0 || destination >= destinations_)
+    throw std::out_of_range("BipartiteGraph: edge (" + std::to_string(object) + ", " +
+                            std::to_string(destination) + ") out of range");
+}
+
+const BipartiteGraph::Slot* BipartiteGraph::slot(int object, int destination) const {
+  check(object, destination);
+  const auto& row = tested_[static_cast<std::size_t>(destination)];
+  auto it = std::lower_bound(row.begin(), row.end(), object,
+                             [](const Slot& s, int o) { return s.object < o; });
+  return it != row.end() && it->object == object ? &*it : nullptr;
+}
+
+BipartiteGraph::Slot& BipartiteGraph::slot_for(int object, int destination) {
+  check(object, destination);
+  auto& row = tested_[static_cast<std::size_t>(destination)];
+  auto it = std::lower_bound(row.begin(), row.end(), object,
+                             [](const Slot& s, int o) { return s.object < o; });
+  if (it == row.end() || it->object != object)
+    it = row.insert(it, Slot{object, EdgeState::Untested, false, cost(object, destination), -1});
+  return *it;
+}
+
+EdgeState BipartiteGraph::state(int object, int destination) const {
+  const Slot* s = slot(object, destination);
+  return s ? s->state : EdgeState::Untested;
+}
+
+double BipartiteGraph::cost(int object, int destination) const {
+  check(object, destination);
+  return solver_
+             ? solver_->cost(static_cast<std::size_t>(destination),
+                             static_cast<std::size_t>(object))
+             : costs_.at(static_cast<std::size_t>(destination), static_cast<std::size_t>(object));
+}
+
+std::optional<Edge> BipartiteGraph::find(int object, int destination) const {
+  const Slot* s = slot(object, destination);
+  if (!s || s->state != EdgeState::Open) return std::nullopt;
+  return Edge{object, destination, s->cost, s->path};
+}
+
+bool BipartiteGraph::banned(int object, int destination) const {
+  const Slot* s = slot(object, destination);
+  return s && s->banned;
+}
+
+bool BipartiteGraph::has_candidates(int destination) const {
+  if (destination < 0 || destination >= destinations_)
+    throw std::out_of_range("BipartiteGraph: destination " + std::to_string(destination) +
+                            " out of range");
+  const auto& row = tested_[static_cast<std::size_t>(destination)];
+  if (has_bound_ && row.size() < static_cast<std::size_t>(objects_)) return true;
+  for (const Slot& s : row)
+    if (s.state == EdgeState::Open || (has_bound_ && s.state == EdgeState::Untested)) return true;
+  return false;
+}
+
+void BipartiteGraph::for_each_untested(int destination,
+                                       const std::function<void(int, double)>& f) const {
+  const auto& row = tested_[static_cast<std::size_t>(destination)];
+  std::size_t k = 0;
+  for (int o = 0; o < objects_; ++o) {
+    while (k < row.size() && row[k].object < o) ++k;
+    if (k < row.size() && row[k].object == o && row[k].state != EdgeState::Untested) continue;
+    f(o, cost(o, destination));
+  }
+}
+
+void BipartiteGraph::set_cost(int object, int destination, double value) {
+  if (solver_)
+    solver_->set_cost(static_cast<std::size_t>(destination), static_cast<std::size_t>(object),
+                      value);
+  else
+    costs_.at(static_cast<std::size_t>(destination), static_cast<std::size_t>(object)) = value;
+}
+
+void BipartiteGraph::confirm(int object, int destination) {
+  Slot& s = slot_for(object, destination);
+  s.state = EdgeState::Open;
+}
+
+bool BipartiteGraph::open(const Edge& e) {
+  Slot& s = slot_for(e.object, e.destination);
+  if (s.banned) return false;
+  s.state = EdgeState::Open, s.cost = e.cost, s.path = e.path;
+  set_cost(e.object, e.destination, e.cost);
+  return true;
+}
+
+void BipartiteGraph::forbid(int object, int destination) {
+  Slot& s = slot_for(object, destination);
+  s.state = EdgeState::Forbidden, s.cost = kForbidden;
+  set_cost(object, destination, kForbidden);
+}
+
+void BipartiteGraph::ban(int object, int destination) {
+  forbid(object, destination);
+  slot_for(object, destination).banned = true;
 }
 
 void BipartiteGraph::extend(const std::vector<Edge>& edges) {
-  for (const Edge& e : edges) add(e);
+  for (const Edge& e : edges) {
+    const auto known = find(e.object, e.destination);
+    if (!known || e.cost < known->cost) open(e);
+  }
 }
 
-void BipartiteGraph::remove(int object, int destination) {
-  dense_[static_cast<std::size_t>(destination) * objects_ + object] =
-      Edge{-1, -1, kForbidden, kNoEdge};
+Assignment BipartiteGraph::solve() {
+  if (mode_ == AssignmentMode::Full && destinations_ > objects_) {
+    Assignment none;  // fewer objects than destinations: no full assignment exists
+    none.status = AssignmentStatus::Infeasible;
+    none.col_of_row.assign(static_cast<std::size_t>(destinations_), -1);
+    none.row_of_col.assign(static_cast<std::size_t>(objects_), -1);
+    none.row_potential.assign(none.col_of_row.size(), 0);
+    none.col_potential.assign(none.row_of_col.size(), 0);
+    return none;
+  }
+  if (!solver_) solver_.emplace(std::move(costs_), mode_);
+  return solver_->solve();
 }
 
-const Edge* BipartiteGraph::find(int object, int destination) const {
-  const Edge& e = dense_[static_cast<std::size_t>(destination) * objects_ + object];
-  return e.path == kNoEdge ? nullptr : &e;
-}
-
-std::vector<Match> BipartiteGraph::assign(AssignmentMode mode, AssignmentStatus* status) const {
-  CostMatrix m{static_cast<std::size_t>(destinations_), static_cast<std::size_t>(objects_), {}};
-  m.cost.resize(dense_.size());
-  for (std::size_t i = 0; i < dense_.size(); ++i) m.cost[i] = dense_[i].cost;
-  Assignment a = solve_assignment(m, mode);
+std::vector<Match> BipartiteGraph::assign(AssignmentStatus* status) {
+  Assignment a = solve();
   if (status) *status = a.status;
   std::vector<Match> out;
   if (a.status != AssignmentStatus::Ok) return out;
   for (int d = 0; d < destinations_; ++d) {
-    int o = a.col_of_row[d];
+    const int o = a.col_of_row[static_cast<std::size_t>(d)];
     if (o < 0) continue;
-    const Edge& e = dense_[static_cast<std::size_t>(d) * objects_ + o];
-    out.push_back(Match{o, d, e.cost, e.path});
+    const Slot* s = slot(o, d);
+    out.push_back(Match{o, d, cost(o, d), s ? s->path : -1});
   }
   return out;
 }

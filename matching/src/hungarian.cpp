@@ -230,6 +230,7 @@ IncrementalAssignment::IncrementalAssignment(CostMatrix costs, AssignmentMode mo
 
 IncrementalAssignment::~IncrementalAssignment() = default;
 IncrementalAssignment::IncrementalAssignment(IncrementalAssignment&&) noexcept = default;
+IncrementalAssignment& IncrementalAssignment::operator=(IncrementalAssignment&&) noexcept = default;
 double IncrementalAssignment::cost(std::size_t r, std::size_t c) const {
   return state_->c[r * state_->m + c];
 }

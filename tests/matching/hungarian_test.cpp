@@ -187,18 +187,18 @@ TEST(Bipartite, ExtensionReassignsEarlierMatchesAsInFigure1c) {
   auto safe = [](int, int d) { return d != 0; };
   auto cost = [](int o, int) { return o == 0 ? 5.0 : 1.0; };
   BipartiteGraph g = BipartiteGraph::direct(2, 2, safe, cost);
-  auto first = g.assign(AssignmentMode::Maximum);
+  auto first = g.assign();
   ASSERT_EQ(first.size(), 1u);
   EXPECT_EQ(first[0].destination, 1);
   EXPECT_EQ(first[0].object, 1);
   g.extend({Edge{1, 0, 10.0, 7}});  // FindPaths: only object 1 reaches destination 0, around
-  auto second = g.assign(AssignmentMode::Maximum);
+  auto second = g.assign();
   ASSERT_EQ(second.size(), 2u);
   EXPECT_EQ(second[0].object, 1);
   EXPECT_EQ(second[0].path, 7);
   EXPECT_EQ(second[1].object, 0);  // destination 1 was reassigned to object 0
   AssignmentStatus st;
-  BipartiteGraph none(2, 2);
-  EXPECT_TRUE(none.assign(AssignmentMode::Full, &st).empty());
+  BipartiteGraph none(2, 2, {}, AssignmentMode::Full);
+  EXPECT_TRUE(none.assign(&st).empty());
   EXPECT_EQ(st, AssignmentStatus::Infeasible);
 }

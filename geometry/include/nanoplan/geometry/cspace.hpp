@@ -11,15 +11,15 @@
 
 namespace nanoplan::geometry {
 
-/// Options of the C-space construction; get defaults from default_cspace_options().
+/// Options of the C-space construction, at their documented defaults.
 struct CSpaceOptions {
-  double max_arc_angle_deg;      ///< in (0, 180]: largest arc spanned by one tangent segment
-  std::optional<Box> workspace;  ///< closed rectangle every free point lies in, if any
+  double max_arc_angle_deg = 22.5;  ///< in (0, 180]: largest arc spanned by one tangent segment
+  std::optional<Box> workspace;     ///< closed rectangle every free point lies in, if any
 };
 
 /// The documented defaults: 22.5 degree tangent segments, no workspace.
 inline CSpaceOptions default_cspace_options() {
-  return CSpaceOptions{22.5, std::nullopt};
+  return CSpaceOptions{};
 }
 
 /// One connected piece of an obstacle's C-space region: a polygon with holes whose double

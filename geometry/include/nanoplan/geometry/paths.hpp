@@ -53,18 +53,18 @@ class VisibilityGraph {
 std::optional<Polyline> naive_shortest_path(const CSpace& cspace, const Point& from,
                                             const Point& to);
 
-/// Options of the probabilistic roadmap path finder.
+/// Options of the probabilistic roadmap path finder, at their documented defaults.
 struct PrmOptions {
-  std::uint64_t seed;  ///< random seed
-  int max_samples;     ///< samples before giving up
-  double growth;       ///< factor by which the sampling radius grows each round
-  double
-      initial_radius;  ///< first sampling radius (0: a tenth of the distance to the nearest target)
+  std::uint64_t seed = 1;  ///< random seed
+  int max_samples = 4000;  ///< samples before giving up
+  double growth = 1.6;     ///< factor by which the sampling radius grows each round
+  double initial_radius =
+      0;  ///< first sampling radius (0: a tenth of the nearest target's distance)
 };
 
 /// The documented PRM defaults.
 inline PrmOptions default_prm_options() {
-  return PrmOptions{1, 4000, 1.6, 0};
+  return PrmOptions{};
 }
 
 /// PRM search from `source` to the nearest reachable target through random samples thrown in a

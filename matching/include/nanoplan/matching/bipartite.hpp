@@ -1,10 +1,13 @@
 #pragma once
-/// \file The paper's bipartite graph of objects (L) and destinations (R): direct edges where a
-/// straight push is safe, detour edges added later (ExtendBipartiteGraph), then Assignment.
+/// \file The paper's bipartite graph of objects and destinations (BipartiteGraph, Extend,
+/// Assignment), with lazily tested edges: an edge nobody has tested yet stands in the assignment
+/// at a lower bound of its cost, so only the edges an optimal assignment wants are ever tested.
 
 #include <nanoplan/matching/hungarian.hpp>
 
+#include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 namespace nanoplan::matching {
@@ -14,7 +17,7 @@ struct Edge {
   int object = -1;       ///< index into the graph's objects
   int destination = -1;  ///< index into the graph's destinations
   double cost = 0;       ///< cost of the push
-  int path = -1;         ///< caller's handle of the path (e.g. -1 = straight segment)
+  int path = -1;         ///< caller's handle of the path (-1: the straight segment)
 };
 
 /// A matched edge of an assignment.
@@ -25,40 +28,96 @@ struct Match {
   int path = -1;         ///< the edge's path handle
 };
 
-/// Objects and destinations of one type with their candidate edges; parallel edges keep the
-/// cheapest.
+/// What is known of the edge between a destination and an object.
+enum class EdgeState : std::uint8_t {
+  Untested,  ///< not tested: in the assignment at its lower bound (absent without a bound)
+  Open,      ///< tested: a push exists at its cost
+  Forbidden  ///< tested: no push
+};
+
+/// Objects and destinations of one type with their edges, and a warm assignment over them.
+/// Tested edges are stored per destination (memory grows with the edges tested, not with
+/// objects x destinations); the dense solver underneath keeps one cost per pair.
 class BipartiteGraph {
  public:
-  /// An empty graph with `objects` left nodes and `destinations` right nodes.
-  BipartiteGraph(int objects, int destinations);
+  /// A lower bound of the cost of every push from `object` to `destination` (e.g. the cost of
+  /// the straight segment, which no path around obstacles undercuts).
+  using LowerBound = std::function<double(int object, int destination)>;
+
+  /// `objects` x `destinations` untested edges, costed at `bound` in the assignment; without a
+  /// bound an untested edge does not exist (the paper's graph, built by direct() and extend()).
+  BipartiteGraph(int objects, int destinations, const LowerBound& bound = {},
+                 AssignmentMode mode = AssignmentMode::Maximum);
+  ~BipartiteGraph();
+  BipartiteGraph(BipartiteGraph&&) noexcept;
+  BipartiteGraph& operator=(BipartiteGraph&&) noexcept;
 
   /// The paper's BipartiteGraph: an edge for every pair whose straight push `is_safe`, costed by
-  /// `cost`. Quadratic in calls; the planner uses lazy checking instead for large scenes.
+  /// `cost`. Quadratic in calls; the planner tests lazily instead.
   static BipartiteGraph direct(int objects, int destinations,
                                const std::function<bool(int, int)>& is_safe,
-                               const std::function<double(int, int)>& cost);
+                               const std::function<double(int, int)>& cost,
+                               AssignmentMode mode = AssignmentMode::Maximum);
 
-  /// Adds an edge, or lowers the cost of an existing one.
-  void add(const Edge& edge);
-  /// The paper's ExtendBipartiteGraph: adds every edge of `edges`.
-  void extend(const std::vector<Edge>& edges);
-  /// Removes the edge between `object` and `destination`, if any.
-  void remove(int object, int destination);
-  /// The edge between the two, or nullptr.
-  const Edge* find(int object, int destination) const;
-
-  /// The paper's Assignment: a minimum-cost assignment covering as many destinations as
-  /// possible (Maximum) or all of them (Full, else empty with `Infeasible`).
-  std::vector<Match> assign(AssignmentMode mode, AssignmentStatus* status = nullptr) const;
-
-  /// Number of left nodes.
+  /// Number of objects.
   int objects() const { return objects_; }
-  /// Number of right nodes.
+  /// Number of destinations.
   int destinations() const { return destinations_; }
 
+  /// What is known of the edge.
+  EdgeState state(int object, int destination) const;
+  /// The edge's current cost: tested cost, lower bound, or kForbidden.
+  double cost(int object, int destination) const;
+  /// The open edge between the two, or nullptr.
+  std::optional<Edge> find(int object, int destination) const;
+  /// True when the edge was removed for good (ban()).
+  bool banned(int object, int destination) const;
+  /// True when some edge of the destination is open or untested-with-a-bound.
+  bool has_candidates(int destination) const;
+  /// Calls `f(object, cost)` for every untested edge of `destination`, objects in index order.
+  void for_each_untested(int destination, const std::function<void(int, double)>& f) const;
+
+  /// Marks an untested edge tested and open at its lower bound (the straight push is safe).
+  void confirm(int object, int destination);
+  /// Opens or re-costs an edge; ignored (false) when the edge is banned.
+  bool open(const Edge& edge);
+  /// Marks the edge tested and forbidden.
+  void forbid(int object, int destination);
+  /// Forbids the edge for good: open() will not reopen it.
+  void ban(int object, int destination);
+
+  /// The paper's ExtendBipartiteGraph: opens each edge, or lowers the cost of an open one.
+  void extend(const std::vector<Edge>& edges);
+
+  /// An optimal assignment for the current costs: warm after the first solve, so changing a few
+  /// edges re-searches only the destinations that lost theirs. Maximum mode covers as many
+  /// destinations as possible at least cost; Full covers all or reports Infeasible (always so
+  /// with fewer objects than destinations).
+  Assignment solve();
+  /// True once solve() has run (later solves are warm).
+  bool solved() const { return solver_.has_value(); }
+  /// The paper's Assignment: the matched edges of solve() (empty when Infeasible).
+  std::vector<Match> assign(AssignmentStatus* status = nullptr);
+
  private:
+  struct Slot {
+    int object;
+    EdgeState state;
+    bool banned;
+    double cost;
+    int path;
+  };
+  const Slot* slot(int object, int destination) const;
+  Slot& slot_for(int object, int destination);
+  void set_cost(int object, int destination, double value);
+  void check(int object, int destination) const;
+
   int objects_, destinations_;
-  std::vector<Edge> dense_;  // destinations x objects; path == -2 marks no edge
+  AssignmentMode mode_;
+  bool has_bound_;
+  std::vector<std::vector<Slot>> tested_;  // per destination, by object
+  CostMatrix costs_;                       // until the first solve moves it into the solver
+  std::optional<IncrementalAssignment> solver_;
 };
 
 }  // namespace nanoplan::matching

@@ -51,6 +51,7 @@ class IncrementalAssignment {
   IncrementalAssignment(CostMatrix costs, AssignmentMode mode);
   ~IncrementalAssignment();
   IncrementalAssignment(IncrementalAssignment&&) noexcept;
+  IncrementalAssignment& operator=(IncrementalAssignment&&) noexcept;
   /// Current cost of (r, c).
   double cost(std::size_t r, std::size_t c) const;
   /// Changes one cost (kForbidden removes the edge); the next solve() repairs the optimum.

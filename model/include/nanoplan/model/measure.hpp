@@ -22,7 +22,7 @@ inline double distance_to_segment(const Point& o, const Point& a, const Point& b
   const double dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;
   const double t =
       len2 > 0 ? std::clamp(((o.x - a.x) * dx + (o.y - a.y) * dy) / len2, 0.0, 1.0) : 0.0;
-  return std::hypot(o.x - (a.x + t * dx), o.y - (a.y + t * dy));
+  return std::hypot(o.x - a.x - t * dx, o.y - a.y - t * dy);
 }
 
 /// Euclidean distance from `o` to a polyline (to its only point when it has one).
@@ -60,13 +60,19 @@ inline Box bounding_box(const std::vector<Point>& points) {
   return b;
 }
 
-/// Is `q` within `margin` of the closed box `b` in both axes? Widened by a relative hair so
-/// that double rounding never drops a candidate; callers decide exactly afterwards.
+/// `margin` widened by a relative hair of the box's magnitude, so that a candidate filter in
+/// doubles around `b` never drops a point that lies within `margin` exactly; callers then decide
+/// exactly.
+inline double widened_margin(const Box& b, double margin) {
+  return margin * (1 + 1e-9) +
+         1e-12 *
+             (std::fabs(b.min.x) + std::fabs(b.max.x) + std::fabs(b.min.y) + std::fabs(b.max.y)) +
+         1e-300;
+}
+
+/// Is `q` within (the widened) `margin` of the closed box `b` in both axes?
 inline bool near_box(const Box& b, const Point& q, double margin) {
-  const double m =
-      margin * (1 + 1e-9) +
-      1e-12 * (std::fabs(b.min.x) + std::fabs(b.max.x) + std::fabs(b.min.y) + std::fabs(b.max.y)) +
-      1e-300;
+  const double m = widened_margin(b, margin);
   return q.x >= b.min.x - m && q.x <= b.max.x + m && q.y >= b.min.y - m && q.y <= b.max.y + m;
 }
 

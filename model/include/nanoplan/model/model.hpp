@@ -95,10 +95,7 @@ struct Obstacle {
 };
 
 /// The closed rectangle every path point must stay inside.
-struct Workspace {
-  Point min;  ///< lower-left corner
-  Point max;  ///< upper-right corner
-};
+using Workspace = Box;
 
 /// A whole scene (`nanoplan-scene/1`).
 struct Scene {

@@ -1,6 +1,7 @@
 #pragma once
-/// \file The planning pipeline (the paper's Planning(O, P, D)): C-space, direct assignment,
-/// FindPaths for uncovered destinations, re-assignment, repair, sequencing.
+/// \file The planning pipeline (the paper's Planning(O, P, D)): C-space, eligibility, direct
+/// assignment, FindPaths for uncovered destinations, re-assignment, repair, precedence, cycle
+/// resolution, order, report.
 
 #include <nanoplan/geometry/cspace.hpp>
 #include <nanoplan/planner/model.hpp>
@@ -24,6 +25,9 @@ using ProgressFn = std::function<void(const std::string&)>;
 
 /// The geometry view of the scene's obstacles.
 std::vector<geometry::ObstacleShape> obstacle_shapes(const Scene& scene);
+
+/// The options the planner builds the scene's C-space with (arc angle, workspace).
+geometry::CSpaceOptions cspace_options(const Scene& scene, const PlannerOptions& options);
 
 /// Plans `scene` with `options`. Never throws for a legitimate failure: an infeasible scene gives
 /// a plan with status infeasible, its reasons and the best valid partial plan.

@@ -1,0 +1,59 @@
+#pragma once
+// Stages 2 and 3 of Planning(O, P, D), per object type: the bipartite graph of straight pushes
+// and its assignment, then FindPaths for the destinations it leaves uncovered, the extended graph
+// and the assignment again.
+
+#include "context.hpp"
+#include "eligibility.hpp"
+
+#include <nanoplan/matching/bipartite.hpp>
+
+#include <string>
+#include <vector>
+
+namespace nanoplan::pipeline {
+
+/// One object type's assignment problem: the graph's destinations and objects are indices into
+/// `dests` and `objs` (which hold scene indices).
+struct TypeProblem {
+  std::string type;
+  std::vector<int> objs, dests;    ///< scene indices of its usable objects and destinations
+  matching::BipartiteGraph graph;  ///< lazily tested edges, costed by Context::cost_of
+  std::vector<Polyline> paths;     ///< the detours its open edges' path handles point to
+  std::vector<char> searched;      ///< per destination: FindPaths ran for it
+  std::vector<char> gave_up;       ///< per destination: the PRM hit its sample cap
+  std::vector<int> match;          ///< per destination: the matched object (graph index) or -1
+};
+
+/// One push the assignment chose.
+struct Push {
+  int object = -1, destination = -1;  ///< scene indices
+  Polyline path;                      ///< the pushed centre's path
+  int problem = -1, row = -1;         ///< which type problem and destination row chose it
+};
+
+/// The per-type problems over the eligible objects and destinations, nothing tested yet.
+std::vector<TypeProblem> type_problems(const Context& ctx, const Eligibility& eligibility);
+
+/// The Assignment over lazily tested straight pushes (stage 2): solves on lower bounds, tests the
+/// edges the solution uses, and repeats until every used edge is tested. In geodesic mode a
+/// blocked edge runs FindPaths for its destination instead of being forbidden.
+void assign_with_lazy_edges(Context& ctx, TypeProblem& tp, bool geodesic);
+
+/// FindPaths (stage 3) from destination row `r` to the problem's objects (those in `taken` are
+/// skipped by the PRM): every found path becomes an open edge, an unreachable object a
+/// forbidden one.
+void find_paths(Context& ctx, TypeProblem& tp, int r, const std::vector<char>* taken = nullptr);
+
+/// Stages 2 and 3 for one type: the direct assignment, FindPaths for uncovered destinations,
+/// the extended assignment (and, with the PRM, new searches while they cover more). The pushes
+/// of the direct assignment are appended to `direct` when given (the figure's panel b).
+void assign_type(Context& ctx, TypeProblem& tp, std::vector<Step>* direct);
+
+/// The path of the push matched to destination row `r`.
+Polyline push_path(const Context& ctx, const TypeProblem& tp, int r);
+
+/// Every matched push of every type problem.
+std::vector<Push> matched_pushes(const Context& ctx, const std::vector<TypeProblem>& problems);
+
+}  // namespace nanoplan::pipeline

@@ -1,0 +1,235 @@
+#include "cycles.hpp"
+
+#include <algorithm>
+#include <set>
+#include <tuple>
+
+namespace nanoplan::pipeline {
+namespace {
+
+// The scene's bounding box: where buffer spots may go when there is no workspace.
+Box scene_box(const Scene& s) {
+  Box b = empty_box();
+  for (const auto& o : s.objects) grow(b, o.at);
+  for (const auto& d : s.destinations) grow(b, d.at);
+  for (const auto& o : s.obstacles)
+    for (const auto& q : o.polygon) grow(b, q);
+  return b;
+}
+
+class CycleResolver {
+ public:
+  CycleResolver(Context& ctx, const PrecedenceBuilder& builder, std::vector<PlannedPush>& pushes,
+                PushGraph& g, SequenceResult& res)
+      : ctx_(ctx),
+        builder_(builder),
+        pushes_(pushes),
+        g_(g),
+        res_(res),
+        // Each trial rebuilds the precedence graph, so the number of trials bounds the time;
+        // cycles that survive it are reported, never hidden. An incremental rebuild (one or two
+        // pushes changed) counts one unit, a full one twenty.
+        budget_(20 * std::max(200, 200000 / std::max<int>(1, static_cast<int>(pushes.size())))) {}
+
+  void run() {
+    while (builds_ < budget_) {  // each pass keeps one change or ends
+      comps_ = sequencing::cyclic_components(g_.pg);
+      if (comps_.empty()) return;
+      cyclic_ = 0;
+      for (const auto& c : comps_) cyclic_ += static_cast<int>(c.size());
+      progress_ = false;
+      try_exchanges();
+      if (!progress_) try_reroutes();
+      if (!progress_) try_buffer_moves();
+      if (!progress_) return;
+    }
+  }
+
+ private:
+  bool out_of_budget() const { return builds_ >= budget_; }
+
+  // Keeps a trial when its graph has fewer pushes on cycles and disturbs no never-moved object;
+  // counts toward the budget either way.
+  bool accept(std::vector<PlannedPush>& trial, int& counter, const std::vector<int>& changed = {}) {
+    PushGraph tg = changed.empty() ? builder_.build(trial) : builder_.rebuild(g_, trial, changed);
+    builds_ += changed.empty() ? 20 : 1;
+    if (!tg.conflicts.empty() || PrecedenceBuilder::cyclic_nodes(tg) >= cyclic_) return false;
+    pushes_.swap(trial);
+    g_ = std::move(tg);
+    ++counter;
+    return progress_ = true;
+  }
+
+  // Swaps the destinations of pushes i and j, when both go somewhere with objects of one type.
+  void try_exchange(int i, int j) {
+    const Scene& s = ctx_.scene();
+    const PlannedPush &a = pushes_[i], &b = pushes_[j];
+    if (a.destination < 0 || b.destination < 0 || a.object == b.object) return;
+    if (s.objects[a.object].type != s.objects[b.object].type) return;
+    // The graph only changes when a trial is kept, and then the pair's destinations differ.
+    if (!tried_.insert({std::min(i, j), std::max(i, j), a.destination, b.destination}).second)
+      return;  // this very swap was judged already
+    auto pa = ctx_.find_path(a.path.front(), b.path.back());
+    auto pb = ctx_.find_path(b.path.front(), a.path.back());
+    if (!pa || !pb) return;
+    std::vector<PlannedPush> trial = pushes_;
+    trial[i].path = *pa, trial[i].destination = b.destination;
+    trial[j].path = *pb, trial[j].destination = a.destination;
+    accept(trial, res_.exchanges, {i, j});
+  }
+
+  // Pairs with arcs both ways (two-cycles) first, then the other pairs of each component.
+  void try_exchanges() {
+    std::vector<std::pair<int, int>> arcs = g_.pg.arcs;
+    std::sort(arcs.begin(), arcs.end());
+    for (auto [i, j] : arcs) {
+      if (progress_ || out_of_budget()) break;
+      if (i < j && std::binary_search(arcs.begin(), arcs.end(), std::make_pair(j, i)))
+        try_exchange(i, j);
+    }
+    for (const auto& comp : comps_) {
+      if (progress_) break;
+      for (size_t x = 0; x < comp.size() && !progress_ && trials_ < 4000 && !out_of_budget(); ++x)
+        for (size_t y = x + 1; y < comp.size() && !progress_ && trials_ < 4000 && !out_of_budget();
+             ++y) {
+          ++trials_;
+          try_exchange(comp[x], comp[y]);
+        }
+    }
+  }
+
+  // The resting places push f passes too closely, except those touching its start or end (no
+  // path avoids those).
+  std::vector<std::pair<Point, double>> avoidable_rests(int f) const {
+    const PlannedPush& p = pushes_[f];
+    std::vector<std::pair<Point, double>> avoid;
+    for (const Rest& r : builder_.rests(pushes_)) {
+      if (r.object == p.object) continue;
+      const double lim = builder_.interference(p.object, r.object);
+      if (geometry::closer_than(r.at, {p.path.front()}, 1.25 * lim) ||
+          geometry::closer_than(r.at, {p.path.back()}, 1.25 * lim))
+        continue;
+      if (geometry::disturbs(r.at, p.path, lim)) avoid.push_back({r.at, lim});
+    }
+    return avoid;
+  }
+
+  // Sends a push on a cycle around the resting places it passes too closely, which become discs
+  // of radius `interference` for this path only.
+  void try_reroutes() {
+    for (const auto& comp : comps_) {
+      if (progress_) break;
+      for (int f : comp) {
+        if (out_of_budget()) break;
+        const auto avoid = avoidable_rests(f);
+        if (avoid.empty()) continue;
+        builds_ += 20;  // a C-space with the avoided discs and a search: as dear as a full build
+        auto around =
+            ctx_.find_path_avoiding(pushes_[f].path.front(), pushes_[f].path.back(), avoid);
+        if (!around) continue;
+        std::vector<PlannedPush> trial = pushes_;
+        trial[f].path = *around;
+        if (accept(trial, res_.reroutes, {f})) break;
+      }
+    }
+  }
+
+  // Candidate buffer spots for push f, best first: free spots on rings around its start, reached
+  // straight from it, ranked by how many resting places and paths lie near (a cheap double
+  // estimate; the exact precedence graph of each trial decides).
+  std::vector<std::pair<Polyline, Polyline>> buffer_candidates(int f, size_t limit) const {
+    const Scene& s = ctx_.scene();
+    const PlannedPush& p = pushes_[f];
+    const Point start = p.path.front(), end = p.path.back();
+    const std::vector<Rest> rs = builder_.rests(pushes_);
+    const Box bounds = s.workspace ? *s.workspace : scene_box(s);
+    const double max_i = builder_.max_interference(), near = 2 * max_i;
+    struct Candidate {
+      double score;
+      int order;
+      Point b;
+    };
+    std::vector<Candidate> cands;
+    for (int ring = 0; ring < 40; ++ring) {
+      const double radius = max_i * (1.25 + 0.75 * ring);
+      for (int a = 0; a < 24; ++a) {
+        const double ang = 2 * kPi * (a + 0.5 * (ring % 2)) / 24;
+        const Point b{start.x + radius * std::cos(ang), start.y + radius * std::sin(ang)};
+        if (b.x < bounds.min.x || b.x > bounds.max.x || b.y < bounds.min.y || b.y > bounds.max.y)
+          continue;
+        if (!ctx_.cspace().point_is_free(b)) continue;
+        double score = 0;
+        bool hopeless = false;
+        for (const Rest& r : rs) {
+          if (r.object == p.object) continue;
+          if (distance(r.at, b) < near) score += r.after < 0 && r.before < 0 ? 100 : 1;
+          if (distance_to_segment(r.at, start, b) < max_i && r.after < 0) {
+            if (r.before < 0) hopeless = true;  // would disturb a never-moved object
+            score += 3;                         // would have to wait for that object
+          }
+        }
+        if (hopeless) continue;
+        for (size_t j = 0; j < pushes_.size(); ++j)
+          if (static_cast<int>(j) != f && distance_to_polyline(b, pushes_[j].path) < near)
+            score += 1;
+        cands.push_back(
+            {score + radius / (1e3 * max_i + 1e-300), static_cast<int>(cands.size()), b});
+      }
+    }
+    std::sort(cands.begin(), cands.end(), [](const Candidate& x, const Candidate& y) {
+      return x.score < y.score || (x.score == y.score && x.order < y.order);
+    });
+    std::vector<std::pair<Polyline, Polyline>> out;
+    for (const Candidate& c : cands) {
+      if (out.size() >= limit) break;
+      if (!ctx_.cspace().segment_is_safe(start, c.b)) continue;
+      auto back = ctx_.find_path(c.b, end);
+      if (back) out.push_back({Polyline{start, c.b}, *back});
+    }
+    return out;
+  }
+
+  // A buffer move for a push of a minimum feedback vertex set, or when none of those has a
+  // workable spot, for one of the component's other pushes.
+  void try_buffer_moves() {
+    for (const auto& comp : comps_) {
+      std::vector<int> order = sequencing::feedback_vertex_set(g_.pg, comp);
+      for (int v : comp)
+        if (std::find(order.begin(), order.end(), v) == order.end()) order.push_back(v);
+      for (int f : order) {
+        if (out_of_budget()) break;
+        for (auto& bp : buffer_candidates(f, 12)) {
+          if (out_of_budget()) break;
+          std::vector<PlannedPush> trial = pushes_;
+          PlannedPush second{pushes_[f].object, pushes_[f].destination, bp.second};
+          trial[f] = PlannedPush{pushes_[f].object, -1, bp.first};
+          trial.insert(trial.begin() + f + 1, second);
+          if (accept(trial, res_.buffer_moves)) break;
+        }
+        if (progress_) break;
+      }
+      if (progress_) break;
+    }
+  }
+
+  Context& ctx_;
+  const PrecedenceBuilder& builder_;
+  std::vector<PlannedPush>& pushes_;
+  PushGraph& g_;
+  SequenceResult& res_;
+  const int budget_;
+  int builds_ = 0, trials_ = 0, cyclic_ = 0;
+  bool progress_ = false;
+  std::vector<std::vector<int>> comps_;
+  // (push, push, destination, destination) swaps already judged.
+  std::set<std::tuple<int, int, int, int>> tried_;
+};
+
+}  // namespace
+
+void resolve_cycles(Context& ctx, const PrecedenceBuilder& builder,
+                    std::vector<PlannedPush>& pushes, PushGraph& g, SequenceResult& result) {
+  CycleResolver(ctx, builder, pushes, g, result).run();
+}
+
+}  // namespace nanoplan::pipeline

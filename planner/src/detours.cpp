@@ -1,0 +1,128 @@
+// Stage 3: FindPaths for the destinations the direct assignment left uncovered (the visibility
+// graph with Dijkstra, one search from the destination to every object, or the paper's PRM),
+// ExtendBipartiteGraph with the paths found, and the Assignment again.
+#include "assignment.hpp"
+
+namespace nanoplan::pipeline {
+namespace {
+
+// An open edge for a found path: straight when it is one segment, else a stored detour.
+void add_found(Context& ctx, TypeProblem& tp, int c, int r, const Polyline& path) {
+  if (tp.graph.banned(c, r)) return;  // the repair loop ruled this pair out for good
+  if (path.size() <= 2) {
+    const Scene& s = ctx.scene();
+    tp.graph.open(
+        {c, r, ctx.cost_of({s.objects[tp.objs[c]].at, s.destinations[tp.dests[r]].at}), -1});
+    return;
+  }
+  tp.graph.open({c, r, ctx.cost_of(path), static_cast<int>(tp.paths.size())});
+  tp.paths.push_back(path);
+}
+
+void find_paths_prm(Context& ctx, TypeProblem& tp, int r, const std::vector<char>* taken) {
+  const Scene& s = ctx.scene();
+  const PlannerOptions& o = ctx.options();
+  geometry::PrmOptions po;
+  po.seed = o.seed * 1000003u + static_cast<std::uint64_t>(tp.dests[r]);
+  po.max_samples = o.prm_max_samples, po.growth = o.prm_growth;
+  // Only objects whose edge is still open are worth connecting to.
+  std::vector<int> open;
+  std::vector<Point> open_points;
+  for (size_t c = 0; c < tp.objs.size(); ++c)
+    if (!tp.graph.banned(static_cast<int>(c), r) && !(taken && (*taken)[c]))
+      open.push_back(static_cast<int>(c)), open_points.push_back(s.objects[tp.objs[c]].at);
+  auto found = geometry::prm_path(ctx.cspace(), s.destinations[tp.dests[r]].at, open_points, po);
+  if (found)
+    add_found(ctx, tp, open[found->target], r, found->path);
+  else
+    tp.gave_up[r] = 1;
+}
+
+void find_paths_visibility(Context& ctx, TypeProblem& tp, int r) {
+  const Scene& s = ctx.scene();
+  std::vector<Point> targets;
+  for (int o : tp.objs) targets.push_back(s.objects[o].at);
+  auto found = ctx.graph().shortest_paths(s.destinations[tp.dests[r]].at, targets);
+  for (size_t c = 0; c < found.size(); ++c)
+    if (found[c])
+      add_found(ctx, tp, static_cast<int>(c), r, found[c]->path);
+    else
+      tp.graph.forbid(static_cast<int>(c), r);
+}
+
+size_t covered(const TypeProblem& tp) {
+  size_t k = 0;
+  for (int c : tp.match) k += c >= 0;
+  return k;
+}
+
+// The PRM finds one path per destination, so several may have found the same object: search
+// again for those still uncovered, among the objects nobody took, while that covers more.
+void search_again_for_the_uncovered(Context& ctx, TypeProblem& tp) {
+  for (size_t round = 0; round < tp.match.size(); ++round) {
+    std::vector<char> taken(tp.objs.size(), 0);
+    for (int c : tp.match)
+      if (c >= 0) taken[c] = 1;
+    bool again = false;
+    for (size_t r = 0; r < tp.match.size(); ++r)
+      if (tp.match[r] < 0 && !tp.gave_up[r])
+        find_paths(ctx, tp, static_cast<int>(r), &taken), again = true;
+    if (!again) return;
+    const size_t before = covered(tp);
+    assign_with_lazy_edges(ctx, tp, false);
+    if (covered(tp) <= before) return;
+  }
+}
+
+}  // namespace
+
+void find_paths(Context& ctx, TypeProblem& tp, int r, const std::vector<char>* taken) {
+  const auto t = Clock::now();
+  tp.searched[r] = 1;
+  if (ctx.options().path_finder == PathFinderKind::Prm)
+    find_paths_prm(ctx, tp, r, taken);
+  else
+    find_paths_visibility(ctx, tp, r);
+  ctx.counters().paths_ms += ms_since(t);
+}
+
+void assign_type(Context& ctx, TypeProblem& tp, std::vector<Step>* direct) {
+  const bool geodesic = ctx.options().assignment == AssignmentMode::Geodesic;
+  assign_with_lazy_edges(ctx, tp, geodesic);
+  if (direct)
+    for (size_t r = 0; r < tp.match.size(); ++r)
+      if (tp.match[r] >= 0) {
+        Polyline path = push_path(ctx, tp, static_cast<int>(r));
+        direct->push_back(Step{ctx.scene().objects[tp.objs[tp.match[r]]].id,
+                               ctx.scene().destinations[tp.dests[r]].id, push_kind(path), path});
+      }
+  if (geodesic) return;
+  bool searched_any = false;
+  for (size_t r = 0; r < tp.match.size(); ++r)
+    if (tp.match[r] < 0 && !tp.searched[r])
+      find_paths(ctx, tp, static_cast<int>(r)), searched_any = true;
+  if (searched_any) assign_with_lazy_edges(ctx, tp, false);
+  if (ctx.options().path_finder == PathFinderKind::Prm) search_again_for_the_uncovered(ctx, tp);
+}
+
+Polyline push_path(const Context& ctx, const TypeProblem& tp, int r) {
+  const int c = tp.match[r];
+  const auto edge = tp.graph.find(c, r);
+  if (edge && edge->path >= 0) return tp.paths[edge->path];
+  return {ctx.scene().objects[tp.objs[c]].at, ctx.scene().destinations[tp.dests[r]].at};
+}
+
+std::vector<Push> matched_pushes(const Context& ctx, const std::vector<TypeProblem>& problems) {
+  std::vector<Push> pushes;
+  for (size_t p = 0; p < problems.size(); ++p) {
+    const TypeProblem& tp = problems[p];
+    for (size_t r = 0; r < tp.match.size(); ++r)
+      if (tp.match[r] >= 0)
+        pushes.push_back(Push{tp.objs[tp.match[r]], tp.dests[r],
+                              push_path(ctx, tp, static_cast<int>(r)), static_cast<int>(p),
+                              static_cast<int>(r)});
+  }
+  return pushes;
+}
+
+}  // namespace nanoplan::pipeline

@@ -1,0 +1,130 @@
+// Stage 2: the bipartite graph of straight pushes and its Assignment, with lazily tested edges.
+// The assignment is solved on the edges' lower bounds (the cost of the straight segment, which no
+// safe path undercuts); only the edges it uses are tested, a blocked one is forbidden and the
+// solve is repeated warm. The optimum is the one over all tested edges, at a fraction of the tests.
+#include "assignment.hpp"
+
+#include <algorithm>
+#include <map>
+
+namespace nanoplan::pipeline {
+namespace {
+
+constexpr size_t kPretested = 8;    // nearest objects tested per destination before solving
+constexpr size_t kLookahead = 128;  // cheapest alternatives tested when a used edge is blocked
+// (measured on the 1000 x 1000 reference scene: 16 -> 1.6 s, 64 -> 0.86 s, 128 -> 0.78 s,
+// 256 -> 0.79 s; the tests trade re-solves for cheap safe-segment queries)
+
+// Tests the straight push of object column `c` to destination row `r`; blocked edges are
+// forbidden unless `keep_blocked` (geodesic mode searches them instead).
+bool test_edge(Context& ctx, TypeProblem& tp, int c, int r, bool keep_blocked) {
+  const Scene& s = ctx.scene();
+  if (ctx.safe(s.objects[tp.objs[c]].at, s.destinations[tp.dests[r]].at)) {
+    tp.graph.confirm(c, r);
+    return true;
+  }
+  if (!keep_blocked) tp.graph.forbid(c, r);
+  return false;
+}
+
+// Before the first (cold) solve, each destination's nearest few objects: most of the edges an
+// optimal assignment uses are among them, and a blocked edge known now costs nothing, where found
+// later it costs a warm re-solve.
+void pretest_nearest(Context& ctx, TypeProblem& tp, bool geodesic) {
+  std::vector<std::pair<double, int>> nearest;
+  for (int r = 0; r < static_cast<int>(tp.dests.size()); ++r) {
+    nearest.clear();
+    tp.graph.for_each_untested(r, [&](int c, double cost) { nearest.push_back({cost, c}); });
+    const size_t keep = std::min(nearest.size(), kPretested);
+    std::partial_sort(nearest.begin(), nearest.begin() + keep, nearest.end());
+    for (size_t q = 0; q < keep; ++q) test_edge(ctx, tp, nearest[q].second, r, geodesic);
+  }
+}
+
+// The solver tries a blocked row's cheapest reduced costs next, so test a few of those now rather
+// than one per round.
+void look_ahead(Context& ctx, TypeProblem& tp, int r, const matching::Assignment& a) {
+  std::vector<std::pair<double, int>> cheapest;
+  tp.graph.for_each_untested(r, [&](int j, double cost) {
+    cheapest.push_back({cost - a.row_potential[r] - a.col_potential[j], j});
+  });
+  const size_t keep = std::min(cheapest.size(), kLookahead);
+  std::partial_sort(cheapest.begin(), cheapest.begin() + keep, cheapest.end());
+  for (size_t q = 0; q < keep; ++q) test_edge(ctx, tp, cheapest[q].second, r, false);
+}
+
+}  // namespace
+
+std::vector<TypeProblem> type_problems(const Context& ctx, const Eligibility& eligibility) {
+  const Scene& s = ctx.scene();
+  std::vector<std::string> types;
+  std::map<std::string, std::pair<std::vector<int>, std::vector<int>>> members;  // objs, dests
+  for (size_t d = 0; d < s.destinations.size(); ++d) {
+    if (eligibility.ruled_out[d]) continue;
+    const std::string& t = s.destinations[d].type;
+    if (!members.count(t)) types.push_back(t);
+    members[t].second.push_back(static_cast<int>(d));
+  }
+  for (size_t i = 0; i < s.objects.size(); ++i)
+    if (!eligibility.stuck[i] && members.count(s.objects[i].type))
+      members[s.objects[i].type].first.push_back(static_cast<int>(i));
+  std::vector<TypeProblem> out;
+  for (const std::string& t : types) {
+    auto& [objs, dests] = members[t];
+    auto bound = [&ctx, &objs = objs, &dests = dests](int c, int r) {
+      return ctx.cost_of(
+          Polyline{ctx.scene().objects[objs[c]].at, ctx.scene().destinations[dests[r]].at});
+    };
+    matching::BipartiteGraph graph(static_cast<int>(objs.size()), static_cast<int>(dests.size()),
+                                   bound, matching::AssignmentMode::Maximum);
+    const size_t nd = dests.size();
+    out.push_back(TypeProblem{t,
+                              objs,
+                              dests,
+                              std::move(graph),
+                              {},
+                              std::vector<char>(nd, 0),
+                              std::vector<char>(nd, 0),
+                              std::vector<int>(nd, -1)});
+  }
+  return out;
+}
+
+void assign_with_lazy_edges(Context& ctx, TypeProblem& tp, bool geodesic) {
+  const int nd = static_cast<int>(tp.dests.size());
+  if (nd == 0) return;
+  Counters& n = ctx.counters();
+  if (!tp.graph.solved()) {
+    const auto t = Clock::now();
+    pretest_nearest(ctx, tp, geodesic);
+    n.direct_ms += ms_since(t);
+  }
+  while (true) {
+    auto t = Clock::now();
+    const matching::Assignment a = tp.graph.solve();
+    ++n.assignment_solves;
+    n.assign_ms += ms_since(t);
+    t = Clock::now();
+    bool changed = false;
+    for (int r = 0; r < nd; ++r) {
+      const int c = a.col_of_row[r];
+      if (c < 0 || tp.graph.state(c, r) != matching::EdgeState::Untested) continue;
+      if (test_edge(ctx, tp, c, r, geodesic && !tp.searched[r])) continue;
+      changed = true;
+      if (geodesic && !tp.searched[r]) {
+        n.direct_ms += ms_since(t);
+        find_paths(ctx, tp, r);
+        t = Clock::now();
+      } else {
+        look_ahead(ctx, tp, r, a);
+      }
+    }
+    n.direct_ms += ms_since(t);
+    if (!changed) {
+      tp.match = a.col_of_row;
+      return;
+    }
+  }
+}
+
+}  // namespace nanoplan::pipeline

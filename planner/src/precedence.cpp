@@ -1,0 +1,96 @@
+#include "precedence.hpp"
+
+#include "resting_index.hpp"
+
+namespace nanoplan::pipeline {
+
+PrecedenceBuilder::PrecedenceBuilder(const Context& ctx)
+    : ctx_(ctx), max_i_(max_interference_distance(ctx.scene())) {}
+
+std::vector<Rest> PrecedenceBuilder::rests(const std::vector<PlannedPush>& pushes) const {
+  const Scene& s = ctx_.scene();
+  std::vector<std::vector<int>> seq(s.objects.size());
+  for (size_t i = 0; i < pushes.size(); ++i) seq[pushes[i].object].push_back(static_cast<int>(i));
+  std::vector<Rest> out;
+  for (size_t k = 0; k < s.objects.size(); ++k) {
+    const auto& q = seq[k];
+    const int obj = static_cast<int>(k);
+    out.push_back(Rest{s.objects[k].at, obj, -1, q.empty() ? -1 : q.front()});
+    for (size_t a = 0; a < q.size(); ++a)
+      out.push_back(Rest{pushes[q[a]].path.back(), obj, q[a], a + 1 < q.size() ? q[a + 1] : -1});
+  }
+  return out;
+}
+
+// The arc (or conflict) that push i passing rest r too closely implies, if any.
+void PrecedenceBuilder::relate(const std::vector<PlannedPush>& pushes, int i, const Rest& r,
+                               PushGraph& g, std::vector<char>& conflict) const {
+  const PlannedPush& p = pushes[i];
+  if (r.object == p.object || !geometry::disturbs(r.at, p.path, interference(p.object, r.object)))
+    return;
+  if (r.after < 0 && r.before < 0)
+    conflict[i] = 1;  // never moves
+  else if (r.after < 0)
+    g.pg.arcs.push_back({r.before, i});  // wait until it leaves
+  else if (r.before < 0)
+    g.pg.arcs.push_back({i, r.after});  // before it arrives
+  else
+    g.pg.arcs.push_back({r.before, i});  // after it leaves its buffer spot
+}
+
+PushGraph PrecedenceBuilder::build(const std::vector<PlannedPush>& pushes) const {
+  PushGraph g;
+  g.pg.nodes = static_cast<int>(pushes.size());
+  const std::vector<Rest> rs = rests(pushes);
+  PointIndex index;
+  for (size_t r = 0; r < rs.size(); ++r) index.add(rs[r].at, static_cast<int>(r));
+  index.finish();
+  std::vector<char> conflict(pushes.size(), 0);
+  for (size_t i = 0; i < pushes.size(); ++i)
+    index.near(bounding_box(pushes[i].path), max_i_,
+               [&](int r) { relate(pushes, static_cast<int>(i), rs[r], g, conflict); });
+  for (const Rest& r : rs)
+    if (r.after >= 0 && r.before >= 0) g.pg.arcs.push_back({r.after, r.before});  // own order
+  for (size_t i = 0; i < pushes.size(); ++i)
+    if (conflict[i]) g.conflicts.push_back(static_cast<int>(i));
+  return g;
+}
+
+PushGraph PrecedenceBuilder::rebuild(const PushGraph& old, const std::vector<PlannedPush>& pushes,
+                                     const std::vector<int>& changed) const {
+  PushGraph g;
+  g.pg.nodes = old.pg.nodes;
+  std::vector<char> in_changed(pushes.size(), 0), object_changed(ctx_.scene().objects.size(), 0);
+  for (int c : changed) in_changed[c] = 1, object_changed[pushes[c].object] = 1;
+  for (auto arc : old.pg.arcs)
+    if (!in_changed[arc.first] && !in_changed[arc.second]) g.pg.arcs.push_back(arc);
+  std::vector<char> conflict(pushes.size(), 0);
+  for (int c : old.conflicts)
+    if (!in_changed[c]) conflict[c] = 1;
+  const std::vector<Rest> rs = rests(pushes);
+  for (int c : changed) {
+    const Box b = bounding_box(pushes[c].path);
+    for (const Rest& r : rs)
+      if (near_box(b, r.at, max_i_)) relate(pushes, c, r, g, conflict);
+  }
+  std::vector<Box> boxes(pushes.size());
+  for (size_t i = 0; i < pushes.size(); ++i) boxes[i] = bounding_box(pushes[i].path);
+  for (const Rest& r : rs) {
+    if (!object_changed[r.object]) continue;
+    if (r.after >= 0 && r.before >= 0) g.pg.arcs.push_back({r.after, r.before});
+    for (size_t i = 0; i < pushes.size(); ++i)
+      if (!in_changed[i] && near_box(boxes[i], r.at, max_i_))
+        relate(pushes, static_cast<int>(i), r, g, conflict);
+  }
+  for (size_t i = 0; i < pushes.size(); ++i)
+    if (conflict[i]) g.conflicts.push_back(static_cast<int>(i));
+  return g;
+}
+
+int PrecedenceBuilder::cyclic_nodes(const PushGraph& g) {
+  int n = 0;
+  for (const auto& c : sequencing::cyclic_components(g.pg)) n += static_cast<int>(c.size());
+  return n;
+}
+
+}  // namespace nanoplan::pipeline

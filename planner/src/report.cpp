@@ -1,0 +1,139 @@
+#include "report.hpp"
+
+#include <nanoplan/model/names.hpp>
+
+#include <algorithm>
+#include <map>
+#include <sstream>
+
+namespace nanoplan::pipeline {
+namespace {
+
+// Why a destination the assignment left uncovered stays empty.
+Reason uncovered_reason(const Scene& s, const std::vector<TypeProblem>& problems, size_t d) {
+  const auto tp = std::find_if(problems.begin(), problems.end(), [&](const TypeProblem& p) {
+    return p.type == s.destinations[d].type;
+  });
+  const int r = static_cast<int>(
+      std::find(tp->dests.begin(), tp->dests.end(), static_cast<int>(d)) - tp->dests.begin());
+  if (tp->gave_up[r]) return Reason::GaveUp;
+  if (tp->objs.size() < tp->dests.size()) return Reason::TooFew;
+  return tp->graph.has_candidates(r) ? Reason::TooFew : Reason::Disconnected;
+}
+
+std::vector<std::optional<Reason>> reasons(const Scene& s, const Findings& found) {
+  std::vector<std::optional<Reason>> reason(s.destinations.size());
+  std::vector<char> filled(s.destinations.size(), 0);
+  for (const auto& p : found.sequence.pushes)
+    if (p.destination >= 0) filled[p.destination] = 1;
+  for (const auto& p : found.sequence.unplaced)
+    if (p.destination >= 0) reason[p.destination] = Reason::Cycle;
+  for (size_t d = 0; d < s.destinations.size(); ++d) {
+    if (filled[d] || reason[d]) continue;
+    if (found.eligibility.ruled_out[d])
+      reason[d] = found.eligibility.ruled_out[d];
+    else if (found.repaired.dropped[d])
+      reason[d] = found.repaired.dropped[d];
+    else
+      reason[d] = uncovered_reason(s, found.problems, d);
+  }
+  return reason;
+}
+
+// Reasons in the alphabetical order of their names, the order the message lists them in.
+struct ByName {
+  bool operator()(Reason a, Reason b) const {
+    return std::string(to_string(a)) < std::string(to_string(b));
+  }
+};
+
+std::string message(const Scene& s, const std::map<Reason, std::vector<std::string>, ByName>& by,
+                    const SequenceResult& seq) {
+  static const std::map<Reason, std::string> kWhy{
+      {Reason::Forbidden, "lie in forbidden space"},
+      {Reason::Disconnected, "cannot be reached by any usable object of their type"},
+      {Reason::TooFew, "lack an object: too few usable objects of their type can reach them"},
+      {Reason::Crowded, "lie closer than the interference distance to another destination"},
+      {Reason::Cycle, "wait on a precedence cycle the planner could not break"},
+      {Reason::GaveUp, "hit a planner limit (path search or repair rounds)"}};
+  std::ostringstream m;
+  bool first = true;
+  for (const auto& [why, ids] : by) {
+    m << (first ? "" : "; ") << ids.size() << " destination" << (ids.size() > 1 ? "s " : " ");
+    for (size_t k = 0; k < ids.size() && k < 8; ++k) m << (k ? ", " : "") << ids[k];
+    if (ids.size() > 8) m << ", ...";
+    m << " " << kWhy.at(why);
+    first = false;
+  }
+  if (!seq.ok) {
+    m << "; pushes of objects";
+    for (int o : seq.cycle_objects) m << " " << s.objects[o].id;
+    m << " form a precedence cycle that exchanges and buffer moves did not break";
+  }
+  return m.str();
+}
+
+PlanStats stats_of(const Context& ctx, const Plan& plan, const Findings& found) {
+  const Scene& s = ctx.scene();
+  const Counters& n = ctx.counters();
+  const SequenceResult& seq = found.sequence;
+  PlanStats st;
+  st.objects = static_cast<long>(s.objects.size());
+  st.destinations = static_cast<long>(s.destinations.size());
+  st.obstacles = static_cast<long>(s.obstacles.size());
+  st.pushes = static_cast<long>(plan.steps.size());
+  st.detours = std::count_if(plan.steps.begin(), plan.steps.end(),
+                             [](const Step& x) { return x.kind == StepKind::Detour; });
+  st.stuck = static_cast<long>(plan.stuck.size());
+  st.precedence_arcs = static_cast<long>(seq.arcs), st.buffer_moves = seq.buffer_moves;
+  st.exchanges = seq.exchanges, st.initial_fvs = seq.initial_fvs;
+  st.cspace_edges = static_cast<long>(ctx.cspace().edge_count());
+  st.visibility_nodes = static_cast<long>(ctx.graph_nodes());
+  st.safe_queries = n.safe_queries, st.assignment_solves = n.assignment_solves;
+  st.repair_rounds = found.repaired.rounds, st.reroutes = n.reroutes + seq.reroutes;
+  st.cspace_ms = n.cspace_ms, st.direct_graph_ms = n.direct_ms, st.assignment_ms = n.assign_ms;
+  st.path_finding_ms = n.paths_ms + n.graph_ms, st.sequencing_ms = found.sequencing_ms;
+  // What resolving cycles cost in push length; only meaningful when every push is in the plan.
+  if (plan.status == PlanStatus::Ok)
+    st.extra_push_length = plan.cost.push - found.assigned_push_length;
+  return st;
+}
+
+}  // namespace
+
+std::vector<Step> steps_of(const Scene& scene, const std::vector<PlannedPush>& pushes) {
+  std::vector<Step> steps;
+  for (const auto& p : pushes) {
+    Step st{scene.objects[p.object].id, std::nullopt, StepKind::Buffer, p.path};
+    if (p.destination >= 0) {
+      st.destination = scene.destinations[p.destination].id;
+      st.kind = push_kind(p.path);
+    }
+    steps.push_back(std::move(st));
+  }
+  return steps;
+}
+
+Plan report(const Context& ctx, const Findings& found, Clock::time_point start) {
+  const Scene& s = ctx.scene();
+  Plan plan;
+  plan.steps = steps_of(s, found.sequence.pushes);
+  const auto reason = reasons(s, found);
+  std::map<Reason, std::vector<std::string>, ByName> by_reason;
+  for (size_t d = 0; d < s.destinations.size(); ++d)
+    if (reason[d]) {
+      plan.unreachable.push_back(s.destinations[d].id);
+      plan.reasons.push_back({s.destinations[d].id, *reason[d]});
+      by_reason[*reason[d]].push_back(s.destinations[d].id);
+    }
+  for (size_t i = 0; i < s.objects.size(); ++i)
+    if (found.eligibility.stuck[i]) plan.stuck.push_back(s.objects[i].id);
+  plan.status = plan.unreachable.empty() ? PlanStatus::Ok : PlanStatus::Infeasible;
+  plan.cost = compute_cost(s, plan.steps);
+  if (!plan.unreachable.empty()) plan.message = message(s, by_reason, found.sequence);
+  plan.stats = stats_of(ctx, plan, found);
+  plan.stats.planning_ms = ms_since(start);
+  return plan;
+}
+
+}  // namespace nanoplan::pipeline
