@@ -13,8 +13,10 @@ option(NANOPLAN_BUILD_BENCH "Build the benchmarks" ${NANOPLAN_TOP_LEVEL})
 option(NANOPLAN_BUILD_CLI "Build the nanoplan command" ${NANOPLAN_TOP_LEVEL})
 option(NANOPLAN_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 set(NANOPLAN_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+option(NANOPLAN_WERROR "Treat the project's warnings as errors (CI turns this on)" OFF)
 
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+# Release by default for a top-level build; a parent project's choice is never overridden.
+if(NANOPLAN_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_CXX_STANDARD 17)
@@ -24,6 +26,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 include(GNUInstallDirs)
 include(cmake/nanoplan_helpers.cmake)
+nanoplan_sanitizers()
 
 find_package(CGAL REQUIRED)
 find_package(Boost REQUIRED)
@@ -38,13 +41,16 @@ add_subdirectory(geometry)
 add_subdirectory(matching)
 add_subdirectory(sequencing)
 add_subdirectory(planner)
+add_subdirectory(scenes)
 add_subdirectory(io)
+add_subdirectory(render)
 add_subdirectory(verify)
 
 add_library(nanoplan INTERFACE)
 add_library(nanoplan::nanoplan ALIAS nanoplan)
 target_link_libraries(nanoplan INTERFACE nanoplan_model nanoplan_geometry nanoplan_matching nanoplan_sequencing
-                                         nanoplan_planner nanoplan_io nanoplan_verify)
+                                         nanoplan_planner nanoplan_scenes nanoplan_io
+                                         nanoplan_render nanoplan_verify)
 set_target_properties(nanoplan PROPERTIES EXPORT_NAME nanoplan)
 
 if(NANOPLAN_BUILD_CLI)
@@ -66,13 +72,13 @@ if(NANOPLAN_BUILD_BENCH)
 endif()
 
 include(CMakePackageConfigHelpers)
-install(TARGETS nanoplan nanoplan_geometry nanoplan_matching nanoplan_sequencing nanoplan_model
-                nanoplan_planner nanoplan_io nanoplan_verify
+install(TARGETS nanoplan nanoplan_model nanoplan_geometry nanoplan_matching nanoplan_sequencing
+                nanoplan_planner nanoplan_scenes nanoplan_io nanoplan_render nanoplan_verify
         EXPORT nanoplanTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-foreach(module model geometry matching sequencing planner io verify)
+foreach(module model geometry matching sequencing planner scenes io render verify)
   install(DIRECTORY ${module}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
 install(EXPORT nanoplanTargets NAMESPACE nanoplan:: FILE nanoplanTargets.cmake

@@ -1,8 +1,8 @@
 // Geometry stage: C-space construction, safe-segment queries, visibility graph and Dijkstra.
 #include <nanoplan/geometry/cspace.hpp>
 #include <nanoplan/geometry/paths.hpp>
-#include <nanoplan/planner/generate.hpp>
 #include <nanoplan/planner/planner.hpp>
+#include <nanoplan/scenes/generate.hpp>
 
 #include <benchmark/benchmark.h>
 

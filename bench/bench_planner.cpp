@@ -1,7 +1,7 @@
 // End to end: nanoplan generate scenes of growing size through the whole planner.
 #include <nanoplan/model/names.hpp>
-#include <nanoplan/planner/generate.hpp>
 #include <nanoplan/planner/planner.hpp>
+#include <nanoplan/scenes/generate.hpp>
 
 #include <benchmark/benchmark.h>
 

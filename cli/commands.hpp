@@ -7,8 +7,6 @@
 
 namespace nanoplan::cli {
 
-/// Reads the `assign` matrix format; throws InputError with line and column.
-matching::CostMatrix parse_matrix(const std::string& text, const std::string& file);
 /// `nanoplan assign`: exit 0 ok, 2 infeasible.
 int run_assign(const std::string& path);
 

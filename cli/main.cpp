@@ -3,11 +3,11 @@
 #include "commands.hpp"
 
 #include <nanoplan/io/json.hpp>
-#include <nanoplan/io/svg.hpp>
 #include <nanoplan/model/names.hpp>
 #include <nanoplan/model/options.hpp>
-#include <nanoplan/planner/generate.hpp>
 #include <nanoplan/planner/planner.hpp>
+#include <nanoplan/render/svg.hpp>
+#include <nanoplan/scenes/generate.hpp>
 #include <nanoplan/verify/verify.hpp>
 
 #include <CLI/CLI.hpp>
@@ -18,6 +18,13 @@
 namespace {
 
 using namespace nanoplan;
+
+// Messages echo ids and values from the files: keep them on one line whatever those hold.
+std::string one_line(std::string text) {
+  for (char& c : text)
+    if (c == '\n' || c == '\r') c = ' ';
+  return text;
+}
 
 int run_plan(const std::string& scene_path, const std::string& out, const std::string& svg,
              const std::map<std::string, std::string>& overrides, bool progress) {
@@ -33,10 +40,9 @@ int run_plan(const std::string& scene_path, const std::string& out, const std::s
   std::string picture;
   if (!svg.empty()) {
     std::vector<geometry::Region> regions;
-    geometry::CSpaceOptions co = geometry::default_cspace_options();
-    co.max_arc_angle_deg = options.max_arc_angle_deg;
-    if (scene.workspace) co.workspace = geometry::Box{scene.workspace->min, scene.workspace->max};
-    picture = io::render_svg(scene, geometry::CSpace(obstacle_shapes(scene), co).regions(), &plan);
+    picture = render::render_svg(
+        scene, geometry::CSpace(obstacle_shapes(scene), cspace_options(scene, options)).regions(),
+        &plan);
   }
   // Written only once everything succeeded.
   if (!svg.empty()) io::write_text_file_atomically(svg, picture);
@@ -67,15 +73,13 @@ int run_render(const std::string& scene_path, const std::string& plan_path, cons
   Scene scene = io::read_scene_file(scene_path);
   std::string picture;
   if (!stage.empty()) {
-    picture = io::render_stages_svg(scene, io::parse_stage(stage));
+    picture = render::render_stages_svg(scene, render::parse_stage(stage));
   } else {
-    geometry::CSpaceOptions co = geometry::default_cspace_options();
-    co.max_arc_angle_deg = scene.options.max_arc_angle_deg;
-    if (scene.workspace) co.workspace = geometry::Box{scene.workspace->min, scene.workspace->max};
+    const auto co = cspace_options(scene, scene.options);
     std::optional<Plan> plan;
     if (!plan_path.empty()) plan = io::read_plan_file(plan_path);
-    picture = io::render_svg(scene, geometry::CSpace(obstacle_shapes(scene), co).regions(),
-                             plan ? &*plan : nullptr);
+    picture = render::render_svg(scene, geometry::CSpace(obstacle_shapes(scene), co).regions(),
+                                 plan ? &*plan : nullptr);
   }
   io::write_text_file_atomically(out, picture);
   return 0;
@@ -147,10 +151,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::string what = e.what();
-    for (char& c : what)
-      if (c == '\n') c = ' ';
-    std::cerr << "nanoplan: " << what << " (see nanoplan --help)\n";
+    std::cerr << "nanoplan: " << one_line(e.what()) << " (see nanoplan --help)\n";
     return 1;
   }
   try {
@@ -167,11 +168,18 @@ int main(int argc, char** argv) {
     }
     if (*assign) return nanoplan::cli::run_assign(matrix);
   } catch (const InputError& e) {
-    std::cerr << "nanoplan: " << e.what() << "\n";
+    std::cerr << "nanoplan: " << one_line(e.what()) << "\n";
     return 1;
   } catch (const std::bad_alloc&) {
-    std::cerr << "nanoplan: out of memory\n";
-    return 1;
+    std::cerr << "nanoplan: internal error: out of memory\n";
+    return 4;
+  } catch (const std::exception& e) {
+    // Not the user's input: a broken invariant or a failed resource. Nothing was written.
+    std::cerr << "nanoplan: internal error: " << one_line(e.what()) << "\n";
+    return 4;
+  } catch (...) {
+    std::cerr << "nanoplan: internal error: unknown exception\n";
+    return 4;
   }
   return 1;
 }

@@ -13,17 +13,26 @@ function(nanoplan_library module)
   nanoplan_warnings(${target})
 endfunction()
 
+# The project's warnings on its own targets only (never exported to consumers); errors with
+# NANOPLAN_WERROR, which CI turns on.
 function(nanoplan_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra)
-  if(NANOPLAN_SANITIZE)
-    # UBSan's vptr check misfires on CGAL's intrusive arrangement lists (they cast list nodes to
-    # the derived face type); every other undefined-behaviour check stays on.
-    set(no_vptr "")
-    if(NANOPLAN_SANITIZE MATCHES "undefined")
-      set(no_vptr -fno-sanitize=vptr)
-    endif()
-    target_compile_options(${target} PRIVATE -fsanitize=${NANOPLAN_SANITIZE} ${no_vptr}
-                                             -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
-    target_link_options(${target} PUBLIC -fsanitize=${NANOPLAN_SANITIZE} ${no_vptr})
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow
+                                           $<$<BOOL:${NANOPLAN_WERROR}>:-Werror>)
+endfunction()
+
+# Sanitizers for every target of this build, as directory options: they reach the project's own
+# executables and tests but are no part of the exported targets' interface.
+function(nanoplan_sanitizers)
+  if(NOT NANOPLAN_SANITIZE)
+    return()
   endif()
+  # UBSan's vptr check misfires on CGAL's intrusive arrangement lists (they cast list nodes to
+  # the derived face type); every other undefined-behaviour check stays on.
+  set(no_vptr "")
+  if(NANOPLAN_SANITIZE MATCHES "undefined")
+    set(no_vptr -fno-sanitize=vptr)
+  endif()
+  add_compile_options(-fsanitize=${NANOPLAN_SANITIZE} ${no_vptr} -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${NANOPLAN_SANITIZE} ${no_vptr})
 endfunction()

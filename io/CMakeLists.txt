@@ -1,5 +1,7 @@
+# The JSON contract on the model, and the `assign` matrix format of the matching module: no
+# planner, no geometry kernel.
 nanoplan_library(io SOURCES
   src/json.cpp
-  src/svg.cpp)
-target_link_libraries(nanoplan_io PUBLIC nanoplan_model nanoplan_planner
+  src/matrix.cpp)
+target_link_libraries(nanoplan_io PUBLIC nanoplan_model nanoplan_matching
                                   PRIVATE nlohmann_json::nlohmann_json)

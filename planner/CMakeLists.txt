@@ -9,7 +9,6 @@ nanoplan_library(planner SOURCES
   src/precedence.cpp
   src/cycles.cpp
   src/sequence.cpp
-  src/report.cpp
-  src/generate.cpp)
+  src/report.cpp)
 target_link_libraries(nanoplan_planner PUBLIC nanoplan_model nanoplan_geometry nanoplan_matching
                                               nanoplan_sequencing)

@@ -1,20 +1,13 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One executable per module keeps rebuilds small; none of them includes CGAL.
-set(NANOPLAN_TEST_SUITES
-  geometry/cspace_test.cpp geometry/oracle_test.cpp
-  matching/hungarian_test.cpp
-  sequencing/precedence_test.cpp
-  model/model_test.cpp
-  io/json_test.cpp
-  verify/verify_test.cpp
-  planner/planner_test.cpp planner/plan_digest_test.cpp
-  cli/cli_test.cpp)
-foreach(source ${NANOPLAN_TEST_SUITES})
+# One executable per test file, linking only the module under test and what it stands on (plus,
+# above the geometry, the scene reader and the verifier as test tools), so that the linker checks
+# the layering: a module calling above itself fails to link here. None of them includes CGAL.
+function(nanoplan_test source)
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE nanoplan::nanoplan GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     NANOPLAN_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     NANOPLAN_SHARED_SCENES="${PROJECT_SOURCE_DIR}/../shared/scenes"
@@ -22,7 +15,22 @@ foreach(source ${NANOPLAN_TEST_SUITES})
   nanoplan_warnings(${name})
   # The ctest TIMEOUT is the watchdog for hangs, not a timed assertion.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
-endforeach()
+endfunction()
+
+nanoplan_test(model/model_test.cpp nanoplan::model)
+nanoplan_test(model/polygon_test.cpp nanoplan::model PkgConfig::GMPXX)
+nanoplan_test(geometry/cspace_test.cpp nanoplan::geometry)
+nanoplan_test(geometry/oracle_test.cpp nanoplan::geometry nanoplan::scenes)  # generated scenes
+nanoplan_test(matching/hungarian_test.cpp nanoplan::matching)
+nanoplan_test(sequencing/precedence_test.cpp nanoplan::sequencing)
+nanoplan_test(io/json_test.cpp nanoplan::io)
+nanoplan_test(verify/verify_test.cpp nanoplan::verify)
+set(planner_tools nanoplan::planner nanoplan::scenes nanoplan::io nanoplan::verify)
+nanoplan_test(planner/planner_test.cpp ${planner_tools})
+nanoplan_test(planner/plan_digest_test.cpp ${planner_tools})
+nanoplan_test(planner/stages_test.cpp ${planner_tools})
+target_include_directories(stages_test PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)  # its stages
+nanoplan_test(cli/cli_test.cpp nanoplan::io)
 add_dependencies(cli_test nanoplan_cli)
 
 # The installed package works for a stand-alone consumer (find_package(nanoplan)).

@@ -3,6 +3,8 @@
 // to doubles and certified exactly. Also the exact distance helpers (rule 3 of the contract).
 #include "cspace_impl.hpp"
 
+#include <nanoplan/geometry/polygon.hpp>
+
 #include <CGAL/Boolean_set_operations_2.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Polygon_2.h>
@@ -255,6 +257,35 @@ std::vector<Region> obstacle_regions(const ObstacleShape& o, double max_arc, dou
   return regions;
 }
 
+// The shape as the construction needs it (repeats dropped, counter-clockwise), or
+// std::invalid_argument naming what is wrong: the documented preconditions, checked.
+ObstacleShape checked_shape(const ObstacleShape& shape, size_t index) {
+  auto fail = [index](const std::string& why) {
+    throw std::invalid_argument("CSpace: obstacle " + std::to_string(index) + ": " + why);
+  };
+  if (shape.polygon.empty()) fail("has no vertex");
+  for (const Point& p : shape.polygon)
+    if (!(std::fabs(p.x) <= 1e15 && std::fabs(p.y) <= 1e15))
+      fail("a vertex is not finite or lies beyond 1e15 in magnitude");
+  if (!(shape.clearance >= 0 && shape.clearance <= 1e15))
+    fail("clearance must be finite, >= 0 and at most 1e15");
+  ObstacleShape out{drop_repeated_vertices(shape.polygon), shape.clearance};
+  if (out.polygon.size() <= 2 && !(out.clearance > 0))
+    fail("a point or segment obstacle needs a clearance > 0");
+  if (out.polygon.size() >= 3) {
+    const std::string why = polygon_simplicity_problem(out.polygon);
+    if (!why.empty()) fail("polygon is not simple: " + why);
+    if (!is_counter_clockwise(out.polygon)) std::reverse(out.polygon.begin(), out.polygon.end());
+  }
+  return out;
+}
+
+std::vector<ObstacleShape> checked_shapes(const std::vector<ObstacleShape>& shapes) {
+  std::vector<ObstacleShape> out;
+  for (size_t i = 0; i < shapes.size(); ++i) out.push_back(checked_shape(shapes[i], i));
+  return out;
+}
+
 double max_coordinate(const std::vector<ObstacleShape>& obstacles, double start) {
   for (const auto& o : obstacles)
     for (const Point& p : o.polygon) start = std::max({start, std::fabs(p.x), std::fabs(p.y)});
@@ -264,10 +295,11 @@ double max_coordinate(const std::vector<ObstacleShape>& obstacles, double start)
 
 CSpace::CSpace(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
-CSpace::CSpace(const std::vector<ObstacleShape>& obstacles, const CSpaceOptions& options)
+CSpace::CSpace(const std::vector<ObstacleShape>& given, const CSpaceOptions& options)
     : impl_(std::make_unique<Impl>()) {
   if (!(options.max_arc_angle_deg > 0 && options.max_arc_angle_deg <= 180))
-    throw std::invalid_argument("max_arc_angle_deg must be in (0, 180]");
+    throw std::invalid_argument("CSpace: max_arc_angle_deg must be in (0, 180]");
+  const std::vector<ObstacleShape> obstacles = checked_shapes(given);
   impl_->workspace = options.workspace;
   impl_->max_arc = options.max_arc_angle_deg * kPi / 180.0;
   impl_->magnitude = max_coordinate(obstacles, 0);
@@ -279,7 +311,8 @@ CSpace::CSpace(const std::vector<ObstacleShape>& obstacles, const CSpaceOptions&
   impl_->build_index();
 }
 
-CSpace CSpace::with_extra_obstacles(const std::vector<ObstacleShape>& extra) const {
+CSpace CSpace::with_extra_obstacles(const std::vector<ObstacleShape>& given) const {
+  const std::vector<ObstacleShape> extra = checked_shapes(given);
   auto m = std::make_unique<Impl>();
   m->workspace = impl_->workspace;
   m->max_arc = impl_->max_arc;

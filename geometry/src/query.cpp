@@ -2,10 +2,7 @@
 // CGAL's Epick kernel evaluates exactly. No epsilon decides anything here.
 #include "cspace_impl.hpp"
 
-#include <nanoplan/geometry/polygon.hpp>
-
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Polygon_2_algorithms.h>
 
 #include <algorithm>
 #include <cmath>
@@ -22,14 +19,6 @@ K::Point_2 cg(const Point& p) {
 bool in_box(const Point& a, const Point& b, const Point& c) {
   return std::min(a.x, b.x) <= c.x && c.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= c.y &&
          c.y <= std::max(a.y, b.y);
-}
-
-// Do the closed segments ab and cd share a point?
-bool segments_touch(const Point& a, const Point& b, const Point& c, const Point& d) {
-  int o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
-  if (o1 * o2 < 0 && o3 * o4 < 0) return true;
-  return (o1 == 0 && in_box(a, b, c)) || (o2 == 0 && in_box(a, b, d)) ||
-         (o3 == 0 && in_box(c, d, a)) || (o4 == 0 && in_box(c, d, b));
 }
 
 // Direction from vertex v toward t points strictly into the interior wedge at v, where the ring
@@ -52,47 +41,6 @@ int orient(const Point& a, const Point& b, const Point& c) {
     default:
       return 0;
   }
-}
-
-std::vector<Point> drop_repeated_vertices(const std::vector<Point>& polygon) {
-  std::vector<Point> out;
-  for (const Point& p : polygon)
-    if (out.empty() || out.back() != p) out.push_back(p);
-  while (out.size() > 1 && out.front() == out.back()) out.pop_back();
-  return out;
-}
-
-bool is_counter_clockwise(const std::vector<Point>& polygon) {
-  if (polygon.size() < 3) return true;
-  std::vector<K::Point_2> pts;
-  for (const Point& p : polygon) pts.push_back(cg(p));
-  return CGAL::orientation_2(pts.begin(), pts.end(), K()) == CGAL::COUNTERCLOCKWISE;
-}
-
-std::string polygon_simplicity_problem(const std::vector<Point>& poly) {
-  const size_t n = poly.size();
-  std::vector<K::Point_2> pts;
-  for (const Point& p : poly) pts.push_back(cg(p));
-  bool all_collinear = true;
-  for (size_t i = 2; i < n && all_collinear; ++i)
-    all_collinear = orient(poly[0], poly[1], poly[i]) == 0;
-  if (all_collinear) return "all vertices are collinear (the boundary doubles back on itself)";
-  // Spikes: the boundary turns back along itself at a vertex.
-  for (size_t i = 0; i < n; ++i) {
-    const Point &u = poly[(i + n - 1) % n], &v = poly[i], &w = poly[(i + 1) % n];
-    if (orient(u, v, w) == 0 && (w.x - v.x) * (u.x - v.x) + (w.y - v.y) * (u.y - v.y) > 0)
-      return "spike at vertex " + std::to_string(i) + ": the boundary doubles back on itself";
-  }
-  if (CGAL::is_simple_2(pts.begin(), pts.end(), K())) return "";
-  if (n <= 4000) {
-    for (size_t i = 0; i < n; ++i)
-      for (size_t j = i + 2; j < n; ++j) {
-        if (i == 0 && j == n - 1) continue;  // adjacent through the closing edge
-        if (segments_touch(poly[i], poly[(i + 1) % n], poly[j], poly[(j + 1) % n]))
-          return "edge " + std::to_string(i) + " and edge " + std::to_string(j) + " touch or cross";
-      }
-  }
-  return "two non-adjacent edges touch or cross";
 }
 
 void CSpace::Impl::build_index() {

@@ -1,7 +1,7 @@
-#include <nanoplan/geometry/polygon.hpp>
 #include <nanoplan/io/json.hpp>
 #include <nanoplan/model/names.hpp>
 #include <nanoplan/model/options.hpp>
+#include <nanoplan/model/polygon.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -286,14 +286,13 @@ Scene parse_scene(const std::string& text, const std::string& file) {
       for (size_t k = 0; k < poly.size(); ++k)
         raw.push_back(r.point(poly[k], Reader::index(p + ".polygon", k)));
       if (raw.empty()) r.fail(p + ".polygon", "needs at least 1 vertex");
-      o.polygon = geometry::drop_repeated_vertices(raw);
+      o.polygon = drop_repeated_vertices(raw);
       if (o.polygon.size() <= 2 && o.clearance <= 0)
         r.fail(p + ".clearance", "must be > 0 for a point or segment obstacle");
       if (o.polygon.size() >= 3) {
-        std::string why = geometry::polygon_simplicity_problem(o.polygon);
+        std::string why = polygon_simplicity_problem(o.polygon);
         if (!why.empty()) r.fail(p + ".polygon", "polygon is not simple: " + why);
-        if (!geometry::is_counter_clockwise(o.polygon))
-          std::reverse(o.polygon.begin(), o.polygon.end());
+        if (!is_counter_clockwise(o.polygon)) std::reverse(o.polygon.begin(), o.polygon.end());
       }
       s.obstacles.push_back(std::move(o));
     }

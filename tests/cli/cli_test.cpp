@@ -212,3 +212,23 @@ TEST(Cli, HugeArraysAreReadInBoundedTimeAndMemory) {
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("obstacles[0].polygon"), std::string::npos) << r.err;
 }
+
+TEST(Cli, AnInternalFailureIsExit4WithOneLineAndNothingWritten) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit this test sets";
+#else
+  // 12,000 objects and destinations: the dense assignment alone needs over a gigabyte, so under a
+  // 600 MB address-space limit the planner runs out of memory. That is not bad input.
+  const fs::path scene = scratch() / "oom.json", plan = scratch() / "oom.plan.json";
+  ASSERT_EQ(run("generate --objects 12000 --obstacles 0 -o '" + scene.string() + "'").code, 0);
+  const fs::path err = scratch() / "oom.err";
+  const std::string cmd = "ulimit -v 600000; '" + std::string(NANOPLAN_BINARY) + "' plan '" +
+                          scene.string() + "' -o '" + plan.string() + "' 2>'" + err.string() + "'";
+  const int status = std::system(("bash -c \"" + cmd + "\"").c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 4);
+  const std::string message = slurp(err);
+  EXPECT_EQ(message, "nanoplan: internal error: out of memory\n");
+  EXPECT_FALSE(fs::exists(plan));
+#endif
+}

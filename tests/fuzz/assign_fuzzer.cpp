@@ -1,8 +1,6 @@
 // libFuzzer target: the `nanoplan assign` matrix reader and the Hungarian solver, whose answer
 // is checked against its own dual certificate.
-#include "../../cli/commands.hpp"
-
-#include <nanoplan/planner/model.hpp>
+#include <nanoplan/io/matrix.hpp>
 
 #include <cmath>
 #include <cstdlib>
@@ -12,7 +10,7 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, size_t size) {
   if (size > 8192) return 0;
   nanoplan::matching::CostMatrix m;
   try {
-    m = nanoplan::cli::parse_matrix(std::string(reinterpret_cast<const char*>(data), size), "fuzz");
+    m = nanoplan::io::parse_matrix(std::string(reinterpret_cast<const char*>(data), size), "fuzz");
   } catch (const nanoplan::InputError&) {
     return 0;
   }

@@ -62,10 +62,14 @@ TEST(CSpace, BothOrientationsGiveTheSameAnswers) {
   std::vector<Point> ccw{{0, 0}, {4, 0}, {4, 4}, {2, 1}, {0, 4}};
   std::vector<Point> cw(ccw.rbegin(), ccw.rend());
   ASSERT_FALSE(is_counter_clockwise(cw));
-  std::reverse(cw.begin(), cw.end());  // what the scene reader does
-  CSpace a = make({{ccw, 0.5}}), b = make({{cw, 0.5}});
-  for (double y = -1; y <= 5; y += 0.25)
+  CSpace a = make({{ccw, 0.5}}), b = make({{cw, 0.5}});  // the clockwise ring as it is
+  int blocked = 0;
+  for (double y = -1; y <= 5; y += 0.25) {
     EXPECT_EQ(a.segment_is_safe({-2, y}, {6, y + 0.5}), b.segment_is_safe({-2, y}, {6, y + 0.5}));
+    blocked += !b.segment_is_safe({-2, y}, {6, y + 0.5});
+  }
+  EXPECT_GT(blocked, 10);  // the ring is there, in either orientation
+  EXPECT_EQ(a.regions().size(), b.regions().size());
 }
 
 TEST(CSpace, SharedEdgeAndSeamOfTwoZeroClearanceBoxes) {
@@ -182,4 +186,22 @@ TEST(Distance, DisturbsFollowsRuleThree) {
   EXPECT_TRUE(disturbs({0.5, 0.1}, path, 1.0));  // ahead of the start: the push comes closer
   EXPECT_TRUE(closer_than({5, 0.999999}, path, 1.0));
   EXPECT_FALSE(closer_than({5, 1}, path, 1.0));
+}
+
+TEST(CSpace, PreconditionsAreCheckedWithAMessage) {
+  auto error = [](std::vector<ObstacleShape> shapes) -> std::string {
+    try {
+      CSpace cs(shapes, default_cspace_options());
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(error({{{{0, 0}, {NAN, 1}, {1, 0}}, 1}}).find("obstacle 0: a vertex is not finite"),
+            std::string::npos);
+  EXPECT_NE(error({{{{0, 0}, {2, 2}, {2, 0}, {0, 2}}, 1}}).find("not simple"), std::string::npos);
+  EXPECT_NE(error({{{{0, 0}}, 0}}).find("clearance > 0"), std::string::npos);
+  EXPECT_NE(error({{{}, 1}}).find("no vertex"), std::string::npos);
+  EXPECT_NE(error({{{{0, 0}}, -1}}).find("clearance"), std::string::npos);
+  EXPECT_EQ(error({{{{0, 0}, {0, 0}, {1, 0}, {1, 1}, {0, 0}}, 1}}), "");  // repeats dropped
 }

@@ -2,8 +2,7 @@
 // against the naive all-pairs graph, and answers unchanged by translation and rotation.
 #include <nanoplan/geometry/cspace.hpp>
 #include <nanoplan/geometry/paths.hpp>
-#include <nanoplan/planner/generate.hpp>
-#include <nanoplan/planner/planner.hpp>
+#include <nanoplan/scenes/generate.hpp>
 
 #include <gtest/gtest.h>
 
@@ -17,6 +16,12 @@ Scene scene(const char* layout, int objects, int obstacles, std::uint64_t seed) 
   GenerateOptions g = default_generate_options();
   g.layout = layout, g.objects = objects, g.obstacles = obstacles, g.seed = seed;
   return generate_scene(g);
+}
+
+std::vector<ObstacleShape> obstacle_shapes(const Scene& s) {
+  std::vector<ObstacleShape> shapes;
+  for (const auto& o : s.obstacles) shapes.push_back({o.polygon, o.clearance});
+  return shapes;
 }
 }  // namespace
 

@@ -5,8 +5,8 @@
 // and why; any other change must leave every digest as it was.
 #include <nanoplan/io/json.hpp>
 #include <nanoplan/model/options.hpp>
-#include <nanoplan/planner/generate.hpp>
 #include <nanoplan/planner/planner.hpp>
+#include <nanoplan/scenes/generate.hpp>
 
 #include <gtest/gtest.h>
 

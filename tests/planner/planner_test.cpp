@@ -6,8 +6,8 @@
 #include <nanoplan/io/json.hpp>
 #include <nanoplan/matching/hungarian.hpp>
 #include <nanoplan/model/names.hpp>
-#include <nanoplan/planner/generate.hpp>
 #include <nanoplan/planner/planner.hpp>
+#include <nanoplan/scenes/generate.hpp>
 #include <nanoplan/verify/verify.hpp>
 
 #include <gtest/gtest.h>

@@ -35,8 +35,10 @@ struct Region {
 /// const and may run from several threads.
 class CSpace {
  public:
-  /// Builds the regions. \pre every shape passed the scene reader's rules (simple, CCW polygon;
-  /// clearance > 0 for points and segments; finite coordinates below 1e15 in magnitude).
+  /// Builds the regions. Polygons may run either way (repeated vertices are dropped).
+  /// \pre checked, std::invalid_argument otherwise: every polygon simple with at least one vertex;
+  /// coordinates and clearances finite, at most 1e15 in magnitude; clearance >= 0, and > 0 for
+  /// points and segments; max_arc_angle_deg in (0, 180].
   CSpace(const std::vector<ObstacleShape>& obstacles, const CSpaceOptions& options);
   ~CSpace();
   CSpace(CSpace&&) noexcept;
@@ -58,7 +60,7 @@ class CSpace {
   bool point_is_free(const Point& p) const;
 
   /// A copy of this C-space with `extra` obstacles added (their regions numbered after the
-  /// existing obstacles); the existing regions are reused, not rebuilt.
+  /// existing obstacles); the existing regions are reused, not rebuilt. \pre as the constructor's.
   CSpace with_extra_obstacles(const std::vector<ObstacleShape>& extra) const;
 
   /// Number of region boundary edges (for statistics).

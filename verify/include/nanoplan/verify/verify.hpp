@@ -9,14 +9,14 @@
 
 namespace nanoplan::verify {
 
-/// Verifier options; get defaults from default_verify_options().
+/// Verifier options, at their defaults (exact).
 struct VerifyOptions {
-  double tolerance;  ///< 0: exact; T > 0: positions within T, distances may fall short by T
+  double tolerance = 0;  ///< 0: exact; T > 0: positions within T, distances may fall short by T
 };
 
 /// Exact verification, no tolerance.
 inline VerifyOptions default_verify_options() {
-  return VerifyOptions{0.0};
+  return VerifyOptions{};
 }
 
 /// The verdict: valid when no rule is broken; one line per violation otherwise.

@@ -1,5 +1,5 @@
-#include <nanoplan/io/svg.hpp>
 #include <nanoplan/model/names.hpp>
+#include <nanoplan/render/svg.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <set>
 #include <sstream>
 
-namespace nanoplan::io {
+namespace nanoplan::render {
 namespace {
 
 constexpr double kPanelWidth = 900;  // pixels
@@ -300,4 +300,4 @@ std::string render_stages_svg(const Scene& scene, Stage stage) {
   return document({one(stage)}, f);
 }
 
-}  // namespace nanoplan::io
+}  // namespace nanoplan::render

@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-namespace nanoplan::io {
+namespace nanoplan::render {
 
 /// Which panel of the paper's figure 1 to draw.
 enum class Stage { Initial, Direct, Extended, Final, All };
@@ -23,4 +23,4 @@ std::string render_svg(const Scene& scene, const std::vector<geometry::Region>& 
 /// Draws one stage of the pipeline or all four side by side, running the planner's stages.
 std::string render_stages_svg(const Scene& scene, Stage stage);
 
-}  // namespace nanoplan::io
+}  // namespace nanoplan::render

@@ -1,7 +1,6 @@
 #include <nanoplan/geometry/cspace.hpp>
 #include <nanoplan/geometry/polygon.hpp>
-#include <nanoplan/planner/generate.hpp>
-#include <nanoplan/planner/planner.hpp>
+#include <nanoplan/scenes/generate.hpp>
 
 #include <algorithm>
 #include <cmath>

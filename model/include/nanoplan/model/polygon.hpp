@@ -1,0 +1,27 @@
+#pragma once
+/// \file Exact predicates on input polygons (the scene reader's rules), decided on the double
+/// coordinates as exact rationals: a floating-point filter with an exact fallback.
+
+#include <nanoplan/model/point.hpp>
+
+#include <string>
+#include <vector>
+
+namespace nanoplan {
+
+/// Exactly: +1 when c lies left of the directed line ab, -1 right, 0 on it.
+int orientation(const Point& a, const Point& b, const Point& c);
+
+/// Why a polygon is not simple (two non-adjacent edges touch, a spike doubles the boundary back,
+/// all vertices are collinear), or empty when it is.
+/// \pre consecutive repeated vertices (and a repeated closing vertex) were already dropped and
+///      the polygon has at least 3 vertices.
+std::string polygon_simplicity_problem(const std::vector<Point>& polygon);
+
+/// True when the vertices run counter-clockwise (exact signed area; collinear rings: false).
+bool is_counter_clockwise(const std::vector<Point>& polygon);
+
+/// Drops consecutive repeated vertices and a repeated closing vertex.
+std::vector<Point> drop_repeated_vertices(const std::vector<Point>& polygon);
+
+}  // namespace nanoplan

@@ -1,0 +1,124 @@
+// The planner's stages against their oracles: the lazily tested assignment against the dense
+// solve over every straight push, and the precedence graph's incremental rebuild against a
+// full build after exchanges and reroutes.
+#include "assignment.hpp"
+#include "context.hpp"
+#include "eligibility.hpp"
+#include "precedence.hpp"
+
+#include <nanoplan/matching/hungarian.hpp>
+#include <nanoplan/scenes/generate.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+
+using namespace nanoplan;
+using namespace nanoplan::pipeline;
+
+namespace {
+
+Scene generated(const char* layout, int objects, std::uint64_t seed, double density = 0.2) {
+  GenerateOptions g;
+  g.layout = layout, g.objects = objects, g.seed = seed, g.density = density;
+  return generate_scene(g);
+}
+
+std::set<std::pair<int, int>> arc_set(const PushGraph& g) {
+  return {g.pg.arcs.begin(), g.pg.arcs.end()};
+}
+
+}  // namespace
+
+TEST(Stages, LazyAssignmentEqualsTheDenseSolveOverEveryStraightPush) {
+  int checked = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed)
+    for (const char* layout : {"uniform", "cups", "wires"}) {
+      const Scene s = generated(layout, 40, seed);
+      const PlannerOptions o;
+      Context ctx(s, o, {});
+      const Eligibility el = find_eligibility(ctx);
+      for (TypeProblem& tp : type_problems(ctx, el)) {
+        assign_with_lazy_edges(ctx, tp, false);
+        matching::CostMatrix m{tp.dests.size(), tp.objs.size(), {}};
+        for (size_t r = 0; r < m.rows; ++r)
+          for (size_t c = 0; c < m.cols; ++c) {
+            const Point& a = s.objects[tp.objs[c]].at;
+            const Point& b = s.destinations[tp.dests[r]].at;
+            m.cost.push_back(ctx.cspace().segment_is_safe(a, b) ? ctx.cost_of({a, b})
+                                                                : matching::kForbidden);
+          }
+        const auto dense = matching::solve_assignment(m, matching::AssignmentMode::Maximum);
+        size_t matched = 0;
+        double cost = 0;
+        for (size_t r = 0; r < tp.match.size(); ++r)
+          if (tp.match[r] >= 0) {
+            ++matched, cost += m.at(r, static_cast<size_t>(tp.match[r]));
+            EXPECT_NE(m.at(r, static_cast<size_t>(tp.match[r])), matching::kForbidden);
+          }
+        EXPECT_EQ(matched, dense.matched) << layout << " " << seed;
+        EXPECT_NEAR(cost, dense.cost, 1e-9 * std::max(1.0, dense.cost)) << layout << " " << seed;
+        ++checked;
+      }
+    }
+  EXPECT_GE(checked, 12);
+}
+
+TEST(Stages, IncrementalRebuildEqualsAFullBuildAfterExchangesAndReroutes) {
+  std::mt19937_64 rng(3);
+  int compared = 0, with_arcs = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed)
+    for (double density : {0.2, 0.3}) {
+      const Scene s = generated("discs", 40, seed, density);
+      const PlannerOptions o;
+      Context ctx(s, o, {});
+      const Plan plan = plan_scene(s, o);
+      std::vector<PlannedPush> pushes;
+      auto index_of = [](const auto& items, const std::string& id) {
+        return static_cast<int>(
+            std::find_if(items.begin(), items.end(), [&](const auto& x) { return x.id == id; }) -
+            items.begin());
+      };
+      std::set<int> seen;
+      for (const Step& st : plan.steps) {
+        const int obj = index_of(s.objects, st.object);
+        if (!st.destination || !seen.insert(obj).second) continue;  // one push per object
+        pushes.push_back({obj, index_of(s.destinations, *st.destination), st.path});
+      }
+      const PrecedenceBuilder builder(ctx);
+      PushGraph g = builder.build(pushes);
+      for (int trial = 0; trial < 30 && pushes.size() >= 2; ++trial) {
+        std::vector<PlannedPush> next = pushes;
+        std::vector<int> changed;
+        const int i = static_cast<int>(rng() % pushes.size());
+        const int j = static_cast<int>(rng() % pushes.size());
+        if (trial % 2 == 0 && i != j) {  // exchange destinations
+          auto pa = ctx.find_path(next[i].path.front(), pushes[j].path.back());
+          auto pb = ctx.find_path(next[j].path.front(), pushes[i].path.back());
+          if (!pa || !pb) continue;
+          next[i].path = *pa, next[i].destination = pushes[j].destination;
+          next[j].path = *pb, next[j].destination = pushes[i].destination;
+          changed = {i, j};
+        } else {  // reroute through a nearby waypoint
+          const Point a = next[i].path.front(), b = next[i].path.back();
+          const Point w{(a.x + b.x) / 2 + double(rng() % 9) - 4,
+                        (a.y + b.y) / 2 + double(rng() % 9) - 4};
+          if (!ctx.cspace().segment_is_safe(a, w) || !ctx.cspace().segment_is_safe(w, b)) continue;
+          next[i].path = {a, w, b};
+          changed = {i};
+        }
+        const PushGraph full = builder.build(next), incremental = builder.rebuild(g, next, changed);
+        ASSERT_EQ(arc_set(full), arc_set(incremental)) << "seed " << seed << " trial " << trial;
+        ASSERT_EQ(full.conflicts, incremental.conflicts);
+        ASSERT_EQ(PrecedenceBuilder::cyclic_nodes(full),
+                  PrecedenceBuilder::cyclic_nodes(incremental));
+        ++compared, with_arcs += !full.pg.arcs.empty();
+        pushes = next, g = incremental;  // go on from the incremental graph, as the resolver does
+      }
+    }
+  EXPECT_GE(compared, 60);
+  EXPECT_GE(with_arcs, 30);
+}
