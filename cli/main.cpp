@@ -1,4 +1,4 @@
-// The `nanoplan` command: plan, verify, render, generate, assign (FORMATS.md). Every error of
+// The `nanoplan` command: plan, verify, render, generate, assign (docs/FORMATS.md). Every error of
 // the user's making is one line on stderr and exit 1, with nothing written.
 #include "commands.hpp"
 
