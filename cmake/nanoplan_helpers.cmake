@@ -14,10 +14,12 @@ function(nanoplan_library module)
 endfunction()
 
 # The project's warnings on its own targets only (never exported to consumers); errors with
-# NANOPLAN_WERROR, which CI turns on.
+# NANOPLAN_WERROR, which CI turns on. GCC's maybe-uninitialized stays a warning: under the
+# sanitizers' instrumentation it fires inside CGAL's headers on values that are initialised.
 function(nanoplan_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow
-                                           $<$<BOOL:${NANOPLAN_WERROR}>:-Werror>)
+    $<$<BOOL:${NANOPLAN_WERROR}>:-Werror>
+    $<$<AND:$<BOOL:${NANOPLAN_WERROR}>,$<CXX_COMPILER_ID:GNU>>:-Wno-error=maybe-uninitialized>)
 endfunction()
 
 # Sanitizers for every target of this build, as directory options: they reach the project's own

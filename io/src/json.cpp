@@ -204,27 +204,10 @@ void check_unique_ids(const Reader& r, const std::vector<Item>& items, const std
 
 }  // namespace
 
-Scene parse_scene(const std::string& text, const std::string& file) {
-  Reader r(file);
-  json doc = parse_strict(text, file);
-  r.expect_object(doc, "",
-                  {"format", "units", "object_radius", "interference", "types", "objects",
-                   "destinations", "obstacles", "robot", "workspace", "options"});
-  Scene s;
-  if (auto it = doc.find("format"); it != doc.end()) {
-    if (r.string(*it, "format") != "nanoplan-scene/1")
-      r.fail("format", "expected \"nanoplan-scene/1\"");
-  }
-  if (auto it = doc.find("units"); it != doc.end()) s.units = r.string(*it, "units");
-  if (auto it = doc.find("object_radius"); it != doc.end()) {
-    s.object_radius = r.number(*it, "object_radius");
-    if (!(s.object_radius > 0)) r.fail("object_radius", "must be > 0");
-  }
-  if (auto it = doc.find("interference"); it != doc.end()) {
-    double v = r.number(*it, "interference");
-    if (v < 0) r.fail("interference", "must be >= 0");
-    s.interference = v;
-  }
+namespace {
+
+// `types`: names unique; a type without a radius of its own takes object_radius.
+void read_types(const Reader& r, const json& doc, Scene& s) {
   if (auto it = doc.find("types"); it != doc.end()) {
     const json& a = r.array(*it, "types");
     std::unordered_set<std::string> names;
@@ -247,7 +230,10 @@ Scene parse_scene(const std::string& text, const std::string& file) {
   if (auto it = doc.find("types"); it != doc.end())
     for (size_t i = 0; i < s.types.size(); ++i)
       if (!(*it)[i].contains("radius")) s.types[i].radius = s.object_radius;
+}
 
+// `objects` and `destinations`, with declared types.
+void read_objects_and_destinations(const Reader& r, const json& doc, Scene& s) {
   auto type_known = [&](const std::string& t) {
     if (t == "default") return true;
     for (const auto& d : s.types)
@@ -271,7 +257,10 @@ Scene parse_scene(const std::string& text, const std::string& file) {
   read_placed("destinations", s.destinations);
   check_unique_ids(r, s.objects, "objects");
   check_unique_ids(r, s.destinations, "destinations");
+}
 
+// `obstacles`: polygons normalised (repeats dropped, counter-clockwise) and checked simple.
+void read_obstacles(const Reader& r, const json& doc, Scene& s) {
   if (auto it = doc.find("obstacles"); it != doc.end()) {
     const json& a = r.array(*it, "obstacles");
     for (size_t i = 0; i < a.size(); ++i) {
@@ -298,6 +287,10 @@ Scene parse_scene(const std::string& text, const std::string& file) {
     }
     check_unique_ids(r, s.obstacles, "obstacles");
   }
+}
+
+// `robot` and `workspace`.
+void read_robot_and_workspace(const Reader& r, const json& doc, Scene& s) {
   if (auto it = doc.find("robot"); it != doc.end()) {
     r.expect_object(*it, "robot", {"start"});
     if (auto st = it->find("start"); st != it->end()) s.robot_start = r.point(*st, "robot.start");
@@ -309,6 +302,10 @@ Scene parse_scene(const std::string& text, const std::string& file) {
     if (w.min.x > w.max.x || w.min.y > w.max.y) r.fail("workspace", "min must not exceed max");
     s.workspace = w;
   }
+}
+
+// `options`, through the model's option table.
+void read_options(const Reader& r, const json& doc, Scene& s, const std::string& file) {
   if (auto it = doc.find("options"); it != doc.end()) {
     if (!it->is_object()) r.fail("options", "expected an object");
     for (auto o = it->begin(); o != it->end(); ++o) {
@@ -328,9 +325,10 @@ Scene parse_scene(const std::string& text, const std::string& file) {
       set_planner_option(s.options, o.key(), value, file, path);
     }
   }
-  if (auto it = doc.find("extra"); it != doc.end()) s.extra_json = it->dump();
+}
 
-  // Destinations closer than 1e-9 x scene size cannot both be filled: bad input.
+// Destinations closer than 1e-9 x scene size cannot both be filled: bad input.
+void check_destination_spacing(const Reader& r, const Scene& s) {
   double lo_x = INFINITY, lo_y = INFINITY, hi_x = -INFINITY, hi_y = -INFINITY;
   auto grow = [&](const Point& q) {
     lo_x = std::min(lo_x, q.x), hi_x = std::max(hi_x, q.x);
@@ -360,6 +358,38 @@ Scene parse_scene(const std::string& text, const std::string& file) {
       }
     }
   }
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& text, const std::string& file) {
+  Reader r(file);
+  json doc = parse_strict(text, file);
+  r.expect_object(doc, "",
+                  {"format", "units", "object_radius", "interference", "types", "objects",
+                   "destinations", "obstacles", "robot", "workspace", "options"});
+  Scene s;
+  if (auto it = doc.find("format"); it != doc.end()) {
+    if (r.string(*it, "format") != "nanoplan-scene/1")
+      r.fail("format", "expected \"nanoplan-scene/1\"");
+  }
+  if (auto it = doc.find("units"); it != doc.end()) s.units = r.string(*it, "units");
+  if (auto it = doc.find("object_radius"); it != doc.end()) {
+    s.object_radius = r.number(*it, "object_radius");
+    if (!(s.object_radius > 0)) r.fail("object_radius", "must be > 0");
+  }
+  if (auto it = doc.find("interference"); it != doc.end()) {
+    double v = r.number(*it, "interference");
+    if (v < 0) r.fail("interference", "must be >= 0");
+    s.interference = v;
+  }
+  read_types(r, doc, s);
+  read_objects_and_destinations(r, doc, s);
+  read_obstacles(r, doc, s);
+  read_robot_and_workspace(r, doc, s);
+  read_options(r, doc, s, file);
+  if (auto it = doc.find("extra"); it != doc.end()) s.extra_json = it->dump();
+  check_destination_spacing(r, s);
   return s;
 }
 

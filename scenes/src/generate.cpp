@@ -115,9 +115,173 @@ struct Builder {
   }
 };
 
-}  // namespace
+// Random blobs (some non-convex) and objects and destinations scattered among them.
+void uniform_layout(Builder& b, const GenerateOptions& o) {
+  const int n = o.objects, d = o.destinations < 0 ? o.objects : o.destinations;
+  const double r = o.radius, gap = 3 * r;
+  std::vector<Point> obj_taken, dst_taken;
+  const int m = o.obstacles < 0 ? 10 : o.obstacles;
+  double size = o.size > 0
+                    ? o.size
+                    : std::max(200.0, std::sqrt(double(n + d)) * 30 + std::sqrt(double(m)) * 60);
+  for (int i = 0; i < m; ++i) {
+    Point c{b.rng.uniform(0, size), b.rng.uniform(0, size)};
+    b.add_obstacle(blob(b.rng, c, size * b.rng.uniform(0.01, 0.4 / std::sqrt(double(m) + 1)),
+                        b.rng.uniform() < 0.35),
+                   b.clearance());
+  }
+  b.freeze_obstacles();
+  geometry::Box box{{0, 0}, {size, size}};
+  b.scatter(true, n, box, gap, obj_taken);
+  b.scatter(false, d, box, gap, dst_taken);
+}
 
-Scene generate_scene(const GenerateOptions& o) {
+// Atom-array style: a centred square target grid, objects scattered around it.
+void lattice_layout(Builder& b, const GenerateOptions& o) {
+  const int n = o.objects, d = o.destinations < 0 ? o.objects : o.destinations;
+  const double r = o.radius, gap = 3 * r;
+  std::vector<Point> obj_taken;
+  // Atom-array style: a centred square target grid, objects scattered around it.
+  int side = static_cast<int>(std::ceil(std::sqrt(double(d))));
+  double pitch = 4 * r, grid = (side - 1) * pitch;
+  double size = o.size > 0 ? o.size : std::max(grid * 3, std::sqrt(double(n)) * 8 * r);
+  Point c{size / 2, size / 2};
+  const int m = o.obstacles < 0 ? 4 : o.obstacles;
+  for (int i = 0; i < m; ++i) {
+    double ang = 2 * kPi * (i + 0.5) / std::max(m, 1), rad = grid * 0.9 + 12 * r;
+    b.add_obstacle(
+        blob(b.rng, Point{c.x + rad * std::cos(ang), c.y + rad * std::sin(ang)}, 3 * r, false),
+        b.clearance());
+  }
+  b.freeze_obstacles();
+  for (int k = 0; k < d; ++k)
+    b.s.destinations.push_back(Destination{
+        "d" + std::to_string(k),
+        snap(Point{c.x - grid / 2 + (k % side) * pitch, c.y - grid / 2 + (k / side) * pitch}),
+        "default"});
+  for (const auto& ds : b.s.destinations)
+    obj_taken.push_back(ds.at);  // keep objects off the targets
+  b.scatter(true, n, geometry::Box{{0, 0}, {size, size}}, gap, obj_taken);
+}
+
+// Concave cups with objects hidden inside; destinations behind them.
+void cups_layout(Builder& b, const GenerateOptions& o) {
+  const int n = o.objects, d = o.destinations < 0 ? o.objects : o.destinations;
+  const double r = o.radius, gap = 3 * r;
+  std::vector<Point> obj_taken, dst_taken;
+  // Concave cups with objects hidden inside; destinations behind them.
+  const int m = o.obstacles < 0 ? std::max(1, std::min(n, 9)) : o.obstacles;
+  int side = static_cast<int>(std::ceil(std::sqrt(double(m))));
+  double cell = 40 * r, size = o.size > 0 ? o.size : side * cell;
+  cell = size / side;
+  for (int i = 0; i < m; ++i) {
+    double x = (i % side + 0.5) * cell, y = (i / side + 0.5) * cell, w = cell * 0.18,
+           t = cell * 0.04;
+    double cl = std::min(b.clearance(), t * 0.9);
+    b.add_obstacle({snap(Point{x - w, y - w}), snap(Point{x + w, y - w}), snap(Point{x + w, y + w}),
+                    snap(Point{x + w - t, y + w}), snap(Point{x + w - t, y - w + t}),
+                    snap(Point{x - w + t, y - w + t}), snap(Point{x - w + t, y + w}),
+                    snap(Point{x - w, y + w})},
+                   cl);
+  }
+  b.freeze_obstacles();
+  for (int i = 0; i < n; ++i) {
+    int cup = i % m;
+    double x = (cup % side + 0.5) * cell, y = (cup / side + 0.5) * cell, w = cell * 0.18;
+    Point p;
+    if (!b.place(geometry::Box{{x - w * 0.5, y - w * 0.5}, {x + w * 0.5, y + w * 0.3}}, gap,
+                 obj_taken, p) &&
+        !b.place(geometry::Box{{0, 0}, {size, size}}, gap, obj_taken, p))
+      throw InputError("", "generate", "could not place all objects");
+    b.s.objects.push_back(Object{"o" + std::to_string(i), p, "default"});
+  }
+  for (int i = 0; i < d; ++i) {
+    int cup = i % m;
+    double x = (cup % side + 0.5) * cell, y = (cup / side + 0.5) * cell, w = cell * 0.18;
+    Point p;
+    if (!b.place(geometry::Box{{x - w, y - w - cell * 0.2}, {x + w, y - w - cell * 0.1}}, gap,
+                 dst_taken, p) &&
+        !b.place(geometry::Box{{0, 0}, {size, size}}, gap, dst_taken, p))
+      throw InputError("", "generate", "could not place all destinations");
+    b.s.destinations.push_back(Destination{"d" + std::to_string(i), p, "default"});
+  }
+}
+
+// A wall with one gap: objects on one side, destinations on the other.
+void corridor_layout(Builder& b, const GenerateOptions& o) {
+  const int n = o.objects, d = o.destinations < 0 ? o.objects : o.destinations;
+  const double r = o.radius, gap = 3 * r;
+  std::vector<Point> obj_taken, dst_taken;
+  double size = o.size > 0 ? o.size : std::max(300.0, std::sqrt(double(n + d)) * 30);
+  double cl = b.clearance(), g = 2 * cl + 6 * r, t = size * 0.02;
+  b.add_obstacle({{size / 2 - t, 0},
+                  {size / 2 + t, 0},
+                  {size / 2 + t, size / 2 - g / 2},
+                  {size / 2 - t, size / 2 - g / 2}},
+                 cl);
+  b.add_obstacle({{size / 2 - t, size / 2 + g / 2},
+                  {size / 2 + t, size / 2 + g / 2},
+                  {size / 2 + t, size},
+                  {size / 2 - t, size}},
+                 cl);
+  for (auto& ob : b.s.obstacles)
+    for (auto& p : ob.polygon) p = snap(p);
+  b.freeze_obstacles();
+  b.scatter(true, n, geometry::Box{{0, 0}, {size / 2 - t - cl - 2 * r, size}}, gap, obj_taken);
+  b.scatter(false, d, geometry::Box{{size / 2 + t + cl + 2 * r, 0}, {size, size}}, gap, dst_taken);
+}
+
+// Point and segment obstacles (particles and nanowires).
+void wires_layout(Builder& b, const GenerateOptions& o) {
+  const int n = o.objects, d = o.destinations < 0 ? o.objects : o.destinations;
+  const double r = o.radius, gap = 3 * r;
+  std::vector<Point> obj_taken, dst_taken;
+  const int m = o.obstacles < 0 ? 12 : o.obstacles;
+  double size = o.size > 0
+                    ? o.size
+                    : std::max(200.0, std::sqrt(double(n + d)) * 30 + std::sqrt(double(m)) * 40);
+  for (int i = 0; i < m; ++i) {
+    Point c = snap(Point{b.rng.uniform(0, size), b.rng.uniform(0, size)});
+    if (i % 2 == 0) {
+      b.add_obstacle({c}, b.clearance());
+    } else {
+      double ang = b.rng.uniform(0, kPi), len = size * b.rng.uniform(0.03, 0.12);
+      b.add_obstacle({c, snap(Point{c.x + len * std::cos(ang), c.y + len * std::sin(ang)})},
+                     b.clearance());
+    }
+  }
+  b.freeze_obstacles();
+  geometry::Box box{{0, 0}, {size, size}};
+  b.scatter(true, n, box, gap, obj_taken);
+  b.scatter(false, d, box, gap, dst_taken);
+}
+
+// Dense rearrangement: start and goal packings drawn independently in a walled square.
+void discs_layout(Builder& b, const GenerateOptions& o) {
+  const int n = o.objects, d = o.destinations < 0 ? o.objects : o.destinations;
+  const double r = o.radius;
+  std::vector<Point> obj_taken, dst_taken;
+  // Dense rearrangement: start and goal packings drawn independently in a walled square.
+  double side = std::sqrt(std::max(n, d) * kPi * r * r / o.density);
+  side = std::ceil(side);
+  b.s.interference = 2 * r;
+  b.s.workspace = Workspace{{r, r}, {side - r, side - r}};
+  double t = std::max(r, side * 0.01);
+  b.add_obstacle({{-t, -t}, {side + t, -t}, {side + t, 0}, {-t, 0}}, 0);
+  b.add_obstacle({{-t, side}, {side + t, side}, {side + t, side + t}, {-t, side + t}}, 0);
+  b.add_obstacle({{-t, 0}, {0, 0}, {0, side}, {-t, side}}, 0);
+  b.add_obstacle({{side, 0}, {side + t, 0}, {side + t, side}, {side, side}}, 0);
+  geometry::Box box{{r, r}, {side - r, side - r}};
+  b.scatter(true, n, box, 2 * r, obj_taken);
+  b.scatter(false, d, box, 2 * r, dst_taken);
+}
+
+using Layout = void (*)(Builder&, const GenerateOptions&);
+const std::pair<const char*, Layout> kLayouts[] = {
+    {"uniform", uniform_layout},   {"lattice", lattice_layout}, {"cups", cups_layout},
+    {"corridor", corridor_layout}, {"wires", wires_layout},     {"discs", discs_layout}};
+
+void check(const GenerateOptions& o) {
   if (o.objects < 0 || o.objects > 1000000)
     throw InputError("", "--objects", "must be in [0, 1000000]");
   if (o.destinations < -1 || o.destinations > 1000000)
@@ -129,143 +293,21 @@ Scene generate_scene(const GenerateOptions& o) {
     throw InputError("", "--clearance-min", "needs 0 < clearance-min <= clearance-max");
   if (!(o.density >= 0.01 && o.density <= 0.45))
     throw InputError("", "--density", "must be in [0.01, 0.45]");
-  Builder b(o);
-  const int n = o.objects, d = o.destinations < 0 ? o.objects : o.destinations;
-  const double r = o.radius;
-  const double gap = 3 * r;
-  std::vector<Point> obj_taken, dst_taken;
-  if (o.layout == "uniform") {
-    const int m = o.obstacles < 0 ? 10 : o.obstacles;
-    double size = o.size > 0
-                      ? o.size
-                      : std::max(200.0, std::sqrt(double(n + d)) * 30 + std::sqrt(double(m)) * 60);
-    for (int i = 0; i < m; ++i) {
-      Point c{b.rng.uniform(0, size), b.rng.uniform(0, size)};
-      b.add_obstacle(blob(b.rng, c, size * b.rng.uniform(0.01, 0.4 / std::sqrt(double(m) + 1)),
-                          b.rng.uniform() < 0.35),
-                     b.clearance());
+}
+
+}  // namespace
+
+Scene generate_scene(const GenerateOptions& o) {
+  check(o);
+  for (const auto& [name, layout] : kLayouts)
+    if (o.layout == name) {
+      Builder b(o);
+      layout(b, o);
+      return b.s;
     }
-    b.freeze_obstacles();
-    geometry::Box box{{0, 0}, {size, size}};
-    b.scatter(true, n, box, gap, obj_taken);
-    b.scatter(false, d, box, gap, dst_taken);
-  } else if (o.layout == "lattice") {
-    // Atom-array style: a centred square target grid, objects scattered around it.
-    int side = static_cast<int>(std::ceil(std::sqrt(double(d))));
-    double pitch = 4 * r, grid = (side - 1) * pitch;
-    double size = o.size > 0 ? o.size : std::max(grid * 3, std::sqrt(double(n)) * 8 * r);
-    Point c{size / 2, size / 2};
-    const int m = o.obstacles < 0 ? 4 : o.obstacles;
-    for (int i = 0; i < m; ++i) {
-      double ang = 2 * kPi * (i + 0.5) / std::max(m, 1), rad = grid * 0.9 + 12 * r;
-      b.add_obstacle(
-          blob(b.rng, Point{c.x + rad * std::cos(ang), c.y + rad * std::sin(ang)}, 3 * r, false),
-          b.clearance());
-    }
-    b.freeze_obstacles();
-    for (int k = 0; k < d; ++k)
-      b.s.destinations.push_back(Destination{
-          "d" + std::to_string(k),
-          snap(Point{c.x - grid / 2 + (k % side) * pitch, c.y - grid / 2 + (k / side) * pitch}),
-          "default"});
-    for (const auto& ds : b.s.destinations)
-      obj_taken.push_back(ds.at);  // keep objects off the targets
-    b.scatter(true, n, geometry::Box{{0, 0}, {size, size}}, gap, obj_taken);
-  } else if (o.layout == "cups") {
-    // Concave cups with objects hidden inside; destinations behind them.
-    const int m = o.obstacles < 0 ? std::max(1, std::min(n, 9)) : o.obstacles;
-    int side = static_cast<int>(std::ceil(std::sqrt(double(m))));
-    double cell = 40 * r, size = o.size > 0 ? o.size : side * cell;
-    cell = size / side;
-    for (int i = 0; i < m; ++i) {
-      double x = (i % side + 0.5) * cell, y = (i / side + 0.5) * cell, w = cell * 0.18,
-             t = cell * 0.04;
-      double cl = std::min(b.clearance(), t * 0.9);
-      b.add_obstacle({snap(Point{x - w, y - w}), snap(Point{x + w, y - w}),
-                      snap(Point{x + w, y + w}), snap(Point{x + w - t, y + w}),
-                      snap(Point{x + w - t, y - w + t}), snap(Point{x - w + t, y - w + t}),
-                      snap(Point{x - w + t, y + w}), snap(Point{x - w, y + w})},
-                     cl);
-    }
-    b.freeze_obstacles();
-    for (int i = 0; i < n; ++i) {
-      int cup = i % m;
-      double x = (cup % side + 0.5) * cell, y = (cup / side + 0.5) * cell, w = cell * 0.18;
-      Point p;
-      if (!b.place(geometry::Box{{x - w * 0.5, y - w * 0.5}, {x + w * 0.5, y + w * 0.3}}, gap,
-                   obj_taken, p) &&
-          !b.place(geometry::Box{{0, 0}, {size, size}}, gap, obj_taken, p))
-        throw InputError("", "generate", "could not place all objects");
-      b.s.objects.push_back(Object{"o" + std::to_string(i), p, "default"});
-    }
-    for (int i = 0; i < d; ++i) {
-      int cup = i % m;
-      double x = (cup % side + 0.5) * cell, y = (cup / side + 0.5) * cell, w = cell * 0.18;
-      Point p;
-      if (!b.place(geometry::Box{{x - w, y - w - cell * 0.2}, {x + w, y - w - cell * 0.1}}, gap,
-                   dst_taken, p) &&
-          !b.place(geometry::Box{{0, 0}, {size, size}}, gap, dst_taken, p))
-        throw InputError("", "generate", "could not place all destinations");
-      b.s.destinations.push_back(Destination{"d" + std::to_string(i), p, "default"});
-    }
-  } else if (o.layout == "corridor") {
-    double size = o.size > 0 ? o.size : std::max(300.0, std::sqrt(double(n + d)) * 30);
-    double cl = b.clearance(), g = 2 * cl + 6 * r, t = size * 0.02;
-    b.add_obstacle({{size / 2 - t, 0},
-                    {size / 2 + t, 0},
-                    {size / 2 + t, size / 2 - g / 2},
-                    {size / 2 - t, size / 2 - g / 2}},
-                   cl);
-    b.add_obstacle({{size / 2 - t, size / 2 + g / 2},
-                    {size / 2 + t, size / 2 + g / 2},
-                    {size / 2 + t, size},
-                    {size / 2 - t, size}},
-                   cl);
-    for (auto& ob : b.s.obstacles)
-      for (auto& p : ob.polygon) p = snap(p);
-    b.freeze_obstacles();
-    b.scatter(true, n, geometry::Box{{0, 0}, {size / 2 - t - cl - 2 * r, size}}, gap, obj_taken);
-    b.scatter(false, d, geometry::Box{{size / 2 + t + cl + 2 * r, 0}, {size, size}}, gap,
-              dst_taken);
-  } else if (o.layout == "wires") {
-    const int m = o.obstacles < 0 ? 12 : o.obstacles;
-    double size = o.size > 0
-                      ? o.size
-                      : std::max(200.0, std::sqrt(double(n + d)) * 30 + std::sqrt(double(m)) * 40);
-    for (int i = 0; i < m; ++i) {
-      Point c = snap(Point{b.rng.uniform(0, size), b.rng.uniform(0, size)});
-      if (i % 2 == 0) {
-        b.add_obstacle({c}, b.clearance());
-      } else {
-        double ang = b.rng.uniform(0, kPi), len = size * b.rng.uniform(0.03, 0.12);
-        b.add_obstacle({c, snap(Point{c.x + len * std::cos(ang), c.y + len * std::sin(ang)})},
-                       b.clearance());
-      }
-    }
-    b.freeze_obstacles();
-    geometry::Box box{{0, 0}, {size, size}};
-    b.scatter(true, n, box, gap, obj_taken);
-    b.scatter(false, d, box, gap, dst_taken);
-  } else if (o.layout == "discs") {
-    // Dense rearrangement: start and goal packings drawn independently in a walled square.
-    double side = std::sqrt(std::max(n, d) * kPi * r * r / o.density);
-    side = std::ceil(side);
-    b.s.interference = 2 * r;
-    b.s.workspace = Workspace{{r, r}, {side - r, side - r}};
-    double t = std::max(r, side * 0.01);
-    b.add_obstacle({{-t, -t}, {side + t, -t}, {side + t, 0}, {-t, 0}}, 0);
-    b.add_obstacle({{-t, side}, {side + t, side}, {side + t, side + t}, {-t, side + t}}, 0);
-    b.add_obstacle({{-t, 0}, {0, 0}, {0, side}, {-t, side}}, 0);
-    b.add_obstacle({{side, 0}, {side + t, 0}, {side + t, side}, {side, side}}, 0);
-    geometry::Box box{{r, r}, {side - r, side - r}};
-    b.scatter(true, n, box, 2 * r, obj_taken);
-    b.scatter(false, d, box, 2 * r, dst_taken);
-  } else {
-    throw InputError(
-        "", "--layout",
-        "unknown layout \"" + o.layout + "\" (uniform, lattice, cups, corridor, wires, discs)");
-  }
-  return b.s;
+  throw InputError(
+      "", "--layout",
+      "unknown layout \"" + o.layout + "\" (uniform, lattice, cups, corridor, wires, discs)");
 }
 
 }  // namespace nanoplan

@@ -244,139 +244,166 @@ void check_costs(const Scene& scene, const Plan& plan, const Report& violation) 
     violation("cost.total is " + fmt(plan.cost.total) + ", not push + travel");
 }
 
-}  // namespace
+// Replays a plan step by step against the scene, rule by rule; each violation is one line.
+class Replay {
+ public:
+  Replay(const Scene& scene, const Plan& plan, const VerifyOptions& options)
+      : scene_(scene), plan_(plan), tol_(options.tolerance), tol_q_(options.tolerance) {
+    for (size_t i = 0; i < scene.objects.size(); ++i) object_index_[scene.objects[i].id] = i;
+    for (size_t i = 0; i < scene.destinations.size(); ++i)
+      dest_index_[scene.destinations[i].id] = i;
+    for (const auto& o : scene.objects) where_.push_back(o.at);
+    for (const auto& o : scene.obstacles) {
+      Obs x{&o, {}, box_of(o.polygon)};
+      for (const Point& p : o.polygon) x.poly.push_back(q(p));
+      obstacles_.push_back(std::move(x));
+    }
+    stuck_.insert(plan.stuck.begin(), plan.stuck.end());
+  }
 
-Report verify_plan(const Scene& scene, const Plan& plan, const VerifyOptions& options) {
-  Report rep;
-  const double tol = options.tolerance;
-  auto violation = [&](const std::string& s) { rep.violations.push_back(s); };
+  Report run() {
+    for (const auto& s : plan_.stuck)
+      if (!object_index_.count(s)) violation("stuck: unknown object \"" + s + "\"");
+    for (size_t si = 0; si < plan_.steps.size(); ++si) step(si);
+    final_state();
+    check_costs(scene_, plan_, [this](const std::string& v) { violation(v); });
+    rep_.valid = rep_.violations.empty();
+    return rep_;
+  }
 
-  std::unordered_map<std::string, size_t> object_index, dest_index;
-  for (size_t i = 0; i < scene.objects.size(); ++i) object_index[scene.objects[i].id] = i;
-  for (size_t i = 0; i < scene.destinations.size(); ++i) dest_index[scene.destinations[i].id] = i;
-  std::vector<Point> where(scene.objects.size());
-  for (size_t i = 0; i < scene.objects.size(); ++i) where[i] = scene.objects[i].at;
-
+ private:
   struct Obs {
     const Obstacle* o;
     std::vector<Q> poly;
     Box box;
   };
-  std::vector<Obs> obstacles;
-  for (const auto& o : scene.obstacles) {
-    Obs x{&o, {}, box_of(o.polygon)};
-    for (const Point& p : o.polygon) x.poly.push_back(q(p));
-    obstacles.push_back(std::move(x));
-  }
-  std::set<std::string> stuck(plan.stuck.begin(), plan.stuck.end());
-  for (const auto& s : plan.stuck)
-    if (!object_index.count(s)) violation("stuck: unknown object \"" + s + "\"");
 
-  const mpq_class tol_q(tol);
-  for (size_t si = 0; si < plan.steps.size(); ++si) {
-    const Step& st = plan.steps[si];
+  void violation(const std::string& s) { rep_.violations.push_back(s); }
+
+  void step(size_t si) {
+    const Step& st = plan_.steps[si];
     const std::string head = "step " + std::to_string(si) + " (object " + st.object + ")";
-    auto oi = object_index.find(st.object);
-    if (oi == object_index.end()) {
+    auto oi = object_index_.find(st.object);
+    if (oi == object_index_.end()) {
       violation(head + ": unknown object id");
-      continue;
+      return;
     }
     const size_t obj = oi->second;
-    if (stuck.count(st.object)) violation(head + ": moves an object listed as stuck");
+    const Destination* dest = ids_and_kind(st, head);
+    if (st.path.empty()) {
+      violation(head + ": empty path");
+      return;
+    }
+    ends(st, obj, dest, head);
+    inside_workspace(st, head);
+    for (size_t k = 0; k + 1 < st.path.size() || (k == 0 && st.path.size() == 1); ++k)
+      segment_is_free(st.path[k], st.path[k + 1 < st.path.size() ? k + 1 : k], k, head);
+    undisturbed(st, obj, head);
+    where_[obj] = st.path.back();
+  }
+
+  // Rule 5's unknown ids, stuck objects, and the kinds of steps.
+  const Destination* ids_and_kind(const Step& st, const std::string& head) {
+    if (stuck_.count(st.object)) violation(head + ": moves an object listed as stuck");
     const Destination* dest = nullptr;
     if (st.destination) {
-      auto di = dest_index.find(*st.destination);
-      if (di == dest_index.end())
+      auto di = dest_index_.find(*st.destination);
+      if (di == dest_index_.end())
         violation(head + ": unknown destination id \"" + *st.destination + "\"");
       else
-        dest = &scene.destinations[di->second];
+        dest = &scene_.destinations[di->second];
     } else if (st.kind != StepKind::Buffer) {
       violation(head + ": a step without destination must be of kind buffer");
     }
     if (st.kind == StepKind::Direct && st.path.size() > 2)
       violation(head + ": a direct step has more than one segment");
-    if (st.path.empty()) {
-      violation(head + ": empty path");
-      continue;
-    }
-    // Rule 1: starts at the object's current centre, ends on its destination.
-    auto off = [&](const Point& a, const Point& b) {
-      return tol > 0 ? sqdist(q(a), q(b)) > tol_q * tol_q : a != b;
-    };
-    if (off(st.path.front(), where[obj]))
+    return dest;
+  }
+
+  bool off(const Point& a, const Point& b) const {
+    return tol_ > 0 ? sqdist(q(a), q(b)) > tol_q_ * tol_q_ : a != b;
+  }
+
+  // Rule 1: starts at the object's current centre, ends on its destination.
+  void ends(const Step& st, size_t obj, const Destination* dest, const std::string& head) {
+    if (off(st.path.front(), where_[obj]))
       violation(head + ": path starts at (" + fmt(st.path.front().x) + ", " +
-                fmt(st.path.front().y) + "), not at the object's centre (" + fmt(where[obj].x) +
-                ", " + fmt(where[obj].y) + ")");
-    if (dest) {
-      if (off(st.path.back(), dest->at))
-        violation(head + ": path ends at (" + fmt(st.path.back().x) + ", " + fmt(st.path.back().y) +
-                  "), not on destination " + dest->id);
-      if (dest->type != scene.objects[obj].type)
-        violation(head + ": object of type " + scene.objects[obj].type + " sent to destination " +
-                  dest->id + " of type " + dest->type);
-    }
-    // Rule 2: no forbidden point on any segment.
-    if (scene.workspace) {
-      const Workspace& w = *scene.workspace;
-      for (const Point& p : st.path)
-        if (p.x < w.min.x - tol || p.x > w.max.x + tol || p.y < w.min.y - tol ||
-            p.y > w.max.y + tol) {
-          violation(head + ": path point (" + fmt(p.x) + ", " + fmt(p.y) +
-                    ") lies outside the workspace");
-          break;
-        }
-    }
-    for (size_t k = 0; k < st.path.size(); ++k) {
-      const Point& a = st.path[k];
-      const Point& b = st.path[k + 1 < st.path.size() ? k + 1 : k];
-      if (k + 1 == st.path.size() && st.path.size() > 1) break;
-      Box sb = box_of({a, b});
-      Q qa = q(a), qb = q(b);
-      for (const Obs& ob : obstacles) {
-        const double c = ob.o->clearance;
-        if (far_apart(sb, ob.box, c + tol)) continue;
-        if (c == 0) {
-          mpq_class depth2 = tol_q * tol_q;
-          if (enters_interior(qa, qb, ob.poly, tol > 0 ? &depth2 : nullptr))
-            violation(head + ": segment " + std::to_string(k) + " enters obstacle " + ob.o->id);
-          continue;
-        }
-        mpq_class d2;
-        const size_t n = ob.poly.size();
-        if (n >= 3 && locate(qa, ob.poly) >= 0) {
-          d2 = 0;
-        } else if (n == 1) {
-          d2 = sqdist_point_segment(ob.poly[0], qa, qb);
-        } else {
-          d2 = -1;
-          for (size_t e = 0; e < (n == 2 ? 1 : n); ++e) {
-            mpq_class de = sqdist_segments(qa, qb, ob.poly[e], ob.poly[(e + 1) % n]);
-            if (d2 < 0 || de < d2) d2 = de;
-          }
-        }
-        mpq_class limit = c > tol ? mpq_class(c) - tol_q : mpq_class(0);
-        if (d2 < limit * limit)
-          violation(head + ": segment " + std::to_string(k) + " comes within " +
-                    fmt(std::sqrt(approx(d2))) + " of obstacle " + ob.o->id + " (clearance " +
-                    fmt(c) + ", short by " + fmt(c - std::sqrt(approx(d2))) + ")");
+                fmt(st.path.front().y) + "), not at the object's centre (" + fmt(where_[obj].x) +
+                ", " + fmt(where_[obj].y) + ")");
+    if (!dest) return;
+    if (off(st.path.back(), dest->at))
+      violation(head + ": path ends at (" + fmt(st.path.back().x) + ", " + fmt(st.path.back().y) +
+                "), not on destination " + dest->id);
+    if (dest->type != scene_.objects[obj].type)
+      violation(head + ": object of type " + scene_.objects[obj].type + " sent to destination " +
+                dest->id + " of type " + dest->type);
+  }
+
+  // Rule 2, the workspace: every path point inside it (the first one outside is named).
+  void inside_workspace(const Step& st, const std::string& head) {
+    if (!scene_.workspace) return;
+    const Workspace& w = *scene_.workspace;
+    for (const Point& p : st.path)
+      if (p.x < w.min.x - tol_ || p.x > w.max.x + tol_ || p.y < w.min.y - tol_ ||
+          p.y > w.max.y + tol_) {
+        violation(head + ": path point (" + fmt(p.x) + ", " + fmt(p.y) +
+                  ") lies outside the workspace");
+        return;
       }
+  }
+
+  // Rule 2, the obstacles: no point of segment k (from a to b) within a clearance, nor inside a
+  // clearance-0 obstacle.
+  void segment_is_free(const Point& a, const Point& b, size_t k, const std::string& head) {
+    const Box sb = box_of({a, b});
+    const Q qa = q(a), qb = q(b);
+    for (const Obs& ob : obstacles_) {
+      const double c = ob.o->clearance;
+      if (far_apart(sb, ob.box, c + tol_)) continue;
+      if (c == 0) {
+        mpq_class depth2 = tol_q_ * tol_q_;
+        if (enters_interior(qa, qb, ob.poly, tol_ > 0 ? &depth2 : nullptr))
+          violation(head + ": segment " + std::to_string(k) + " enters obstacle " + ob.o->id);
+        continue;
+      }
+      const mpq_class d2 = sqdist_to_obstacle(qa, qb, ob.poly);
+      const mpq_class limit = c > tol_ ? mpq_class(c) - tol_q_ : mpq_class(0);
+      if (d2 < limit * limit)
+        violation(head + ": segment " + std::to_string(k) + " comes within " +
+                  fmt(std::sqrt(approx(d2))) + " of obstacle " + ob.o->id + " (clearance " +
+                  fmt(c) + ", short by " + fmt(c - std::sqrt(approx(d2))) + ")");
     }
-    // Rule 3: no resting object closer than min(interference, its distance from the start).
-    Box pb = box_of(st.path);
-    const std::string& pushed_type = scene.objects[obj].type;
+  }
+
+  static mpq_class sqdist_to_obstacle(const Q& qa, const Q& qb, const std::vector<Q>& poly) {
+    const size_t n = poly.size();
+    if (n >= 3 && locate(qa, poly) >= 0) return 0;
+    if (n == 1) return sqdist_point_segment(poly[0], qa, qb);
+    mpq_class d2 = -1;
+    for (size_t e = 0; e < (n == 2 ? 1 : n); ++e) {
+      mpq_class de = sqdist_segments(qa, qb, poly[e], poly[(e + 1) % n]);
+      if (d2 < 0 || de < d2) d2 = de;
+    }
+    return d2;
+  }
+
+  // Rule 3: no resting object closer than min(interference, its distance from the start).
+  void undisturbed(const Step& st, size_t obj, const std::string& head) {
+    const Box pb = box_of(st.path);
+    const std::string& pushed_type = scene_.objects[obj].type;
     const Point start = st.path.front();
-    for (size_t other = 0; other < scene.objects.size(); ++other) {
+    for (size_t other = 0; other < scene_.objects.size(); ++other) {
       if (other == obj) continue;
-      const Point& o = where[other];
+      const Point& o = where_[other];
       const double interference =
-          interference_distance(scene, pushed_type, scene.objects[other].type);
+          interference_distance(scene_, pushed_type, scene_.objects[other].type);
       if (far_apart(Box{o.x, o.y, o.x, o.y}, pb, interference)) continue;
       // Double filter: decide only where the error bound of double arithmetic is far smaller.
       double d = INFINITY;
       for (size_t k = 0; k + 1 < st.path.size(); ++k)
         d = std::min(d, dist_point_segment_d(o, st.path[k], st.path[k + 1]));
       if (st.path.size() == 1) d = std::hypot(o.x - start.x, o.y - start.y);
-      double lim = std::min(interference, std::hypot(o.x - start.x, o.y - start.y)) - tol;
+      double lim = std::min(interference, std::hypot(o.x - start.x, o.y - start.y)) - tol_;
       double mag = std::max({std::fabs(o.x), std::fabs(o.y), std::fabs(pb.x0), std::fabs(pb.x1),
                              std::fabs(pb.y0), std::fabs(pb.y1), interference, 1e-300});
       if (d - lim > 1e-7 * mag) continue;
@@ -390,54 +417,70 @@ Report verify_plan(const Scene& scene, const Plan& plan, const VerifyOptions& op
       mpq_class i2 = sq(mpq_class(interference)), s2 = sqdist(qo, q(start));
       mpq_class thr2 = std::min(i2, s2);
       bool bad;
-      if (tol > 0) {
-        double lim_d = std::sqrt(approx(thr2)) - tol;
+      if (tol_ > 0) {
+        double lim_d = std::sqrt(approx(thr2)) - tol_;
         bad = lim_d > 0 && d2 < sq(mpq_class(lim_d));
       } else {
         bad = d2 < thr2;
       }
       if (bad)
-        violation(head + ": disturbs object " + scene.objects[other].id + " (distance " +
+        violation(head + ": disturbs object " + scene_.objects[other].id + " (distance " +
                   fmt(std::sqrt(approx(d2))) + " < " + fmt(std::sqrt(approx(thr2))) + ")");
     }
-    where[obj] = st.path.back();
   }
 
-  // Rule 4: every destination not unreachable holds exactly one object of its type.
-  std::set<std::string> unreachable;
-  for (const auto& u : plan.unreachable) {
-    if (!dest_index.count(u)) violation("unreachable: unknown destination \"" + u + "\"");
-    unreachable.insert(u);
-  }
-  for (const auto& reason : plan.reasons)
-    if (!unreachable.count(reason.first))
-      violation("reasons: \"" + reason.first + "\" is not listed as unreachable");
-  if (plan.status == PlanStatus::Ok && !plan.unreachable.empty())
-    violation("status ok but destinations are unreachable");
-  if (plan.status == PlanStatus::Infeasible && plan.unreachable.empty() && plan.message.empty())
-    violation("status infeasible without unreachable destinations or a message");
-  std::map<std::pair<double, double>, std::vector<size_t>> final_at;
-  for (size_t i = 0; i < where.size(); ++i) final_at[{where[i].x, where[i].y}].push_back(i);
-  for (const auto& d : scene.destinations) {
-    if (unreachable.count(d.id)) continue;
-    size_t count = 0, typed = 0;
-    if (tol > 0) {
-      for (size_t i = 0; i < where.size(); ++i)
-        if (std::hypot(where[i].x - d.at.x, where[i].y - d.at.y) <= tol)
-          ++count, typed += scene.objects[i].type == d.type;
-    } else if (auto it = final_at.find({d.at.x, d.at.y}); it != final_at.end()) {
-      for (size_t i : it->second) ++count, typed += scene.objects[i].type == d.type;
+  // Rule 4: every destination not unreachable holds exactly one object of its type; and the
+  // status agrees with the unreachable list.
+  void final_state() {
+    std::set<std::string> unreachable;
+    for (const auto& u : plan_.unreachable) {
+      if (!dest_index_.count(u)) violation("unreachable: unknown destination \"" + u + "\"");
+      unreachable.insert(u);
     }
-    if (count == 0)
-      violation("destination " + d.id + " is left empty");
-    else if (count > 1)
-      violation("destination " + d.id + " holds " + std::to_string(count) + " objects");
-    else if (typed == 0)
-      violation("destination " + d.id + " holds an object of the wrong type");
+    for (const auto& reason : plan_.reasons)
+      if (!unreachable.count(reason.first))
+        violation("reasons: \"" + reason.first + "\" is not listed as unreachable");
+    if (plan_.status == PlanStatus::Ok && !plan_.unreachable.empty())
+      violation("status ok but destinations are unreachable");
+    if (plan_.status == PlanStatus::Infeasible && plan_.unreachable.empty() &&
+        plan_.message.empty())
+      violation("status infeasible without unreachable destinations or a message");
+    std::map<std::pair<double, double>, std::vector<size_t>> final_at;
+    for (size_t i = 0; i < where_.size(); ++i) final_at[{where_[i].x, where_[i].y}].push_back(i);
+    for (const auto& d : scene_.destinations) {
+      if (unreachable.count(d.id)) continue;
+      size_t count = 0, typed = 0;
+      if (tol_ > 0) {
+        for (size_t i = 0; i < where_.size(); ++i)
+          if (std::hypot(where_[i].x - d.at.x, where_[i].y - d.at.y) <= tol_)
+            ++count, typed += scene_.objects[i].type == d.type;
+      } else if (auto it = final_at.find({d.at.x, d.at.y}); it != final_at.end()) {
+        for (size_t i : it->second) ++count, typed += scene_.objects[i].type == d.type;
+      }
+      if (count == 0)
+        violation("destination " + d.id + " is left empty");
+      else if (count > 1)
+        violation("destination " + d.id + " holds " + std::to_string(count) + " objects");
+      else if (typed == 0)
+        violation("destination " + d.id + " holds an object of the wrong type");
+    }
   }
-  check_costs(scene, plan, violation);
-  rep.valid = rep.violations.empty();
-  return rep;
+
+  const Scene& scene_;
+  const Plan& plan_;
+  const double tol_;
+  const mpq_class tol_q_;
+  Report rep_;
+  std::unordered_map<std::string, size_t> object_index_, dest_index_;
+  std::vector<Point> where_;
+  std::vector<Obs> obstacles_;
+  std::set<std::string> stuck_;
+};
+
+}  // namespace
+
+Report verify_plan(const Scene& scene, const Plan& plan, const VerifyOptions& options) {
+  return Replay(scene, plan, options).run();
 }
 
 }  // namespace nanoplan::verify
