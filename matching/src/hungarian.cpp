@@ -87,6 +87,9 @@ struct IncrementalAssignment::State {
     }
   }
 
+  // The documented hot loop (over a hundred lines on purpose): one Dijkstra over reduced costs
+  // from row `start`, its potential update and the augmentation, with the row scan specialised
+  // for solves with and without dummy columns so that the inner loop stays branch-free.
   bool augment(std::size_t start, bool slack_rows_busy) {
     ++searches;
     const std::size_t t = total();

@@ -25,11 +25,9 @@ struct TypeProblem {
   std::vector<int> match;          ///< per destination: the matched object (graph index) or -1
 };
 
-/// One push the assignment chose.
-struct Push {
-  int object = -1, destination = -1;  ///< scene indices
-  Polyline path;                      ///< the pushed centre's path
-  int problem = -1, row = -1;         ///< which type problem and destination row chose it
+/// A push the assignment chose, with the type problem and destination row that chose it.
+struct MatchedPush : Push {
+  int problem = -1, row = -1;
 };
 
 /// The per-type problems over the eligible objects and destinations, nothing tested yet.
@@ -54,6 +52,7 @@ void assign_type(Context& ctx, TypeProblem& tp, std::vector<Step>* direct);
 Polyline push_path(const Context& ctx, const TypeProblem& tp, int r);
 
 /// Every matched push of every type problem.
-std::vector<Push> matched_pushes(const Context& ctx, const std::vector<TypeProblem>& problems);
+std::vector<MatchedPush> matched_pushes(const Context& ctx,
+                                        const std::vector<TypeProblem>& problems);
 
 }  // namespace nanoplan::pipeline

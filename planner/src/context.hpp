@@ -17,6 +17,14 @@ using Clock = std::chrono::steady_clock;
 /// Milliseconds since `t`.
 double ms_since(Clock::time_point t);
 
+/// One push between stages: scene indices (`destination` -1 marks a buffer move) and the pushed
+/// centre's path; the report turns pushes into the model's Steps (ids).
+struct Push {
+  int object = -1;
+  int destination = -1;
+  Polyline path;
+};
+
 /// The counters and stage clocks that end up in the plan's stats.
 struct Counters {
   long safe_queries = 0, assignment_solves = 0, reroutes = 0;

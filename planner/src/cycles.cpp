@@ -19,7 +19,7 @@ Box scene_box(const Scene& s) {
 
 class CycleResolver {
  public:
-  CycleResolver(Context& ctx, const PrecedenceBuilder& builder, std::vector<PlannedPush>& pushes,
+  CycleResolver(Context& ctx, const PrecedenceBuilder& builder, std::vector<Push>& pushes,
                 PushGraph& g, SequenceResult& res)
       : ctx_(ctx),
         builder_(builder),
@@ -50,7 +50,7 @@ class CycleResolver {
 
   // Keeps a trial when its graph has fewer pushes on cycles and disturbs no never-moved object;
   // counts toward the budget either way.
-  bool accept(std::vector<PlannedPush>& trial, int& counter, const std::vector<int>& changed = {}) {
+  bool accept(std::vector<Push>& trial, int& counter, const std::vector<int>& changed = {}) {
     PushGraph tg = changed.empty() ? builder_.build(trial) : builder_.rebuild(g_, trial, changed);
     builds_ += changed.empty() ? 20 : 1;
     if (!tg.conflicts.empty() || PrecedenceBuilder::cyclic_nodes(tg) >= cyclic_) return false;
@@ -63,7 +63,7 @@ class CycleResolver {
   // Swaps the destinations of pushes i and j, when both go somewhere with objects of one type.
   void try_exchange(int i, int j) {
     const Scene& s = ctx_.scene();
-    const PlannedPush &a = pushes_[i], &b = pushes_[j];
+    const Push &a = pushes_[i], &b = pushes_[j];
     if (a.destination < 0 || b.destination < 0 || a.object == b.object) return;
     if (s.objects[a.object].type != s.objects[b.object].type) return;
     // The graph only changes when a trial is kept, and then the pair's destinations differ.
@@ -72,7 +72,7 @@ class CycleResolver {
     auto pa = ctx_.find_path(a.path.front(), b.path.back());
     auto pb = ctx_.find_path(b.path.front(), a.path.back());
     if (!pa || !pb) return;
-    std::vector<PlannedPush> trial = pushes_;
+    std::vector<Push> trial = pushes_;
     trial[i].path = *pa, trial[i].destination = b.destination;
     trial[j].path = *pb, trial[j].destination = a.destination;
     accept(trial, res_.exchanges, {i, j});
@@ -101,7 +101,7 @@ class CycleResolver {
   // The resting places push f passes too closely, except those touching its start or end (no
   // path avoids those).
   std::vector<std::pair<Point, double>> avoidable_rests(int f) const {
-    const PlannedPush& p = pushes_[f];
+    const Push& p = pushes_[f];
     std::vector<std::pair<Point, double>> avoid;
     for (const Rest& r : builder_.rests(pushes_)) {
       if (r.object == p.object) continue;
@@ -127,7 +127,7 @@ class CycleResolver {
         auto around =
             ctx_.find_path_avoiding(pushes_[f].path.front(), pushes_[f].path.back(), avoid);
         if (!around) continue;
-        std::vector<PlannedPush> trial = pushes_;
+        std::vector<Push> trial = pushes_;
         trial[f].path = *around;
         if (accept(trial, res_.reroutes, {f})) break;
       }
@@ -139,7 +139,7 @@ class CycleResolver {
   // estimate; the exact precedence graph of each trial decides).
   std::vector<std::pair<Polyline, Polyline>> buffer_candidates(int f, size_t limit) const {
     const Scene& s = ctx_.scene();
-    const PlannedPush& p = pushes_[f];
+    const Push& p = pushes_[f];
     const Point start = p.path.front(), end = p.path.back();
     const std::vector<Rest> rs = builder_.rests(pushes_);
     const Box bounds = s.workspace ? *s.workspace : scene_box(s);
@@ -200,9 +200,9 @@ class CycleResolver {
         if (out_of_budget()) break;
         for (auto& bp : buffer_candidates(f, 12)) {
           if (out_of_budget()) break;
-          std::vector<PlannedPush> trial = pushes_;
-          PlannedPush second{pushes_[f].object, pushes_[f].destination, bp.second};
-          trial[f] = PlannedPush{pushes_[f].object, -1, bp.first};
+          std::vector<Push> trial = pushes_;
+          Push second{pushes_[f].object, pushes_[f].destination, bp.second};
+          trial[f] = Push{pushes_[f].object, -1, bp.first};
           trial.insert(trial.begin() + f + 1, second);
           if (accept(trial, res_.buffer_moves)) break;
         }
@@ -214,7 +214,7 @@ class CycleResolver {
 
   Context& ctx_;
   const PrecedenceBuilder& builder_;
-  std::vector<PlannedPush>& pushes_;
+  std::vector<Push>& pushes_;
   PushGraph& g_;
   SequenceResult& res_;
   const int budget_;
@@ -227,8 +227,8 @@ class CycleResolver {
 
 }  // namespace
 
-void resolve_cycles(Context& ctx, const PrecedenceBuilder& builder,
-                    std::vector<PlannedPush>& pushes, PushGraph& g, SequenceResult& result) {
+void resolve_cycles(Context& ctx, const PrecedenceBuilder& builder, std::vector<Push>& pushes,
+                    PushGraph& g, SequenceResult& result) {
   CycleResolver(ctx, builder, pushes, g, result).run();
 }
 

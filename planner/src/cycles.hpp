@@ -10,7 +10,7 @@ namespace nanoplan::pipeline {
 
 /// Resolves cycles of `g` by changing `pushes` (and `g` with them) within a deterministic work
 /// budget; the counts of kept changes are added to `result`. Cycles that survive stay in `g`.
-void resolve_cycles(Context& ctx, const PrecedenceBuilder& builder,
-                    std::vector<PlannedPush>& pushes, PushGraph& g, SequenceResult& result);
+void resolve_cycles(Context& ctx, const PrecedenceBuilder& builder, std::vector<Push>& pushes,
+                    PushGraph& g, SequenceResult& result);
 
 }  // namespace nanoplan::pipeline

@@ -9,7 +9,7 @@ namespace {
 // An open edge for a found path: straight when it is one segment, else a stored detour.
 void add_found(Context& ctx, TypeProblem& tp, int c, int r, const Polyline& path) {
   if (tp.graph.banned(c, r)) return;  // the repair loop ruled this pair out for good
-  if (path.size() <= 2) {
+  if (push_kind(path) == StepKind::Direct) {
     const Scene& s = ctx.scene();
     tp.graph.open(
         {c, r, ctx.cost_of({s.objects[tp.objs[c]].at, s.destinations[tp.dests[r]].at}), -1});
@@ -112,15 +112,16 @@ Polyline push_path(const Context& ctx, const TypeProblem& tp, int r) {
   return {ctx.scene().objects[tp.objs[c]].at, ctx.scene().destinations[tp.dests[r]].at};
 }
 
-std::vector<Push> matched_pushes(const Context& ctx, const std::vector<TypeProblem>& problems) {
-  std::vector<Push> pushes;
+std::vector<MatchedPush> matched_pushes(const Context& ctx,
+                                        const std::vector<TypeProblem>& problems) {
+  std::vector<MatchedPush> pushes;
   for (size_t p = 0; p < problems.size(); ++p) {
     const TypeProblem& tp = problems[p];
     for (size_t r = 0; r < tp.match.size(); ++r)
       if (tp.match[r] >= 0)
-        pushes.push_back(Push{tp.objs[tp.match[r]], tp.dests[r],
-                              push_path(ctx, tp, static_cast<int>(r)), static_cast<int>(p),
-                              static_cast<int>(r)});
+        pushes.push_back(MatchedPush{tp.objs[tp.match[r]], tp.dests[r],
+                                     push_path(ctx, tp, static_cast<int>(r)), static_cast<int>(p),
+                                     static_cast<int>(r)});
   }
   return pushes;
 }

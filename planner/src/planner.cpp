@@ -29,9 +29,9 @@ PlanStages run(const Scene& scene, const PlannerOptions& options, const Progress
 
   // Objects that never move are obstacles for every push.
   const Repaired repaired = repair(ctx, problems);
-  std::vector<PlannedPush> planned;
+  std::vector<Push> planned;
   double assigned_push_length = 0;
-  for (const Push& p : repaired.pushes) {
+  for (const MatchedPush& p : repaired.pushes) {
     planned.push_back({p.object, p.destination, p.path});
     assigned_push_length += path_length(p.path);
   }

@@ -7,7 +7,7 @@ namespace nanoplan::pipeline {
 PrecedenceBuilder::PrecedenceBuilder(const Context& ctx)
     : ctx_(ctx), max_i_(max_interference_distance(ctx.scene())) {}
 
-std::vector<Rest> PrecedenceBuilder::rests(const std::vector<PlannedPush>& pushes) const {
+std::vector<Rest> PrecedenceBuilder::rests(const std::vector<Push>& pushes) const {
   const Scene& s = ctx_.scene();
   std::vector<std::vector<int>> seq(s.objects.size());
   for (size_t i = 0; i < pushes.size(); ++i) seq[pushes[i].object].push_back(static_cast<int>(i));
@@ -23,9 +23,9 @@ std::vector<Rest> PrecedenceBuilder::rests(const std::vector<PlannedPush>& pushe
 }
 
 // The arc (or conflict) that push i passing rest r too closely implies, if any.
-void PrecedenceBuilder::relate(const std::vector<PlannedPush>& pushes, int i, const Rest& r,
-                               PushGraph& g, std::vector<char>& conflict) const {
-  const PlannedPush& p = pushes[i];
+void PrecedenceBuilder::relate(const std::vector<Push>& pushes, int i, const Rest& r, PushGraph& g,
+                               std::vector<char>& conflict) const {
+  const Push& p = pushes[i];
   if (r.object == p.object || !geometry::disturbs(r.at, p.path, interference(p.object, r.object)))
     return;
   if (r.after < 0 && r.before < 0)
@@ -38,7 +38,7 @@ void PrecedenceBuilder::relate(const std::vector<PlannedPush>& pushes, int i, co
     g.pg.arcs.push_back({r.before, i});  // after it leaves its buffer spot
 }
 
-PushGraph PrecedenceBuilder::build(const std::vector<PlannedPush>& pushes) const {
+PushGraph PrecedenceBuilder::build(const std::vector<Push>& pushes) const {
   PushGraph g;
   g.pg.nodes = static_cast<int>(pushes.size());
   const std::vector<Rest> rs = rests(pushes);
@@ -56,7 +56,7 @@ PushGraph PrecedenceBuilder::build(const std::vector<PlannedPush>& pushes) const
   return g;
 }
 
-PushGraph PrecedenceBuilder::rebuild(const PushGraph& old, const std::vector<PlannedPush>& pushes,
+PushGraph PrecedenceBuilder::rebuild(const PushGraph& old, const std::vector<Push>& pushes,
                                      const std::vector<int>& changed) const {
   PushGraph g;
   g.pg.nodes = old.pg.nodes;

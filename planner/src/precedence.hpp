@@ -30,13 +30,13 @@ class PrecedenceBuilder {
   explicit PrecedenceBuilder(const Context& ctx);
 
   /// Every resting place of every object, given the pushes.
-  std::vector<Rest> rests(const std::vector<PlannedPush>& pushes) const;
+  std::vector<Rest> rests(const std::vector<Push>& pushes) const;
   /// The graph of `pushes`.
-  PushGraph build(const std::vector<PlannedPush>& pushes) const;
+  PushGraph build(const std::vector<Push>& pushes) const;
   /// The graph after pushes `changed` got new paths or destinations (same objects, same number
   /// of pushes): only arcs touching them can differ, so only those are recomputed. Equal to
   /// build(pushes) up to the order of arcs.
-  PushGraph rebuild(const PushGraph& old, const std::vector<PlannedPush>& pushes,
+  PushGraph rebuild(const PushGraph& old, const std::vector<Push>& pushes,
                     const std::vector<int>& changed) const;
   /// Number of pushes on cycles.
   static int cyclic_nodes(const PushGraph& g);
@@ -46,7 +46,7 @@ class PrecedenceBuilder {
   double max_interference() const { return max_i_; }
 
  private:
-  void relate(const std::vector<PlannedPush>& pushes, int i, const Rest& r, PushGraph& g,
+  void relate(const std::vector<Push>& pushes, int i, const Rest& r, PushGraph& g,
               std::vector<char>& conflict) const;
 
   const Context& ctx_;

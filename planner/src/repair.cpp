@@ -7,7 +7,7 @@
 namespace nanoplan::pipeline {
 namespace {
 
-std::vector<char> moved_objects(const Scene& s, const std::vector<Push>& pushes,
+std::vector<char> moved_objects(const Scene& s, const std::vector<MatchedPush>& pushes,
                                 const std::vector<char>* dropped = nullptr) {
   std::vector<char> moved(s.objects.size(), 0);
   for (size_t i = 0; i < pushes.size(); ++i)
@@ -17,7 +17,7 @@ std::vector<char> moved_objects(const Scene& s, const std::vector<Push>& pushes,
 
 // A path around the never-moved objects, which become discs of their interference distance, or
 // none when the search finds none or its path still disturbs one of them.
-std::optional<Polyline> reroute(Context& ctx, const Push& p, const RestingObjects& resting,
+std::optional<Polyline> reroute(Context& ctx, const MatchedPush& p, const RestingObjects& resting,
                                 const geometry::CSpace& around) {
   const Scene& s = ctx.scene();
   geometry::VisibilityGraph g(around);
@@ -29,14 +29,14 @@ std::optional<Polyline> reroute(Context& ctx, const Push& p, const RestingObject
 // One round: pushes that disturb a never-moved object are rerouted around it or banned.
 bool repair_round(Context& ctx, std::vector<TypeProblem>& problems, int round) {
   const Scene& s = ctx.scene();
-  const std::vector<Push> pushes = matched_pushes(ctx, problems);
+  const std::vector<MatchedPush> pushes = matched_pushes(ctx, problems);
   const std::vector<char> moved = moved_objects(s, pushes);
   const RestingObjects resting(ctx, moved);
   const bool may_reroute = round < ctx.options().repair_rounds &&
                            ctx.options().path_finder == PathFinderKind::Visibility;
   std::map<std::string, std::optional<geometry::CSpace>> around;  // per pushed type
   bool changed = false;
-  for (const Push& p : pushes) {
+  for (const MatchedPush& p : pushes) {
     if (!resting.disturbed_by(p.object, p.path)) continue;
     changed = true;
     TypeProblem& tp = problems[p.problem];
@@ -58,7 +58,7 @@ bool repair_round(Context& ctx, std::vector<TypeProblem>& problems, int round) {
       tp.graph.ban(c, p.row);
       continue;
     }
-    const bool detour = path->size() > 2;
+    const bool detour = push_kind(*path) == StepKind::Detour;
     tp.graph.open({c, p.row, ctx.cost_of(*path), detour ? static_cast<int>(tp.paths.size()) : -1});
     if (detour) tp.paths.push_back(*path);
     ++ctx.counters().reroutes;
@@ -76,7 +76,7 @@ Repaired repair(Context& ctx, std::vector<TypeProblem>& problems) {
   }
   // Dropping a push leaves its object resting, which may disturb another: repeat to a fixed point.
   const Scene& s = ctx.scene();
-  std::vector<Push> pushes = matched_pushes(ctx, problems);
+  std::vector<MatchedPush> pushes = matched_pushes(ctx, problems);
   std::vector<char> dropped(pushes.size(), 0);
   out.dropped.assign(s.destinations.size(), std::nullopt);
   for (bool again = true; again;) {

@@ -12,7 +12,7 @@ namespace nanoplan::pipeline {
 
 /// The pushes that survive the repair, and why the dropped ones' destinations stay empty.
 struct Repaired {
-  std::vector<Push> pushes;                    ///< none disturbs an object that never moves
+  std::vector<MatchedPush> pushes;             ///< none disturbs an object that never moves
   std::vector<std::optional<Reason>> dropped;  ///< per destination: gave_up when dropped
   long rounds = 0;                             ///< repair rounds run
 };

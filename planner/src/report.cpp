@@ -101,7 +101,7 @@ PlanStats stats_of(const Context& ctx, const Plan& plan, const Findings& found) 
 
 }  // namespace
 
-std::vector<Step> steps_of(const Scene& scene, const std::vector<PlannedPush>& pushes) {
+std::vector<Step> steps_of(const Scene& scene, const std::vector<Push>& pushes) {
   std::vector<Step> steps;
   for (const auto& p : pushes) {
     Step st{scene.objects[p.object].id, std::nullopt, StepKind::Buffer, p.path};

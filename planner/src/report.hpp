@@ -20,7 +20,7 @@ struct Findings {
 };
 
 /// Steps of `pushes` in their order.
-std::vector<Step> steps_of(const Scene& scene, const std::vector<PlannedPush>& pushes);
+std::vector<Step> steps_of(const Scene& scene, const std::vector<Push>& pushes);
 
 /// The plan: steps, reasons, message, stuck objects, status, costs and stats (planning_ms runs
 /// up to this call, from `start`).

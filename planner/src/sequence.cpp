@@ -13,7 +13,7 @@ namespace {
 
 // Tie-break ranks by destination id, then object id (buffer moves last), so that the order does
 // not depend on the scene's orientation.
-std::vector<int> ranks(const Scene& s, const std::vector<PlannedPush>& pushes) {
+std::vector<int> ranks(const Scene& s, const std::vector<Push>& pushes) {
   std::vector<int> idx(pushes.size()), rank(pushes.size());
   for (size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<int>(i);
   auto key = [&](int i) {
@@ -29,7 +29,7 @@ std::vector<int> ranks(const Scene& s, const std::vector<PlannedPush>& pushes) {
 
 }  // namespace
 
-SequenceResult sequence_pushes(Context& ctx, std::vector<PlannedPush> pushes) {
+SequenceResult sequence_pushes(Context& ctx, std::vector<Push> pushes) {
   const Scene& s = ctx.scene();
   const PrecedenceBuilder builder(ctx);
   SequenceResult res;

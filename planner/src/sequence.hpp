@@ -8,28 +8,21 @@
 
 namespace nanoplan::pipeline {
 
-/// One push of the plan: `destination` -1 marks a buffer move.
-struct PlannedPush {
-  int object = -1;       ///< scene index of the pushed object
-  int destination = -1;  ///< scene index, or -1 for a buffer move
-  Polyline path;         ///< the pushed centre's path
-};
-
 /// The ordered plan, or the best valid prefix when a cycle survives.
 struct SequenceResult {
-  std::vector<PlannedPush> pushes;    ///< in execution order (only the ordered ones when !ok)
-  std::vector<PlannedPush> unplaced;  ///< pushes left out by a surviving cycle
-  std::vector<int> cycle_objects;     ///< objects of the pushes on the surviving cycle
-  bool ok = true;                     ///< every push is ordered
-  int initial_fvs = 0;                ///< feedback vertex set size of the graph as first built
-  int exchanges = 0;                  ///< destination swaps kept
-  int reroutes = 0;                   ///< pushes sent around the resting places they disturbed
-  int buffer_moves = 0;               ///< temporary moves added
-  std::size_t arcs = 0;               ///< precedence arcs of the final graph
+  std::vector<Push> pushes;        ///< in execution order (only the ordered ones when !ok)
+  std::vector<Push> unplaced;      ///< pushes left out by a surviving cycle
+  std::vector<int> cycle_objects;  ///< objects of the pushes on the surviving cycle
+  bool ok = true;                  ///< every push is ordered
+  int initial_fvs = 0;             ///< feedback vertex set size of the graph as first built
+  int exchanges = 0;               ///< destination swaps kept
+  int reroutes = 0;                ///< pushes sent around the resting places they disturbed
+  int buffer_moves = 0;            ///< temporary moves added
+  std::size_t arcs = 0;            ///< precedence arcs of the final graph
 };
 
 /// Orders `pushes` (each object at most once on entry) with the nearest-next rule, resolving
 /// cycles first when the options allow.
-SequenceResult sequence_pushes(Context& ctx, std::vector<PlannedPush> pushes);
+SequenceResult sequence_pushes(Context& ctx, std::vector<Push> pushes);
 
 }  // namespace nanoplan::pipeline

@@ -76,7 +76,7 @@ TEST(Stages, IncrementalRebuildEqualsAFullBuildAfterExchangesAndReroutes) {
       const PlannerOptions o;
       Context ctx(s, o, {});
       const Plan plan = plan_scene(s, o);
-      std::vector<PlannedPush> pushes;
+      std::vector<Push> pushes;
       auto index_of = [](const auto& items, const std::string& id) {
         return static_cast<int>(
             std::find_if(items.begin(), items.end(), [&](const auto& x) { return x.id == id; }) -
@@ -91,7 +91,7 @@ TEST(Stages, IncrementalRebuildEqualsAFullBuildAfterExchangesAndReroutes) {
       const PrecedenceBuilder builder(ctx);
       PushGraph g = builder.build(pushes);
       for (int trial = 0; trial < 30 && pushes.size() >= 2; ++trial) {
-        std::vector<PlannedPush> next = pushes;
+        std::vector<Push> next = pushes;
         std::vector<int> changed;
         const int i = static_cast<int>(rng() % pushes.size());
         const int j = static_cast<int>(rng() % pushes.size());
