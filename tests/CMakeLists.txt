@@ -38,3 +38,9 @@ add_test(NAME cmake_export_consumer
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
           -DBUILD_TYPE=$<CONFIG> -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_export/run.cmake)
 set_tests_properties(cmake_export_consumer PROPERTIES TIMEOUT 900 LABELS slow)
+
+# Degenerate scenes in process; degenerate_soak is the long run (not a test): see the README.
+nanoplan_test(degenerate/degenerate_test.cpp ${planner_tools})
+add_executable(degenerate_soak degenerate/degenerate_soak.cpp)
+target_link_libraries(degenerate_soak PRIVATE ${planner_tools})
+nanoplan_warnings(degenerate_soak)

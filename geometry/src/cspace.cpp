@@ -117,26 +117,49 @@ EPolygon make_polygon(const std::vector<Point>& pts) {
   return p;
 }
 
+// Thrown inside the construction when one way of building a region fails; the caller falls
+// back to a more conservative way (never out of the geometry module).
+struct RoundingFailed {};
+
+bool finite(const Point& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y);
+}
+
 // A constructed union vertex is rational but in general not a double: move it to a nearby
-// double strictly outside both edges that meet there, which only grows the region.
+// double strictly right of both edges that meet there (outside the region, whose interior is on
+// the left), which only grows the region. Directions tried in turn: the bisector, the sum of the
+// two edges' right normals (robust at nearly straight corners, where the bisector cancels), and
+// each right normal; steps grow from `margin` by 4 each time. Exact predicates decide.
 Point round_outward(const EPoint& a, const EPoint& v, const EPoint& b, double margin) {
-  Point approx{CGAL::to_double(v.x()), CGAL::to_double(v.y())};
+  const Point approx{CGAL::to_double(v.x()), CGAL::to_double(v.y())};
   if (EK::FT(approx.x) == v.x() && EK::FT(approx.y) == v.y()) return approx;
-  double ax = CGAL::to_double(a.x()) - approx.x, ay = CGAL::to_double(a.y()) - approx.y;
-  double bx = CGAL::to_double(b.x()) - approx.x, by = CGAL::to_double(b.y()) - approx.y;
-  double la = std::hypot(ax, ay), lb = std::hypot(bx, by);
-  double ex = ax / la + bx / lb, ey = ay / la + by / lb;
-  if (CGAL::orientation(a, v, b) != CGAL::RIGHT_TURN) ex = -ex, ey = -ey;
-  double le = std::hypot(ex, ey);
-  if (!(le > 1e-12)) ex = ay / la, ey = -ax / la, le = 1;  // straight angle: the right normal
-  for (double step = margin; step < margin * 1e12; step *= 4) {
-    Point cand{approx.x + step * ex / le, approx.y + step * ey / le};
-    EPoint ec = ep(cand);
-    if (CGAL::orientation(a, v, ec) == CGAL::RIGHT_TURN &&
-        CGAL::orientation(v, b, ec) == CGAL::RIGHT_TURN)
-      return cand;
+  const Point pa{CGAL::to_double(a.x()), CGAL::to_double(a.y())};
+  const Point pb{CGAL::to_double(b.x()), CGAL::to_double(b.y())};
+  const double ax = pa.x - approx.x, ay = pa.y - approx.y, bx = pb.x - approx.x,
+               by = pb.y - approx.y;
+  const double la = std::hypot(ax, ay), lb = std::hypot(bx, by);
+  std::vector<Point> directions;
+  auto add = [&](double x, double y) {
+    const double l = std::hypot(x, y);
+    if (l > 0 && std::isfinite(l)) directions.push_back({x / l, y / l});
+  };
+  if (la > 0 && lb > 0) {
+    const double flip = CGAL::orientation(a, v, b) != CGAL::RIGHT_TURN ? -1 : 1;
+    add(flip * (ax / la + bx / lb), flip * (ay / la + by / lb));
+    add(-ay / la + by / lb, ax / la - bx / lb);  // right normals of a->v and v->b, summed
   }
-  throw std::logic_error("C-space invariant: no outward rounding found for a union vertex");
+  if (la > 0) add(-ay / la, ax / la);
+  if (lb > 0) add(by / lb, -bx / lb);
+  for (const Point& d : directions)
+    for (double step = margin; step < margin * 1e12; step *= 4) {
+      const Point cand{approx.x + step * d.x, approx.y + step * d.y};
+      if (!finite(cand)) break;
+      const EPoint ec = ep(cand);
+      if (CGAL::orientation(a, v, ec) == CGAL::RIGHT_TURN &&
+          CGAL::orientation(v, b, ec) == CGAL::RIGHT_TURN)
+        return cand;
+    }
+  throw RoundingFailed{};
 }
 
 std::vector<Point> rounded_ring(const EPolygon& poly, double margin) {
@@ -149,6 +172,18 @@ std::vector<Point> rounded_ring(const EPolygon& poly, double margin) {
   return out;
 }
 
+// Adds a piece of the union (an edge's rectangle, a corner's fan) when it has an area. CGAL's
+// join needs simple pieces; a piece that rounding made self-crossing (offsets far below the
+// coordinates' resolution) sends the construction to its fallback.
+void add_piece(std::vector<EPolygon>& pieces, std::vector<Point> pts) {
+  pts = drop_repeated_vertices(pts);
+  bool flat = true;
+  for (size_t i = 2; i < pts.size() && flat; ++i) flat = orient(pts[0], pts[1], pts[i]) == 0;
+  if (pts.size() < 3 || flat) return;  // no area: nothing to add
+  if (!polygon_simplicity_problem(pts).empty()) throw RoundingFailed{};
+  pieces.push_back(make_polygon(pts));
+}
+
 std::vector<Region> union_region(const std::vector<Point>& poly, double c, double max_arc,
                                  double margin) {
   const size_t m = poly.size();
@@ -157,12 +192,12 @@ std::vector<Region> union_region(const std::vector<Point>& poly, double c, doubl
   pieces.push_back(make_polygon(poly));
   for (size_t i = 0; i < m; ++i) {
     size_t j = (i + 1) % m;
-    pieces.push_back(make_polygon({poly[i], ks[i].q_out, ks[j].q_in, poly[j]}));
+    add_piece(pieces, {poly[i], ks[i].q_out, ks[j].q_in, poly[j]});
     if (ks[i].turn_sign > 0) {
       std::vector<Point> fan{poly[i], ks[i].q_in};
       corner_fan(poly[i], ks[i].a_in, ks[i].turn, c, max_arc, margin, fan);
       push_unique(fan, ks[i].q_out);
-      pieces.push_back(make_polygon(fan));
+      add_piece(pieces, fan);
     }
   }
   CGAL::Polygon_set_2<EK> set;
@@ -229,6 +264,44 @@ bool is_convex(const std::vector<Point>& poly) {
   return true;
 }
 
+// The convex hull of a polygon (exact orientation; collinear points dropped), counter-clockwise.
+std::vector<Point> convex_hull(std::vector<Point> pts) {
+  std::sort(pts.begin(), pts.end(),
+            [](const Point& a, const Point& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  if (pts.size() < 3) return pts;
+  std::vector<Point> hull(2 * pts.size());
+  size_t k = 0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && orient(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
+    hull[k++] = pts[i];
+  }
+  for (size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && orient(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
+    hull[k++] = pts[i];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
+// When the exact offset of a non-convex polygon cannot be rounded and certified (nearly
+// collinear vertices, micro-edges, notches far below the scene's resolution), the region of its
+// convex hull, whose construction needs no Boolean operation and no rounding of constructed
+// vertices. It contains the polygon's offset, so every path it allows is safe; it forbids the
+// polygon's notches too. Its margin grows until the certificate holds, which it does once the
+// margin dominates every rounding (the loop is bounded: the last margin is the clearance itself).
+std::vector<Region> fallback_regions(const ObstacleShape& o, double max_arc, double margin) {
+  const std::vector<Point> hull = convex_hull(o.polygon);
+  for (int attempt = 0; attempt < 40; ++attempt, margin *= 4) {
+    const double m = attempt == 39 ? std::max(margin, o.clearance) : margin;
+    std::vector<Region> regions = convex_region(hull, o.clearance, max_arc, m);
+    if (certified(regions, o.polygon, o.clearance)) return regions;
+  }
+  throw std::logic_error(
+      "C-space invariant: the convex fallback region of an obstacle could not "
+      "be certified");
+}
+
 }  // namespace
 
 namespace {
@@ -245,13 +318,15 @@ std::vector<Region> obstacle_regions(const ObstacleShape& o, double max_arc, dou
     double margin = (magnitude + o.clearance) * std::ldexp(1.0, -49);
     bool ok = false;
     for (int attempt = 0; attempt < 6 && !ok; ++attempt, margin *= 256) {
-      regions = is_convex(o.polygon) ? convex_region(o.polygon, o.clearance, max_arc, margin)
-                                     : union_region(o.polygon, o.clearance, max_arc, margin);
-      ok = certified(regions, o.polygon, o.clearance);
+      try {
+        regions = is_convex(o.polygon) ? convex_region(o.polygon, o.clearance, max_arc, margin)
+                                       : union_region(o.polygon, o.clearance, max_arc, margin);
+        ok = certified(regions, o.polygon, o.clearance);
+      } catch (const RoundingFailed&) {
+        ok = false;
+      }
     }
-    if (!ok)
-      throw std::logic_error("C-space invariant: region of obstacle " + std::to_string(index) +
-                             " could not be certified to contain its clearance offset");
+    if (!ok) regions = fallback_regions(o, max_arc, margin);
   }
   for (auto& r : regions) r.obstacle = index;
   return regions;
@@ -297,8 +372,8 @@ CSpace::CSpace(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
 CSpace::CSpace(const std::vector<ObstacleShape>& given, const CSpaceOptions& options)
     : impl_(std::make_unique<Impl>()) {
-  if (!(options.max_arc_angle_deg > 0 && options.max_arc_angle_deg <= 180))
-    throw std::invalid_argument("CSpace: max_arc_angle_deg must be in (0, 180]");
+  if (!(options.max_arc_angle_deg >= 0.1 && options.max_arc_angle_deg <= 180))
+    throw std::invalid_argument("CSpace: max_arc_angle_deg must be in [0.1, 180]");
   const std::vector<ObstacleShape> obstacles = checked_shapes(given);
   impl_->workspace = options.workspace;
   impl_->max_arc = options.max_arc_angle_deg * kPi / 180.0;

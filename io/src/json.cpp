@@ -106,7 +106,10 @@ json parse_strict(const std::string& text, const std::string& file) {
 // Walks a parsed document with the JSON path of every value at hand for error messages.
 class Reader {
  public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
+  // Scenes keep every number within 1e15 in magnitude; a plan's numbers need only be finite
+  // (costs are sums, and detours run a clearance beyond the scene's coordinates).
+  explicit Reader(std::string file, double max_magnitude = kMaxMagnitude)
+      : file_(std::move(file)), max_magnitude_(max_magnitude) {}
 
   [[noreturn]] void fail(const std::string& path, const std::string& problem) const {
     throw InputError(file_, path, problem);
@@ -165,7 +168,7 @@ class Reader {
     if (!v.is_number()) fail(path, std::string("expected a number, got ") + type_name(v));
     double d = v.get<double>();
     if (!std::isfinite(d)) fail(path, "number is not finite");
-    if (std::fabs(d) > kMaxMagnitude) fail(path, "magnitude above 1e15");
+    if (std::fabs(d) > max_magnitude_) fail(path, "magnitude above 1e15");
     return d == 0 ? 0.0 : d;  // -0 and 0 are the same coordinate
   }
 
@@ -185,6 +188,7 @@ class Reader {
   }
 
   std::string file_;
+  double max_magnitude_;
 };
 
 std::string format_number(double v) {
@@ -349,7 +353,7 @@ void check_destination_spacing(const Reader& r, const Scene& s) {
     for (size_t j = i + 1; j < order.size(); ++j) {
       const Point& b = s.destinations[order[j]].at;
       if (b.x - a.x > limit) break;
-      if (std::hypot(b.x - a.x, b.y - a.y) <= limit) {
+      if (std::hypot(b.x - a.x, b.y - a.y) < limit) {
         size_t later = std::max(order[i], order[j]);
         r.fail(Reader::index("destinations", later) + ".at",
                "destination \"" + s.destinations[later].id +
@@ -502,7 +506,7 @@ std::string write_plan(const Plan& p) {
 }
 
 Plan parse_plan(const std::string& text, const std::string& file) {
-  Reader r(file);
+  Reader r(file, std::numeric_limits<double>::max());
   json doc = parse_strict(text, file);
   if (!doc.is_object()) r.fail("", "not a plan: expected a JSON object");
   if (auto it = doc.find("format"); it != doc.end())

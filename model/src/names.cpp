@@ -28,7 +28,8 @@ const std::pair<PlanStatus, const char*> kStatuses[] = {{PlanStatus::Ok, "ok"},
 const std::pair<Reason, const char*> kReasons[] = {
     {Reason::Forbidden, "forbidden"}, {Reason::Disconnected, "disconnected"},
     {Reason::TooFew, "too_few"},      {Reason::Crowded, "crowded"},
-    {Reason::Cycle, "cycle"},         {Reason::GaveUp, "gave_up"}};
+    {Reason::Cycle, "cycle"},         {Reason::GaveUp, "gave_up"},
+    {Reason::Occupied, "occupied"}};
 const std::pair<AssignmentMode, const char*> kAssignments[] = {
     {AssignmentMode::Paper, "paper"}, {AssignmentMode::Geodesic, "geodesic"}};
 const std::pair<CostKind, const char*> kCosts[] = {{CostKind::Length, "length"},

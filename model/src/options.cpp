@@ -14,7 +14,7 @@ namespace {
 
 std::string format_number(double v) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);  // round-trips; short for round bounds
+  std::snprintf(buf, sizeof buf, "%.15g", v);  // for messages: 0.1 reads as 0.1
   return buf;
 }
 
@@ -28,7 +28,7 @@ struct Range {
            format_number(hi) + "]";
   }
 };
-constexpr Range kArcAngle{0, 180, true};
+constexpr Range kArcAngle{0.1, 180, false};  // below 0.1: millions of corner segments
 constexpr Range kPrmGrowth{1, 100, true};
 constexpr Range kTurnPenalty{0, 1e15, false};
 constexpr long long kMaxPrmSamples = 10'000'000, kMaxRepairRounds = 1000;
@@ -91,7 +91,7 @@ struct OptionRow {
 
 const OptionRow kOptions[] = {
     {"max_arc_angle_deg",
-     "in (0, 180]: largest angle one tangent segment of a C-space corner spans; 180 is the "
+     "in [0.1, 180]: largest angle one tangent segment of a C-space corner spans; 180 is the "
      "paper's single chamfer (default 22.5)",
      [](PlannerOptions& o, const OptionText& t) { o.max_arc_angle_deg = t.number(kArcAngle); }},
     {"assignment",

@@ -60,13 +60,16 @@ std::vector<TypeProblem> type_problems(const Context& ctx, const Eligibility& el
   std::vector<std::string> types;
   std::map<std::string, std::pair<std::vector<int>, std::vector<int>>> members;  // objs, dests
   for (size_t d = 0; d < s.destinations.size(); ++d) {
-    if (eligibility.ruled_out[d]) continue;
+    if (eligibility.ruled_out[d] || eligibility.placed[d] >= 0) continue;
     const std::string& t = s.destinations[d].type;
     if (!members.count(t)) types.push_back(t);
     members[t].second.push_back(static_cast<int>(d));
   }
+  std::vector<char> placed(s.objects.size(), 0);
+  for (int o : eligibility.placed)
+    if (o >= 0) placed[o] = 1;
   for (size_t i = 0; i < s.objects.size(); ++i)
-    if (!eligibility.stuck[i] && members.count(s.objects[i].type))
+    if (!eligibility.stuck[i] && !placed[i] && members.count(s.objects[i].type))
       members[s.objects[i].type].first.push_back(static_cast<int>(i));
   std::vector<TypeProblem> out;
   for (const std::string& t : types) {

@@ -2,7 +2,29 @@
 
 #include "resting_index.hpp"
 
+#include <map>
+
 namespace nanoplan::pipeline {
+
+namespace {
+
+// An object exactly on a destination of its type fills it where it is: pushing it there would be
+// a zero-length step, and pushing another there would leave two. The lowest index wins a tie.
+void place_objects_already_there(const Scene& s, Eligibility& out) {
+  out.placed.assign(s.destinations.size(), -1);
+  std::map<std::pair<double, double>, int> destination_at;
+  for (size_t d = 0; d < s.destinations.size(); ++d)
+    destination_at[{s.destinations[d].at.x, s.destinations[d].at.y}] = static_cast<int>(d);
+  for (size_t i = 0; i < s.objects.size(); ++i) {
+    auto it = destination_at.find({s.objects[i].at.x, s.objects[i].at.y});
+    if (it == destination_at.end() || out.stuck[i]) continue;
+    const int d = it->second;
+    if (out.placed[d] < 0 && s.destinations[d].type == s.objects[i].type)
+      out.placed[d] = static_cast<int>(i);
+  }
+}
+
+}  // namespace
 
 Eligibility find_eligibility(const Context& ctx) {
   const Scene& s = ctx.scene();
@@ -13,6 +35,7 @@ Eligibility find_eligibility(const Context& ctx) {
   out.ruled_out.assign(s.destinations.size(), std::nullopt);
   for (size_t d = 0; d < s.destinations.size(); ++d)
     if (!ctx.cspace().point_is_free(s.destinations[d].at)) out.ruled_out[d] = Reason::Forbidden;
+  place_objects_already_there(s, out);
   PointIndex kept;
   for (size_t d = 0; d < s.destinations.size(); ++d)
     kept.add(s.destinations[d].at, static_cast<int>(d));

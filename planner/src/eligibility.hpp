@@ -11,11 +11,13 @@ namespace nanoplan::pipeline {
 
 /// Objects whose centre is forbidden, and destinations ruled out with their reason.
 struct Eligibility {
-  std::vector<char> stuck;                       ///< per object: its centre is forbidden
+  std::vector<int> placed;  ///< per destination: the object already exactly on it, or -1
+  std::vector<char> stuck;  ///< per object: its centre is forbidden
   std::vector<std::optional<Reason>> ruled_out;  ///< per destination: forbidden or crowded
 };
 
-/// Stuck objects; forbidden destinations; crowded ones (filling the later of two destinations
+/// Stuck objects; objects already exactly on a destination of their type (placed: they stay,
+/// and fill it); forbidden destinations; crowded ones (filling the later of two destinations
 /// closer than the interference distance would disturb the earlier).
 Eligibility find_eligibility(const Context& ctx);
 

@@ -14,21 +14,44 @@ namespace {
 
 using namespace pipeline;
 
+// Runs one stage; what escapes it (other than a precondition the caller broke) becomes a
+// PlanningError naming the stage.
+template <class F>
+auto stage(const char* name, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const std::invalid_argument&) {
+    throw;
+  } catch (const std::bad_alloc&) {
+    throw PlanningError(name, "out of memory");
+  } catch (const PlanningError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw PlanningError(name, e.what());
+  }
+}
+
 PlanStages run(const Scene& scene, const PlannerOptions& options, const ProgressFn& progress) {
   const auto start = Clock::now();
   PlanStages out;
-  Context ctx(scene, options, progress);  // the C-space of the obstacles
-  const Eligibility eligibility = find_eligibility(ctx);
+  options.validate();
+  std::optional<Context> built;  // the C-space of the obstacles
+  stage("c-space", [&] { built.emplace(scene, options, progress); });
+  Context& ctx = *built;
+  const Eligibility eligibility = stage("eligibility", [&] { return find_eligibility(ctx); });
 
   // BipartiteGraph, Assignment, FindPaths for the uncovered, ExtendBipartiteGraph, Assignment:
   // one problem per object type.
-  std::vector<TypeProblem> problems = type_problems(ctx, eligibility);
-  for (TypeProblem& tp : problems) assign_type(ctx, tp, &out.direct);
+  std::vector<TypeProblem> problems =
+      stage("assignment", [&] { return type_problems(ctx, eligibility); });
+  stage("assignment", [&] {
+    for (TypeProblem& tp : problems) assign_type(ctx, tp, &out.direct);
+  });
   ctx.say("assignment: " + std::to_string(ctx.counters().assignment_solves) + " solves, " +
           std::to_string(ctx.counters().safe_queries) + " safe-segment queries");
 
   // Objects that never move are obstacles for every push.
-  const Repaired repaired = repair(ctx, problems);
+  const Repaired repaired = stage("repair", [&] { return repair(ctx, problems); });
   std::vector<Push> planned;
   double assigned_push_length = 0;
   for (const MatchedPush& p : repaired.pushes) {
@@ -39,11 +62,15 @@ PlanStages run(const Scene& scene, const PlannerOptions& options, const Progress
 
   // PrecedenceGraph, its cycles resolved, and the nearest-next topological sort.
   const auto t = Clock::now();
-  const SequenceResult sequence = sequence_pushes(ctx, std::move(planned));
+  const SequenceResult sequence =
+      stage("sequencing", [&] { return sequence_pushes(ctx, std::move(planned)); });
   const double sequencing_ms = ms_since(t);
 
-  out.plan = report(
-      ctx, {eligibility, problems, repaired, sequence, assigned_push_length, sequencing_ms}, start);
+  out.plan = stage("report", [&] {
+    return report(ctx,
+                  {eligibility, problems, repaired, sequence, assigned_push_length, sequencing_ms},
+                  start);
+  });
   out.cspace = ctx.cspace().regions();
   return out;
 }

@@ -21,13 +21,41 @@ Reason uncovered_reason(const Scene& s, const std::vector<TypeProblem>& problems
   return tp->graph.has_candidates(r) ? Reason::TooFew : Reason::Disconnected;
 }
 
+// Where every object ends, replaying the pushes.
+std::vector<Point> final_positions(const Scene& s, const std::vector<Push>& pushes) {
+  std::vector<Point> at;
+  for (const auto& o : s.objects) at.push_back(o.at);
+  for (const auto& p : pushes) at[p.object] = p.path.back();
+  return at;
+}
+
+// A destination that does not end with exactly one object of its type (a second object, or one
+// of another type, rests on it) is occupied: listed as such, never claimed as filled.
+void occupied(const Scene& s, const std::vector<Push>& pushes,
+              std::vector<std::optional<Reason>>& reason) {
+  std::map<std::pair<double, double>, std::vector<int>> objects_at;
+  const std::vector<Point> at = final_positions(s, pushes);
+  for (size_t i = 0; i < at.size(); ++i)
+    objects_at[{at[i].x, at[i].y}].push_back(static_cast<int>(i));
+  for (size_t d = 0; d < s.destinations.size(); ++d) {
+    if (reason[d]) continue;
+    auto it = objects_at.find({s.destinations[d].at.x, s.destinations[d].at.y});
+    if (it == objects_at.end()) continue;  // empty: the other rules give the reason
+    if (it->second.size() > 1 || s.objects[it->second.front()].type != s.destinations[d].type)
+      reason[d] = Reason::Occupied;
+  }
+}
+
 std::vector<std::optional<Reason>> reasons(const Scene& s, const Findings& found) {
   std::vector<std::optional<Reason>> reason(s.destinations.size());
   std::vector<char> filled(s.destinations.size(), 0);
   for (const auto& p : found.sequence.pushes)
     if (p.destination >= 0) filled[p.destination] = 1;
+  for (size_t d = 0; d < s.destinations.size(); ++d)
+    if (found.eligibility.placed[d] >= 0 && !found.eligibility.ruled_out[d]) filled[d] = 1;
   for (const auto& p : found.sequence.unplaced)
     if (p.destination >= 0) reason[p.destination] = Reason::Cycle;
+  occupied(s, found.sequence.pushes, reason);
   for (size_t d = 0; d < s.destinations.size(); ++d) {
     if (filled[d] || reason[d]) continue;
     if (found.eligibility.ruled_out[d])
@@ -55,7 +83,8 @@ std::string message(const Scene& s, const std::map<Reason, std::vector<std::stri
       {Reason::TooFew, "lack an object: too few usable objects of their type can reach them"},
       {Reason::Crowded, "lie closer than the interference distance to another destination"},
       {Reason::Cycle, "wait on a precedence cycle the planner could not break"},
-      {Reason::GaveUp, "hit a planner limit (path search or repair rounds)"}};
+      {Reason::GaveUp, "hit a planner limit (path search or repair rounds)"},
+      {Reason::Occupied, "are occupied by another object that the plan does not move"}};
   std::ostringstream m;
   bool first = true;
   for (const auto& [why, ids] : by) {

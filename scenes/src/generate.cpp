@@ -1,6 +1,9 @@
 #include <nanoplan/geometry/cspace.hpp>
 #include <nanoplan/geometry/polygon.hpp>
+#include <nanoplan/scenes/degenerate.hpp>
 #include <nanoplan/scenes/generate.hpp>
+
+#include "rng.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,19 +11,6 @@
 
 namespace nanoplan {
 namespace {
-
-// Own uniform draw: the standard distributions may differ between library versions, and a
-// scene must be byte-for-byte reproducible.
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : g_(seed) {}
-  double uniform() { return static_cast<double>(g_() >> 11) * 0x1.0p-53; }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-  int below(int n) { return static_cast<int>(uniform() * n); }
-
- private:
-  std::mt19937_64 g_;
-};
 
 // Coordinates rounded to 1/1024: dyadic, short in JSON, exact under translation by integers.
 double snap(double v) {
@@ -278,8 +268,13 @@ void discs_layout(Builder& b, const GenerateOptions& o) {
 
 using Layout = void (*)(Builder&, const GenerateOptions&);
 const std::pair<const char*, Layout> kLayouts[] = {
-    {"uniform", uniform_layout},   {"lattice", lattice_layout}, {"cups", cups_layout},
-    {"corridor", corridor_layout}, {"wires", wires_layout},     {"discs", discs_layout}};
+    {"uniform", uniform_layout},
+    {"lattice", lattice_layout},
+    {"cups", cups_layout},
+    {"corridor", corridor_layout},
+    {"wires", wires_layout},
+    {"discs", discs_layout},
+    {"degenerate", [](Builder& b, const GenerateOptions& o) { b.s = degenerate_scene(o.seed); }}};
 
 void check(const GenerateOptions& o) {
   if (o.objects < 0 || o.objects > 1000000)
@@ -305,9 +300,9 @@ Scene generate_scene(const GenerateOptions& o) {
       layout(b, o);
       return b.s;
     }
-  throw InputError(
-      "", "--layout",
-      "unknown layout \"" + o.layout + "\" (uniform, lattice, cups, corridor, wires, discs)");
+  throw InputError("", "--layout",
+                   "unknown layout \"" + o.layout +
+                       "\" (uniform, lattice, cups, corridor, wires, discs, degenerate)");
 }
 
 }  // namespace nanoplan

@@ -99,7 +99,7 @@ TEST(Cli, OptionsAndUsageErrors) {
   EXPECT_EQ(lines(missing.err), 1) << missing.err;
   Outcome bad_option = run("plan '" + data("repair.json") + "' --max_arc_angle_deg 200");
   EXPECT_EQ(bad_option.code, 1);
-  EXPECT_NE(bad_option.err.find("--max_arc_angle_deg: max_arc_angle_deg must be in (0, 180]"),
+  EXPECT_NE(bad_option.err.find("--max_arc_angle_deg: max_arc_angle_deg must be in [0.1, 180]"),
             std::string::npos)
       << bad_option.err;
   EXPECT_EQ(run("").code, 1);
@@ -228,7 +228,7 @@ TEST(Cli, AnInternalFailureIsExit4WithOneLineAndNothingWritten) {
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 4);
   const std::string message = slurp(err);
-  EXPECT_EQ(message, "nanoplan: internal error: out of memory\n");
+  EXPECT_EQ(message, "nanoplan: internal error: assignment: out of memory\n");
   EXPECT_FALSE(fs::exists(plan));
 #endif
 }

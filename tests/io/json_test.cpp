@@ -58,6 +58,13 @@ TEST(Json, PlanRoundTripIsBitExact) {
   EXPECT_EQ(q.reasons, p.reasons);
   EXPECT_EQ(q.stuck, p.stuck);
   EXPECT_EQ(q.status, PlanStatus::Infeasible);
+  // Costs are sums and may pass the scene's 1e15 limit; detour points may lie beyond it too.
+  Plan big = p;
+  big.cost = {3e15, 2e15, 5e15};
+  big.steps[0].path[0] = {1.0000001e15, -1.2e15};
+  Plan big_back = io::parse_plan(io::write_plan(big));
+  EXPECT_EQ(big_back.cost.total, 5e15);
+  EXPECT_EQ(big_back.steps[0].path[0].x, 1.0000001e15);
   // An unknown reason code is not a plan of the contract: bad input, with its field named.
   std::string text = io::write_plan(p);
   text.replace(text.find("\"crowded\""), 9, "\"because\"");
@@ -116,7 +123,17 @@ TEST(Json, BadInputNamesTheFieldPath) {
   EXPECT_EQ(error_of(R"({"objects":[{"id":"o","at":[0,0],"type":"gold"}],"destinations":[]})"),
             "s.json: objects[0].type: type \"gold\" is not declared");
   EXPECT_EQ(error_of(R"({"objects":[],"destinations":[],"options":{"max_arc_angle_deg":0}})"),
-            "s.json: options.max_arc_angle_deg: max_arc_angle_deg must be in (0, 180]");
+            "s.json: options.max_arc_angle_deg: max_arc_angle_deg must be in [0.1, 180]");
   EXPECT_EQ(error_of(R"({"objects":[],"destinations":[],"object_radius":-1})"),
             "s.json: object_radius: must be > 0");
+}
+
+TEST(Json, DestinationsExactlyTheLimitApartAreAccepted) {
+  // Scene size 1e9 (the obstacle), destinations exactly 1e-9 x 1e9 = 1 apart: not closer.
+  Scene s = io::parse_scene(
+      R"({"objects":[],"destinations":[{"id":"a","at":[0,0]},{"id":"b","at":[1,0]}],"obstacles":[{"id":"w","clearance":1,"polygon":[[0,0],[1e9,0]]}]})",
+      "s.json");
+  EXPECT_EQ(s.destinations.size(), 2u);
+  EXPECT_EQ(error_of(R"({"objects":[],"destinations":[],"options":{"max_arc_angle_deg":0.05}})"),
+            "s.json: options.max_arc_angle_deg: max_arc_angle_deg must be in [0.1, 180]");
 }

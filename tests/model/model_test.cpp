@@ -38,7 +38,7 @@ TEST(Model, ValidateNamesTheFieldOutOfRange) {
   };
   PlannerOptions o;
   o.max_arc_angle_deg = 0;
-  EXPECT_EQ(problem(o), "PlannerOptions.max_arc_angle_deg must be in (0, 180]");
+  EXPECT_EQ(problem(o), "PlannerOptions.max_arc_angle_deg must be in [0.1, 180]");
   o = {}, o.repair_rounds = -1;
   EXPECT_NE(problem(o).find("repair_rounds"), std::string::npos);
   o = {}, o.prm_growth = 1;

@@ -163,7 +163,7 @@ double dist_point_segment_d(const Point& o, const Point& a, const Point& b) {
 // for the lower bound and up for the upper one, so the true sum lies in [lo, hi].
 class LengthSum {
  public:
-  explicit LengthSum(mpfr_prec_t bits) : bits_(bits) {
+  explicit LengthSum(mpfr_prec_t bits) {
     mpfr_inits2(bits, lo_, hi_, root_, static_cast<mpfr_ptr>(nullptr));
     mpfr_set_zero(lo_, 1), mpfr_set_zero(hi_, 1);
   }
@@ -190,7 +190,6 @@ class LengthSum {
     mpfr_get_q(out.get_mpq_t(), v);
     return out;
   }
-  mpfr_prec_t bits_;
   mpfr_t lo_, hi_, root_;
 };
 

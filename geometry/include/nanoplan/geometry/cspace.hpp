@@ -13,7 +13,7 @@ namespace nanoplan::geometry {
 
 /// Options of the C-space construction, at their documented defaults.
 struct CSpaceOptions {
-  double max_arc_angle_deg = 22.5;  ///< in (0, 180]: largest arc spanned by one tangent segment
+  double max_arc_angle_deg = 22.5;  ///< in [0.1, 180]: largest arc spanned by one tangent segment
   std::optional<Box> workspace;     ///< closed rectangle every free point lies in, if any
 };
 
@@ -38,7 +38,7 @@ class CSpace {
   /// Builds the regions. Polygons may run either way (repeated vertices are dropped).
   /// \pre checked, std::invalid_argument otherwise: every polygon simple with at least one vertex;
   /// coordinates and clearances finite, at most 1e15 in magnitude; clearance >= 0, and > 0 for
-  /// points and segments; max_arc_angle_deg in (0, 180].
+  /// points and segments; max_arc_angle_deg in [0.1, 180].
   CSpace(const std::vector<ObstacleShape>& obstacles, const CSpaceOptions& options);
   ~CSpace();
   CSpace(CSpace&&) noexcept;

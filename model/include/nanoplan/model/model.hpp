@@ -47,7 +47,7 @@ enum class PathFinderKind { Visibility, Prm };
 
 /// Planner options; every member starts at its documented default (docs/FORMATS.md).
 struct PlannerOptions {
-  double max_arc_angle_deg = 22.5;  ///< in (0, 180]: angular span of each corner tangent segment
+  double max_arc_angle_deg = 22.5;  ///< in [0.1, 180]: angular span of each corner tangent segment
   AssignmentMode assignment = AssignmentMode::Paper;        ///< paper (direct first) or geodesic
   PathFinderKind path_finder = PathFinderKind::Visibility;  ///< visibility graph or PRM
   std::uint64_t seed = 1;                                   ///< seed for everything random
@@ -132,7 +132,8 @@ enum class Reason {
   TooFew,        ///< its type has too few usable objects
   Crowded,       ///< closer than the interference distance to another destination
   Cycle,         ///< its push is on a precedence cycle the planner could not break
-  GaveUp         ///< a planner limit was hit (path search, repair rounds)
+  GaveUp,        ///< a planner limit was hit (path search, repair rounds)
+  Occupied       ///< another object rests on it (of another type, or a second one)
 };
 
 /// The kind of a push along `path` to a destination: one segment is direct, more a detour.

@@ -7,6 +7,7 @@
 #include <nanoplan/planner/model.hpp>
 
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,20 @@ struct PlanStages {
   std::vector<Step> extended;  ///< pushes after the extended assignment and repair, unordered
   std::vector<geometry::Region> cspace;  ///< C-space regions the planner worked on
   Plan plan;                             ///< the final plan
+};
+
+/// An internal failure of the planner (out of memory, a broken invariant), with the stage it
+/// happened in; never bad input and never a legitimate failure (those are plan statuses).
+class PlanningError : public std::runtime_error {
+ public:
+  /// `stage: what`.
+  PlanningError(const std::string& stage, const std::string& what)
+      : std::runtime_error(stage + ": " + what), stage_(stage) {}
+  /// The stage that failed (`c-space`, `assignment`, `repair`, `sequencing`, `report`).
+  const std::string& stage() const { return stage_; }
+
+ private:
+  std::string stage_;
 };
 
 /// Receives progress lines from long stages (may be empty).

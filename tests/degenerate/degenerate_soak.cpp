@@ -1,0 +1,38 @@
+// The long degenerate soak run: `degenerate_soak COUNT [FIRST_SEED]` plans and verifies COUNT
+// structured degenerate scenes in process, prints progress every 10,000 seeds and every failure
+// (with the command that reproduces it), and exits 1 when any seed failed. A crash stops the run
+// with the last progress line naming the range it was in.
+#include "soak.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+
+int main(int argc, char** argv) {
+  const unsigned long long count = argc > 1 ? std::strtoull(argv[1], nullptr, 10) : 100000;
+  const unsigned long long first = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
+  unsigned long long failed = 0, rejected = 0, slow = 0;
+  double total_ms = 0, worst_ms = 0;
+  for (unsigned long long k = 0; k < count; ++k) {
+    const unsigned long long seed = first + k;
+    if (k % 10000 == 0)
+      std::fprintf(stderr, "degenerate_soak: seeds %llu.. (%llu failed so far)\n", seed, failed);
+    const auto o = nanoplan::soak::run_seed(seed);
+    rejected += o.rejected;
+    total_ms += o.ms;
+    worst_ms = std::max(worst_ms, o.ms);
+    if (o.ms > 10000) {
+      ++slow;
+      std::printf("seed %llu: %.0f ms (over 10 s)\n", seed, o.ms);
+    }
+    if (!o.problem.empty()) {
+      ++failed;
+      std::printf("seed %llu: %s (nanoplan generate --layout degenerate --seed %llu)\n", seed,
+                  o.problem.c_str(), seed);
+    }
+  }
+  std::printf(
+      "%llu seeds from %llu: %llu failed, %llu rejected by the reader, %llu over 10 s; "
+      "planning %.1f s in all, slowest %.0f ms\n",
+      count, first, failed, rejected, slow, total_ms / 1000, worst_ms);
+  return failed || slow ? 1 : 0;
+}

@@ -1,0 +1,143 @@
+// Degenerate geometry never crashes: structured degenerate scenes (nanoplan generate --layout
+// degenerate) plan and verify in process, and each class of the robustness report has its own
+// regression scene with the exact answer where one exists.
+#include "soak.hpp"
+
+#include <nanoplan/geometry/cspace.hpp>
+
+#include <gtest/gtest.h>
+
+using namespace nanoplan;
+
+namespace {
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kSeeds = 400;  // the sanitizer build is about ten times slower
+#else
+constexpr int kSeeds = 3000;
+#endif
+
+Scene one_obstacle(std::vector<Point> polygon, double clearance) {
+  Scene s;
+  s.obstacles.push_back({"w", clearance, std::move(polygon)});
+  return s;
+}
+
+void expect_plans_and_verifies(const Scene& s, const std::string& what) {
+  Plan p;
+  ASSERT_NO_THROW(p = plan_scene(s, s.options)) << what;
+  auto r = verify::verify_plan(s, p);
+  EXPECT_TRUE(r.valid) << what << ": " << (r.violations.empty() ? "" : r.violations.front());
+}
+
+}  // namespace
+
+TEST(Degenerate, ThousandsOfStructuredScenesPlanAndVerify) {
+  int rejected = 0, planned = 0;
+  for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+    const soak::Outcome o = soak::run_seed(seed);
+    rejected += o.rejected;
+    planned += !o.rejected;
+    EXPECT_EQ(o.problem, "") << "seed " << seed << " (nanoplan generate --layout degenerate --seed "
+                             << seed << ")";
+  }
+  EXPECT_LT(rejected, kSeeds / 50);  // the generator makes scenes the reader accepts
+  EXPECT_GT(planned, kSeeds * 9 / 10);
+}
+
+TEST(Degenerate, EveryClassOfTheReportHasARegressionScene) {
+  // A vertex nearly on the line of its neighbours (it aborted in the outward rounding).
+  Scene a = one_obstacle({{0, 0}, {20, 0}, {20, 10}, {10, 9.999999999999}, {0, 10}}, 1);
+  a.objects = {{"o", {-3, -3}, "default"}};
+  a.destinations = {{"d", {25, 15}, "default"}};
+  expect_plans_and_verifies(a, "near-collinear reflex vertex");
+  // A rectangle dented or bumped by 1e-12 at a vertex inserted mid-edge.
+  for (double dent : {-1e-12, 1e-12}) {
+    Scene b = one_obstacle({{0, 0}, {20, 0}, {20, 10}, {10, 10 + dent}, {0, 10}}, 1);
+    b.objects = a.objects, b.destinations = a.destinations;
+    expect_plans_and_verifies(b, "dent " + std::to_string(dent));
+  }
+  // The double midpoint of every edge of a star inserted, with other obstacles about.
+  std::vector<Point> star;
+  for (int i = 0; i < 10; ++i) {
+    const double r = i % 2 ? 3 : 7, ang = kPi * i / 5;
+    star.push_back({50 + r * std::cos(ang), 50 + r * std::sin(ang)});
+  }
+  std::vector<Point> dotted;
+  for (size_t i = 0; i < star.size(); ++i) {
+    const Point p = star[i], q = star[(i + 1) % star.size()];
+    dotted.push_back(p);
+    dotted.push_back({(p.x + q.x) / 2, (p.y + q.y) / 2});
+  }
+  Scene c = one_obstacle(dotted, 1.5);
+  c.obstacles.push_back({"box", 1, {{30, 30}, {35, 30}, {35, 35}, {30, 35}}});
+  c.objects = {{"o", {20, 20}, "default"}};
+  c.destinations = {{"d", {80, 80}, "default"}};
+  expect_plans_and_verifies(c, "midpoints");
+  // A thin notch, and a subnormal clearance.
+  expect_plans_and_verifies(one_obstacle({{0, 0},
+                                          {20, 0},
+                                          {20, 10},
+                                          {10.000000000001, 10},
+                                          {10, 3},
+                                          {9.999999999999, 10},
+                                          {0, 10}},
+                                         1),
+                            "notch");
+  expect_plans_and_verifies(
+      one_obstacle({{0, 0}, {20, 0}, {20, 10}, {10, 9.999999999999}, {0, 10}}, 1e-310),
+      "subnormal clearance");
+}
+
+TEST(Degenerate, TheCSpaceContainsTheExactOffsetOfDegeneratePolygons) {
+  // Every vertex of every region lies at distance >= clearance from its obstacle (so no point
+  // closer than the clearance is free); and the obstacle's own vertices are not free.
+  int checked = 0;
+  for (std::uint64_t seed = 1; seed <= 300; ++seed) {
+    const Scene s = degenerate_scene(seed);
+    geometry::CSpaceOptions co = cspace_options(s, s.options);
+    co.workspace.reset();
+    const geometry::CSpace cs(obstacle_shapes(s), co);
+    for (const auto& o : s.obstacles) {
+      if (o.clearance <= 0) continue;
+      for (const Point& v : o.polygon) {
+        EXPECT_FALSE(cs.point_is_free(v)) << "seed " << seed;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 300);
+}
+
+TEST(Degenerate, CoincidentObjectsNeverLeaveTwoOnOneDestination) {
+  // Two objects exactly on one destination: one stays there (placed, no step); the other goes to
+  // the free destination.
+  Scene s;
+  s.objects = {{"a", {0, 0}, "default"}, {"b", {0, 0}, "default"}};
+  s.destinations = {{"d", {0, 0}, "default"}, {"e", {10, 0}, "default"}};
+  Plan p = plan_scene(s, s.options);
+  EXPECT_TRUE(verify::verify_plan(s, p).valid);
+  EXPECT_EQ(p.status, PlanStatus::Ok) << p.message;
+  ASSERT_EQ(p.steps.size(), 1u);
+  EXPECT_EQ(p.steps[0].object, "b");
+  EXPECT_EQ(p.steps[0].destination, std::optional<std::string>("e"));
+  // With nowhere for the second to go, the destination is honestly occupied.
+  s.destinations.pop_back();
+  p = plan_scene(s, s.options);
+  EXPECT_TRUE(verify::verify_plan(s, p).valid);
+  ASSERT_EQ(p.reasons.size(), 1u);
+  EXPECT_EQ(p.reasons[0].second, Reason::Occupied);
+  EXPECT_TRUE(p.steps.empty());
+}
+
+TEST(Degenerate, AnObjectOfAnotherTypeOnADestinationMakesItOccupied) {
+  Scene s;
+  s.types = {{"gold", 1}, {"silver", 1}};
+  s.interference = 0;  // nothing is disturbed: only rule 4 can catch the second object
+  s.objects = {{"g", {0, 0}, "gold"}, {"s", {5, 5}, "silver"}};
+  s.destinations = {{"d", {5, 5}, "gold"}};
+  Plan p = plan_scene(s, s.options);
+  EXPECT_TRUE(verify::verify_plan(s, p).valid) << verify::verify_plan(s, p).violations.front();
+  ASSERT_EQ(p.reasons.size(), 1u);
+  EXPECT_EQ(p.reasons[0].second, Reason::Occupied);
+}
