@@ -20,7 +20,7 @@ endfunction()
 nanoplan_test(model/model_test.cpp nanoplan::model)
 nanoplan_test(model/polygon_test.cpp nanoplan::model PkgConfig::GMPXX)
 nanoplan_test(geometry/cspace_test.cpp nanoplan::geometry)
-nanoplan_test(geometry/oracle_test.cpp nanoplan::geometry nanoplan::scenes)  # generated scenes
+nanoplan_test(geometry/oracle_test.cpp nanoplan::geometry nanoplan::scenes PkgConfig::GMPXX)
 nanoplan_test(matching/hungarian_test.cpp nanoplan::matching)
 nanoplan_test(sequencing/precedence_test.cpp nanoplan::sequencing)
 nanoplan_test(io/json_test.cpp nanoplan::io)

@@ -295,7 +295,9 @@ std::vector<Region> fallback_regions(const ObstacleShape& o, double max_arc, dou
   for (int attempt = 0; attempt < 40; ++attempt, margin *= 4) {
     const double m = attempt == 39 ? std::max(margin, o.clearance) : margin;
     std::vector<Region> regions = convex_region(hull, o.clearance, max_arc, m);
-    if (certified(regions, o.polygon, o.clearance)) return regions;
+    if (!certified(regions, o.polygon, o.clearance)) continue;
+    for (Region& r : regions) r.hull = true;
+    return regions;
   }
   throw std::logic_error(
       "C-space invariant: the convex fallback region of an obstacle could not "

@@ -2,9 +2,13 @@
 // against the naive all-pairs graph, and answers unchanged by translation and rotation.
 #include <nanoplan/geometry/cspace.hpp>
 #include <nanoplan/geometry/paths.hpp>
+#include <nanoplan/scenes/degenerate.hpp>
 #include <nanoplan/scenes/generate.hpp>
 
+#include <gmpxx.h>
 #include <gtest/gtest.h>
+
+#include <cstdio>
 
 #include <random>
 
@@ -128,4 +132,110 @@ TEST(Prm, FindsASafePathThroughTheCorridorReproducibly) {
   po.max_samples = 1;
   po.initial_radius = 1e-3;
   EXPECT_FALSE(prm_path(cs, s.destinations[0].at, targets, po).has_value());  // gives up
+}
+
+namespace {
+
+// Exact squared distance from p to the obstacle (0 inside a polygon), in GMP rationals.
+mpq_class exact_sqdist(const Point& p, const std::vector<Point>& poly) {
+  auto sq = [](const mpq_class& v) { return mpq_class(v * v); };
+  const mpq_class px(p.x), py(p.y);
+  auto to_segment = [&](const Point& a, const Point& b) {
+    const mpq_class ax(a.x), ay(a.y), dx = mpq_class(b.x) - ax, dy = mpq_class(b.y) - ay;
+    const mpq_class len2 = dx * dx + dy * dy;
+    mpq_class t = len2 == 0 ? mpq_class(0) : mpq_class(((px - ax) * dx + (py - ay) * dy) / len2);
+    if (t < 0) t = 0;
+    if (t > 1) t = 1;
+    return mpq_class(sq(px - ax - t * dx) + sq(py - ay - t * dy));
+  };
+  const size_t n = poly.size();
+  if (n == 1) return to_segment(poly[0], poly[0]);
+  mpq_class best = to_segment(poly[0], poly[1 % n]);
+  for (size_t i = 1; i < (n == 2 ? 1 : n); ++i) {
+    const mpq_class d = to_segment(poly[i], poly[(i + 1) % n]);
+    if (d < best) best = d;
+  }
+  if (n >= 3) {  // crossing number, exactly
+    bool inside = false;
+    for (size_t i = 0; i < n; ++i) {
+      const Point &a = poly[i], &b = poly[(i + 1) % n];
+      if ((a.y > p.y) != (b.y > p.y)) {
+        const mpq_class x =
+            mpq_class(a.x) + (py - a.y) * (mpq_class(b.x) - a.x) / (mpq_class(b.y) - a.y);
+        if (x > px) inside = !inside;
+      }
+    }
+    if (inside) return 0;
+  }
+  return best;
+}
+
+}  // namespace
+
+// The C-space against the exact offset, one obstacle at a time: no point closer than the clearance
+// is free; every point farther than the arc bound (c / cos(half the arc angle)) plus a relative
+// 1e-9 of the magnitude is free, unless the region is the documented convex-hull fallback; every
+// region vertex lies between the two. Degenerate and random polygons alike.
+TEST(Oracle, EveryRegionContainsTheExactOffsetAndStaysWithinTheArcBound) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> unit(0, 1);
+  int inner = 0, outer = 0, vertices = 0, obstacles = 0, hulls = 0;
+#if defined(__SANITIZE_ADDRESS__)
+  const std::uint64_t seeds = 40;  // the sanitizer build is about ten times slower
+#else
+  const std::uint64_t seeds = 250;
+#endif
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+    const Scene s = degenerate_scene(seed);
+    for (const Obstacle& o : s.obstacles) {
+      if (!(o.clearance > 1e-200)) continue;  // subnormal clearances: no room to sample
+      CSpaceOptions co;
+      co.max_arc_angle_deg = s.options.max_arc_angle_deg;
+      const CSpace cs({{o.polygon, o.clearance}}, co);
+      ++obstacles;
+      bool hull = false;
+      for (const Region& r : cs.regions()) hull = hull || r.hull;
+      hulls += hull;
+      double mag = 0;
+      for (const Point& v : o.polygon) mag = std::max({mag, std::fabs(v.x), std::fabs(v.y)});
+      const double half = co.max_arc_angle_deg * kPi / 360;
+      const double bound = o.clearance / std::cos(half) + 1e-9 * mag + 4 * o.clearance * 1e-15;
+      const mpq_class c2 = mpq_class(o.clearance) * o.clearance, b2 = mpq_class(bound) * bound;
+      for (int k = 0; k < 60; ++k) {
+        const size_t i = static_cast<size_t>(rng() % o.polygon.size());
+        const Point a = o.polygon[i], b = o.polygon[(i + 1) % o.polygon.size()];
+        const double t = unit(rng), ang = 2 * kPi * unit(rng), r = o.clearance * 1.6 * unit(rng);
+        const Point p{a.x + t * (b.x - a.x) + r * std::cos(ang),
+                      a.y + t * (b.y - a.y) + r * std::sin(ang)};
+        const mpq_class d2 = exact_sqdist(p, o.polygon);
+        if (d2 < c2) {
+          ASSERT_FALSE(cs.point_is_free(p))
+              << "seed " << seed << ": a point closer than the clearance is free";
+          ++inner;
+        } else if (d2 > b2 && !hull) {
+          ASSERT_TRUE(cs.point_is_free(p)) << "seed " << seed << " obstacle " << o.id
+                                           << ": a point beyond the arc bound is forbidden";
+          ++outer;
+        }
+      }
+      for (const Region& r : cs.regions())
+        for (size_t k = 0, stride = std::max<size_t>(1, r.outer.size() / 100); k < r.outer.size();
+             k += stride) {
+          const Point& v = r.outer[k];
+          const mpq_class d2 = exact_sqdist(v, o.polygon);
+          ASSERT_GE(d2, c2) << "seed " << seed << ": a region vertex inside the clearance";
+          if (!hull) {
+            ASSERT_LE(d2, b2) << "seed " << seed << " obstacle " << o.id
+                              << ": a region vertex beyond the arc bound";
+          }
+          ++vertices;
+        }
+    }
+  }
+  EXPECT_GT(inner, int(seeds) * 10);
+  EXPECT_GT(outer, int(seeds) * 2);
+  EXPECT_GT(vertices, int(seeds) * 20);
+  EXPECT_LT(hulls, obstacles / 10);  // the fallback stays the exception
+  std::printf("%d obstacles (%d hull fallbacks), %d inner, %d outer points, %d vertices\n",
+              obstacles, hulls, inner, outer, vertices);
 }

@@ -29,6 +29,10 @@ struct Region {
   std::vector<Point> outer;               ///< outer boundary, counter-clockwise
   std::vector<std::vector<Point>> holes;  ///< holes, clockwise
   int obstacle = -1;                      ///< index of the obstacle it belongs to
+  /// True when this is the offset of the obstacle's convex hull: the conservative fallback for
+  /// nearly degenerate input whose exact offset could not be rounded to doubles (its notches
+  /// are forbidden too); false for the exact construction within the arc bound.
+  bool hull = false;
 };
 
 /// Builds and queries the C-space of a set of obstacles. Immutable once built; queries are
