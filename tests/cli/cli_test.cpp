@@ -232,3 +232,24 @@ TEST(Cli, AnInternalFailureIsExit4WithOneLineAndNothingWritten) {
   EXPECT_FALSE(fs::exists(plan));
 #endif
 }
+
+TEST(Cli, AnIdWithALineBreakStaysOnOneLineOfError) {
+  const fs::path scene = scratch() / "newline.json";
+  std::ofstream(scene) << R"({"objects":[{"id":"a\nb","at":[0,0]},{"id":"a\nb","at":[1,0]}],"destinations":[]})";
+  Outcome r = run("plan '" + scene.string() + "'");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("duplicate id \"a b\""), std::string::npos) << r.err;
+}
+
+TEST(Cli, PlansNearTheCoordinateLimitReadBack) {
+  // Coordinates near 1e15: costs and detours may pass the scene's limit; the plan must still read.
+  const fs::path scene = scratch() / "huge-coords.json", plan = scratch() / "huge-coords.plan.json";
+  std::ofstream(scene) << R"({"objects":[{"id":"o","at":[-9e14,0]},{"id":"p","at":[-9e14,1e14]}],)"
+                       << R"("destinations":[{"id":"d","at":[9e14,0]},{"id":"e","at":[9e14,1e14]}],)"
+                       << R"("obstacles":[{"id":"w","clearance":1e13,"polygon":[[0,-1e15],[1e13,-1e15],[1e13,9e14],[0,9e14]]}]})";
+  Outcome r = run("plan '" + scene.string() + "' -o '" + plan.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  Outcome v = run("verify '" + scene.string() + "' '" + plan.string() + "'");
+  EXPECT_EQ(v.code, 0) << v.out << v.err;
+}
