@@ -131,7 +131,6 @@ void lattice_layout(Builder& b, const GenerateOptions& o) {
   const int n = o.objects, d = o.destinations < 0 ? o.objects : o.destinations;
   const double r = o.radius, gap = 3 * r;
   std::vector<Point> obj_taken;
-  // Atom-array style: a centred square target grid, objects scattered around it.
   int side = static_cast<int>(std::ceil(std::sqrt(double(d))));
   double pitch = 4 * r, grid = (side - 1) * pitch;
   double size = o.size > 0 ? o.size : std::max(grid * 3, std::sqrt(double(n)) * 8 * r);
@@ -159,7 +158,6 @@ void cups_layout(Builder& b, const GenerateOptions& o) {
   const int n = o.objects, d = o.destinations < 0 ? o.objects : o.destinations;
   const double r = o.radius, gap = 3 * r;
   std::vector<Point> obj_taken, dst_taken;
-  // Concave cups with objects hidden inside; destinations behind them.
   const int m = o.obstacles < 0 ? std::max(1, std::min(n, 9)) : o.obstacles;
   int side = static_cast<int>(std::ceil(std::sqrt(double(m))));
   double cell = 40 * r, size = o.size > 0 ? o.size : side * cell;
@@ -251,7 +249,6 @@ void discs_layout(Builder& b, const GenerateOptions& o) {
   const int n = o.objects, d = o.destinations < 0 ? o.objects : o.destinations;
   const double r = o.radius;
   std::vector<Point> obj_taken, dst_taken;
-  // Dense rearrangement: start and goal packings drawn independently in a walled square.
   double side = std::sqrt(std::max(n, d) * kPi * r * r / o.density);
   side = std::ceil(side);
   b.s.interference = 2 * r;
