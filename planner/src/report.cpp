@@ -14,6 +14,7 @@ Reason uncovered_reason(const Scene& s, const std::vector<TypeProblem>& problems
   const auto tp = std::find_if(problems.begin(), problems.end(), [&](const TypeProblem& p) {
     return p.type == s.destinations[d].type;
   });
+  if (tp == problems.end()) return Reason::Disconnected;  // no usable object of its type at all
   const int r = static_cast<int>(
       std::find(tp->dests.begin(), tp->dests.end(), static_cast<int>(d)) - tp->dests.begin());
   if (tp->gave_up[r]) return Reason::GaveUp;
