@@ -119,9 +119,10 @@ std::vector<MatchedPush> matched_pushes(const Context& ctx,
     const TypeProblem& tp = problems[p];
     for (size_t r = 0; r < tp.match.size(); ++r)
       if (tp.match[r] >= 0)
-        pushes.push_back(MatchedPush{tp.objs[tp.match[r]], tp.dests[r],
-                                     push_path(ctx, tp, static_cast<int>(r)), static_cast<int>(p),
-                                     static_cast<int>(r)});
+        pushes.push_back(MatchedPush{
+            {tp.objs[tp.match[r]], tp.dests[r], push_path(ctx, tp, static_cast<int>(r))},
+            static_cast<int>(p),
+            static_cast<int>(r)});
   }
   return pushes;
 }
