@@ -41,66 +41,78 @@ std::string frames_path(const std::vector<Frame>& frames) {
   return p;
 }
 
-// nlohmann accepts duplicate keys and keeps the last; the contract calls them bad input, so the
-// parser callback watches every key event.
+// A first, SAX pass over the text: nlohmann accepts duplicate keys (keeping the last) and the
+// contract calls them bad input, so every key is checked against its object's earlier keys, with
+// the JSON path at hand for the message; also the nesting depth and numbers a double cannot
+// hold. It is linear, where nlohmann's parser callback rescans the parent at every value.
+class StrictSax {
+ public:
+  explicit StrictSax(const std::string& file) : file_(file) {}
+
+  bool null() { return value(); }
+  bool boolean(bool) { return value(); }
+  bool number_integer(json::number_integer_t) { return value(); }
+  bool number_unsigned(json::number_unsigned_t) { return value(); }
+  bool number_float(json::number_float_t, const std::string&) { return value(); }
+  bool string(std::string&) { return value(); }
+  bool binary(json::binary_t&) { return value(); }
+  bool start_object(std::size_t) { return open(false); }
+  bool start_array(std::size_t) { return open(true); }
+  bool end_object() { return close(); }
+  bool end_array() { return close(); }
+  bool key(std::string& k) {
+    Frame& f = frames_.back();
+    if (!f.keys.insert(k).second) {
+      const std::string where = frames_path(frames_);
+      throw InputError(file_, where.empty() ? k : where + "." + k, "duplicate key \"" + k + "\"");
+    }
+    f.key = k;
+    return true;
+  }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) {
+    if (e.id == 406) {  // a number JSON cannot hold as a double (1e400): name the value read
+      std::string where = frames_path(frames_);
+      if (!frames_.empty() && frames_.back().is_array)
+        where += "[" + std::to_string(frames_.back().index + 1) + "]";
+      else if (!frames_.empty())
+        where += (where.empty() ? "" : ".") + frames_.back().key;
+      throw InputError(file_, where, "number out of range");
+    }
+    std::string what = e.what();
+    const auto pos = what.find("] ");
+    if (pos != std::string::npos) what = what.substr(pos + 2);
+    throw InputError(file_, "", "malformed JSON: " + what);
+  }
+
+ private:
+  bool value() {
+    if (!frames_.empty() && frames_.back().is_array) ++frames_.back().index;
+    return true;
+  }
+  bool open(bool is_array) {
+    value();
+    if (static_cast<int>(frames_.size()) >= kMaxDepth)
+      throw InputError(file_, frames_path(frames_),
+                       "nesting deeper than " + std::to_string(kMaxDepth));
+    frames_.push_back(Frame{is_array, -1, {}, {}});
+    return true;
+  }
+  bool close() {
+    frames_.pop_back();
+    return true;
+  }
+  const std::string& file_;
+  std::vector<Frame> frames_;
+};
+
 json parse_strict(const std::string& text, const std::string& file) {
-  std::vector<Frame> frames;
-  auto enter_value = [&frames]() {
-    if (!frames.empty() && frames.back().is_array) ++frames.back().index;
-  };
   if (text.size() >= 3 && static_cast<unsigned char>(text[0]) == 0xEF &&
       static_cast<unsigned char>(text[1]) == 0xBB && static_cast<unsigned char>(text[2]) == 0xBF)
     throw InputError(file, "", "starts with a UTF-8 byte order mark; save the file without it");
-  json::parser_callback_t cb = [&](int depth, json::parse_event_t event, json& parsed) {
-    if (depth > kMaxDepth)
-      throw InputError(file, frames_path(frames),
-                       "nesting deeper than " + std::to_string(kMaxDepth));
-    switch (event) {
-      case json::parse_event_t::object_start:
-        enter_value();
-        frames.push_back(Frame{});
-        break;
-      case json::parse_event_t::array_start:
-        enter_value();
-        frames.push_back(Frame{true, -1, {}, {}});
-        break;
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        frames.pop_back();
-        break;
-      case json::parse_event_t::key: {
-        std::string k = parsed.get<std::string>();
-        Frame& f = frames.back();
-        if (!f.keys.insert(k).second) {
-          std::string where = frames_path(frames);
-          throw InputError(file, where.empty() ? k : where + "." + k,
-                           "duplicate key \"" + k + "\"");
-        }
-        f.key = k;
-        break;
-      }
-      case json::parse_event_t::value:
-        enter_value();
-        break;
-    }
-    return true;
-  };
-  try {
-    return json::parse(text, cb, /*allow_exceptions=*/true, /*ignore_comments=*/false);
-  } catch (const json::parse_error& e) {
-    std::string what = e.what();
-    auto pos = what.find("] ");
-    if (pos != std::string::npos) what = what.substr(pos + 2);
-    throw InputError(file, "", "malformed JSON: " + what);
-  } catch (const json::out_of_range&) {
-    // A number JSON cannot hold as a double (1e400): name the value being read.
-    std::string where = frames_path(frames);
-    if (!frames.empty() && frames.back().is_array)
-      where += "[" + std::to_string(frames.back().index + 1) + "]";
-    else if (!frames.empty())
-      where += (where.empty() ? "" : ".") + frames.back().key;
-    throw InputError(file, where, "number out of range");
-  }
+  StrictSax checker(file);
+  json::sax_parse(text, &checker, nlohmann::detail::input_format_t::json, /*strict=*/true,
+                  /*ignore_comments=*/false);
+  return json::parse(text, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/false);
 }
 
 // Walks a parsed document with the JSON path of every value at hand for error messages.
