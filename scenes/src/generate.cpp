@@ -90,6 +90,13 @@ struct Builder {
     return false;
   }
 
+  // `n` objects and `d` destinations in `box`, each kind `gap` apart.
+  void scatter_both(int n, int d, const geometry::Box& box, double gap) {
+    std::vector<Point> obj_taken, dst_taken;
+    scatter(true, n, box, gap, obj_taken);
+    scatter(false, d, box, gap, dst_taken);
+  }
+
   void scatter(bool objects, int count, const geometry::Box& box, double gap,
                std::vector<Point>& taken) {
     for (int i = 0; i < count; ++i) {
@@ -109,7 +116,6 @@ struct Builder {
 void uniform_layout(Builder& b, const GenerateOptions& o) {
   const int n = o.objects, d = o.destinations < 0 ? o.objects : o.destinations;
   const double r = o.radius, gap = 3 * r;
-  std::vector<Point> obj_taken, dst_taken;
   const int m = o.obstacles < 0 ? 10 : o.obstacles;
   double size = o.size > 0
                     ? o.size
@@ -121,9 +127,7 @@ void uniform_layout(Builder& b, const GenerateOptions& o) {
                    b.clearance());
   }
   b.freeze_obstacles();
-  geometry::Box box{{0, 0}, {size, size}};
-  b.scatter(true, n, box, gap, obj_taken);
-  b.scatter(false, d, box, gap, dst_taken);
+  b.scatter_both(n, d, geometry::Box{{0, 0}, {size, size}}, gap);
 }
 
 // Atom-array style: a centred square target grid, objects scattered around it.
@@ -223,7 +227,6 @@ void corridor_layout(Builder& b, const GenerateOptions& o) {
 void wires_layout(Builder& b, const GenerateOptions& o) {
   const int n = o.objects, d = o.destinations < 0 ? o.objects : o.destinations;
   const double r = o.radius, gap = 3 * r;
-  std::vector<Point> obj_taken, dst_taken;
   const int m = o.obstacles < 0 ? 12 : o.obstacles;
   double size = o.size > 0
                     ? o.size
@@ -239,9 +242,7 @@ void wires_layout(Builder& b, const GenerateOptions& o) {
     }
   }
   b.freeze_obstacles();
-  geometry::Box box{{0, 0}, {size, size}};
-  b.scatter(true, n, box, gap, obj_taken);
-  b.scatter(false, d, box, gap, dst_taken);
+  b.scatter_both(n, d, geometry::Box{{0, 0}, {size, size}}, gap);
 }
 
 // Dense rearrangement: start and goal packings drawn independently in a walled square.
