@@ -16,14 +16,11 @@ double ms_since(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
 }
 
-Context::Context(const Scene& scene, const PlannerOptions& options, const ProgressFn& progress)
+Context::Context(const Scene& scene, const PlannerOptions& options, Progress& progress)
     : scene_(scene),
       options_(options),
       progress_(progress),
-      cspace_(build_cspace(scene, options, counters_.cspace_ms)) {
-  say("c-space: " + std::to_string(cspace_.regions().size()) + " regions, " +
-      std::to_string(cspace_.edge_count()) + " edges");
-}
+      cspace_(build_cspace(scene, options, counters_.cspace_ms)) {}
 
 const geometry::VisibilityGraph& Context::graph() {
   if (!graph_) {
@@ -32,10 +29,6 @@ const geometry::VisibilityGraph& Context::graph() {
     counters_.graph_ms += ms_since(t);
   }
   return *graph_;
-}
-
-void Context::say(const std::string& line) const {
-  if (progress_) progress_(line);
 }
 
 bool Context::safe(const Point& a, const Point& b) {

@@ -6,6 +6,7 @@
 #include <nanoplan/planner/planner.hpp>
 
 #include <chrono>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,9 +26,43 @@ struct Push {
   Polyline path;
 };
 
+/// Progress lines for the caller: every stage as it starts and ends, and counts within long
+/// stages at most four times a second.
+class Progress {
+ public:
+  explicit Progress(const ProgressFn& fn) : fn_(fn) {}
+  /// A stage starts (always reported).
+  void start(const char* stage) {
+    stage_ = stage, began_ = Clock::now();
+    say(std::string(stage) + ": started");
+  }
+  /// The stage ends (always reported), with what it did.
+  void end(const std::string& summary) {
+    say(stage_ + ": done in " + std::to_string(static_cast<long>(ms_since(began_))) + " ms" +
+        (summary.empty() ? "" : ", " + summary));
+  }
+  /// Counts within the current stage, dropped when the last line is under 0.25 s old.
+  void tick(const std::string& counts) {
+    if (!fn_ || Clock::now() - last_ < std::chrono::milliseconds(250)) return;
+    say(stage_ + ": " + counts);
+  }
+  /// True when somebody listens.
+  bool wanted() const { return bool(fn_); }
+
+ private:
+  void say(const std::string& line) {
+    if (!fn_) return;
+    fn_(line);
+    last_ = Clock::now();
+  }
+  ProgressFn fn_;
+  std::string stage_;
+  Clock::time_point began_{}, last_{};
+};
+
 /// The counters and stage clocks that end up in the plan's stats.
 struct Counters {
-  long safe_queries = 0, assignment_solves = 0, reroutes = 0;
+  long safe_queries = 0, assignment_solves = 0, reroutes = 0, path_searches = 0;
   double cspace_ms = 0, graph_ms = 0, assign_ms = 0, direct_ms = 0, paths_ms = 0;
 };
 
@@ -35,7 +70,7 @@ struct Counters {
 class Context {
  public:
   /// Builds the C-space of the scene's obstacles (timed as cspace_ms).
-  Context(const Scene& scene, const PlannerOptions& options, const ProgressFn& progress);
+  Context(const Scene& scene, const PlannerOptions& options, Progress& progress);
 
   const Scene& scene() const { return scene_; }
   const PlannerOptions& options() const { return options_; }
@@ -47,8 +82,8 @@ class Context {
   Counters& counters() { return counters_; }
   const Counters& counters() const { return counters_; }
 
-  /// One progress line, when the caller asked for them.
-  void say(const std::string& line) const;
+  /// Progress reports.
+  Progress& progress() const { return progress_; }
   /// The exact safe-segment query, counted.
   bool safe(const Point& a, const Point& b);
   /// The pluggable push cost. Its value on the straight segment is a lower bound of its value
@@ -67,7 +102,7 @@ class Context {
  private:
   const Scene& scene_;
   const PlannerOptions& options_;
-  ProgressFn progress_;
+  Progress& progress_;
   Counters counters_;
   geometry::CSpace cspace_;
   std::optional<geometry::VisibilityGraph> graph_;

@@ -37,6 +37,10 @@ class CycleResolver {
       if (comps_.empty()) return;
       cyclic_ = 0;
       for (const auto& c : comps_) cyclic_ += static_cast<int>(c.size());
+      if (ctx_.progress().wanted())
+        ctx_.progress().tick(std::to_string(cyclic_) + " pushes on cycles, " +
+                             std::to_string(res_.exchanges + res_.reroutes + res_.buffer_moves) +
+                             " changes kept");
       progress_ = false;
       try_exchanges();
       if (!progress_) try_reroutes();

@@ -84,6 +84,9 @@ void find_paths(Context& ctx, TypeProblem& tp, int r, const std::vector<char>* t
   else
     find_paths_visibility(ctx, tp, r);
   ctx.counters().paths_ms += ms_since(t);
+  ++ctx.counters().path_searches;
+  if (ctx.progress().wanted())
+    ctx.progress().tick(std::to_string(ctx.counters().path_searches) + " path searches");
 }
 
 void assign_type(Context& ctx, TypeProblem& tp, std::vector<Step>* direct) {

@@ -107,6 +107,9 @@ void assign_with_lazy_edges(Context& ctx, TypeProblem& tp, bool geodesic) {
     const matching::Assignment a = tp.graph.solve();
     ++n.assignment_solves;
     n.assign_ms += ms_since(t);
+    if (ctx.progress().wanted())
+      ctx.progress().tick(std::to_string(n.assignment_solves) + " solves, " +
+                          std::to_string(n.safe_queries) + " safe-segment queries");
     t = Clock::now();
     bool changed = false;
     for (int r = 0; r < nd; ++r) {

@@ -9,6 +9,8 @@
 #include "report.hpp"
 #include "sequence.hpp"
 
+#include <nanoplan/model/names.hpp>
+
 namespace nanoplan {
 namespace {
 
@@ -17,7 +19,8 @@ using namespace pipeline;
 // Runs one stage; what escapes it (other than a precondition the caller broke) becomes a
 // PlanningError naming the stage.
 template <class F>
-auto stage(const char* name, F&& f) -> decltype(f()) {
+auto stage(Progress& progress, const char* name, F&& f) -> decltype(f()) {
+  progress.start(name);
   try {
     return f();
   } catch (const std::invalid_argument&) {
@@ -31,27 +34,37 @@ auto stage(const char* name, F&& f) -> decltype(f()) {
   }
 }
 
+std::string assignment_counts(const Context& ctx) {
+  return std::to_string(ctx.counters().assignment_solves) + " solves, " +
+         std::to_string(ctx.counters().safe_queries) + " safe-segment queries";
+}
+
 PlanStages run(const Scene& scene, const PlannerOptions& options, const ProgressFn& progress) {
   const auto start = Clock::now();
   PlanStages out;
   options.validate();
+  Progress said(progress);
   std::optional<Context> built;  // the C-space of the obstacles
-  stage("c-space", [&] { built.emplace(scene, options, progress); });
+  stage(said, "c-space", [&] { built.emplace(scene, options, said); });
   Context& ctx = *built;
-  const Eligibility eligibility = stage("eligibility", [&] { return find_eligibility(ctx); });
+  said.end(std::to_string(ctx.cspace().regions().size()) + " regions, " +
+           std::to_string(ctx.cspace().edge_count()) + " edges");
+  const Eligibility eligibility = stage(said, "eligibility", [&] { return find_eligibility(ctx); });
+  said.end("");
 
   // BipartiteGraph, Assignment, FindPaths for the uncovered, ExtendBipartiteGraph, Assignment:
   // one problem per object type.
-  std::vector<TypeProblem> problems =
-      stage("assignment", [&] { return type_problems(ctx, eligibility); });
-  stage("assignment", [&] {
-    for (TypeProblem& tp : problems) assign_type(ctx, tp, &out.direct);
+  std::vector<TypeProblem> problems = stage(said, "assignment", [&] {
+    std::vector<TypeProblem> tps = type_problems(ctx, eligibility);
+    for (TypeProblem& tp : tps) assign_type(ctx, tp, &out.direct);
+    return tps;
   });
-  ctx.say("assignment: " + std::to_string(ctx.counters().assignment_solves) + " solves, " +
-          std::to_string(ctx.counters().safe_queries) + " safe-segment queries");
+  said.end(assignment_counts(ctx));
 
   // Objects that never move are obstacles for every push.
-  const Repaired repaired = stage("repair", [&] { return repair(ctx, problems); });
+  const Repaired repaired = stage(said, "repair", [&] { return repair(ctx, problems); });
+  said.end(std::to_string(repaired.rounds) + " rounds, " + std::to_string(repaired.pushes.size()) +
+           " pushes kept");
   std::vector<Push> planned;
   double assigned_push_length = 0;
   for (const MatchedPush& p : repaired.pushes) {
@@ -63,14 +76,18 @@ PlanStages run(const Scene& scene, const PlannerOptions& options, const Progress
   // PrecedenceGraph, its cycles resolved, and the nearest-next topological sort.
   const auto t = Clock::now();
   const SequenceResult sequence =
-      stage("sequencing", [&] { return sequence_pushes(ctx, std::move(planned)); });
+      stage(said, "sequencing", [&] { return sequence_pushes(ctx, std::move(planned)); });
   const double sequencing_ms = ms_since(t);
+  said.end(std::to_string(sequence.pushes.size()) + " pushes ordered, " +
+           std::to_string(sequence.exchanges + sequence.reroutes + sequence.buffer_moves) +
+           " cycle changes");
 
-  out.plan = stage("report", [&] {
+  out.plan = stage(said, "report", [&] {
     return report(ctx,
                   {eligibility, problems, repaired, sequence, assigned_push_length, sequencing_ms},
                   start);
   });
+  said.end(std::string("plan ") + to_string(out.plan.status));
   out.cspace = ctx.cspace().regions();
   return out;
 }

@@ -71,6 +71,7 @@ bool repair_round(Context& ctx, std::vector<TypeProblem>& problems, int round) {
 Repaired repair(Context& ctx, std::vector<TypeProblem>& problems) {
   Repaired out;
   for (; out.rounds <= ctx.options().repair_rounds; ++out.rounds) {
+    ctx.progress().tick("round " + std::to_string(out.rounds + 1));
     if (!repair_round(ctx, problems, static_cast<int>(out.rounds))) break;
     for (auto& tp : problems) assign_type(ctx, tp, nullptr);
   }

@@ -235,7 +235,8 @@ TEST(Cli, AnInternalFailureIsExit4WithOneLineAndNothingWritten) {
 
 TEST(Cli, AnIdWithALineBreakStaysOnOneLineOfError) {
   const fs::path scene = scratch() / "newline.json";
-  std::ofstream(scene) << R"({"objects":[{"id":"a\nb","at":[0,0]},{"id":"a\nb","at":[1,0]}],"destinations":[]})";
+  std::ofstream(scene)
+      << R"({"objects":[{"id":"a\nb","at":[0,0]},{"id":"a\nb","at":[1,0]}],"destinations":[]})";
   Outcome r = run("plan '" + scene.string() + "'");
   EXPECT_EQ(r.code, 1);
   EXPECT_EQ(lines(r.err), 1) << r.err;
@@ -245,11 +246,31 @@ TEST(Cli, AnIdWithALineBreakStaysOnOneLineOfError) {
 TEST(Cli, PlansNearTheCoordinateLimitReadBack) {
   // Coordinates near 1e15: costs and detours may pass the scene's limit; the plan must still read.
   const fs::path scene = scratch() / "huge-coords.json", plan = scratch() / "huge-coords.plan.json";
-  std::ofstream(scene) << R"({"objects":[{"id":"o","at":[-9e14,0]},{"id":"p","at":[-9e14,1e14]}],)"
-                       << R"("destinations":[{"id":"d","at":[9e14,0]},{"id":"e","at":[9e14,1e14]}],)"
-                       << R"("obstacles":[{"id":"w","clearance":1e13,"polygon":[[0,-1e15],[1e13,-1e15],[1e13,9e14],[0,9e14]]}]})";
+  std::ofstream(scene)
+      << R"({"objects":[{"id":"o","at":[-9e14,0]},{"id":"p","at":[-9e14,1e14]}],)"
+      << R"("destinations":[{"id":"d","at":[9e14,0]},{"id":"e","at":[9e14,1e14]}],)"
+      << R"("obstacles":[{"id":"w","clearance":1e13,"polygon":[[0,-1e15],[1e13,-1e15],[1e13,9e14],[0,9e14]]}]})";
   Outcome r = run("plan '" + scene.string() + "' -o '" + plan.string() + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   Outcome v = run("verify '" + scene.string() + "' '" + plan.string() + "'");
   EXPECT_EQ(v.code, 0) << v.out << v.err;
+}
+
+TEST(Cli, ProgressNamesEveryStageAsItStartsAndEnds) {
+  const fs::path plan = scratch() / "progress.plan.json";
+  Outcome r = run("plan '" + data("reference/corridor-40.json") + "' --progress -o '" +
+                  plan.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* stage :
+       {"c-space", "eligibility", "assignment", "repair", "sequencing", "report"}) {
+    EXPECT_NE(r.err.find(std::string("nanoplan: ") + stage + ": started"), std::string::npos)
+        << stage;
+    EXPECT_NE(r.err.find(std::string("nanoplan: ") + stage + ": done in "), std::string::npos)
+        << stage;
+  }
+  EXPECT_NE(r.err.find("pushes ordered"), std::string::npos) << r.err;
+  EXPECT_LT(lines(r.err), 40);  // counts within a stage at most four times a second
+  Outcome quiet =
+      run("plan '" + data("reference/corridor-40.json") + "' -o '" + plan.string() + "'");
+  EXPECT_EQ(quiet.err, "");
 }

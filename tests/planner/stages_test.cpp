@@ -39,7 +39,8 @@ TEST(Stages, LazyAssignmentEqualsTheDenseSolveOverEveryStraightPush) {
     for (const char* layout : {"uniform", "cups", "wires"}) {
       const Scene s = generated(layout, 40, seed);
       const PlannerOptions o;
-      Context ctx(s, o, {});
+      Progress quiet({});
+      Context ctx(s, o, quiet);
       const Eligibility el = find_eligibility(ctx);
       for (TypeProblem& tp : type_problems(ctx, el)) {
         assign_with_lazy_edges(ctx, tp, false);
@@ -74,7 +75,8 @@ TEST(Stages, IncrementalRebuildEqualsAFullBuildAfterExchangesAndReroutes) {
     for (double density : {0.2, 0.3}) {
       const Scene s = generated("discs", 40, seed, density);
       const PlannerOptions o;
-      Context ctx(s, o, {});
+      Progress quiet({});
+      Context ctx(s, o, quiet);
       const Plan plan = plan_scene(s, o);
       std::vector<Push> pushes;
       auto index_of = [](const auto& items, const std::string& id) {
