@@ -316,10 +316,12 @@ std::vector<Region> obstacle_regions(const ObstacleShape& o, double max_arc, dou
     regions.push_back(Region{o.polygon, {}, -1});
   } else {
     // The margin covers double rounding at the scene's magnitude, not at the clearance's: eight
-    // ulps of it to start with, grown until the exact certificate holds.
-    double margin = (magnitude + o.clearance) * std::ldexp(1.0, -49);
+    // ulps of it to start with, grown until the exact certificate holds, but never beyond the
+    // contract's allowance of 1e-9 of the magnitude; past that, the convex-hull fallback.
+    const double first = (magnitude + o.clearance) * std::ldexp(1.0, -49);
+    const double allowance = 1e-9 * (magnitude + o.clearance);
     bool ok = false;
-    for (int attempt = 0; attempt < 6 && !ok; ++attempt, margin *= 256) {
+    for (double margin = first; margin <= allowance && !ok; margin *= 256) {
       try {
         regions = is_convex(o.polygon) ? convex_region(o.polygon, o.clearance, max_arc, margin)
                                        : union_region(o.polygon, o.clearance, max_arc, margin);
@@ -328,7 +330,7 @@ std::vector<Region> obstacle_regions(const ObstacleShape& o, double max_arc, dou
         ok = false;
       }
     }
-    if (!ok) regions = fallback_regions(o, max_arc, margin);
+    if (!ok) regions = fallback_regions(o, max_arc, first);
   }
   for (auto& r : regions) r.obstacle = index;
   return regions;

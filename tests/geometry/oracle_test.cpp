@@ -170,6 +170,27 @@ mpq_class exact_sqdist(const Point& p, const std::vector<Point>& poly) {
   return best;
 }
 
+// The convex hull by Andrew's monotone chain, orientations in rationals.
+std::vector<Point> exact_hull(std::vector<Point> pts) {
+  auto cross = [](const Point& o, const Point& a, const Point& b) {
+    return sgn((mpq_class(a.x) - o.x) * (mpq_class(b.y) - o.y) -
+               (mpq_class(a.y) - o.y) * (mpq_class(b.x) - o.x));
+  };
+  std::sort(pts.begin(), pts.end(),
+            [](const Point& a, const Point& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  std::vector<Point> h;
+  for (int pass = 0; pass < 2; ++pass) {
+    const size_t base = h.size();
+    for (const Point& p : pts) {
+      while (h.size() >= base + 2 && cross(h[h.size() - 2], h.back(), p) <= 0) h.pop_back();
+      h.push_back(p);
+    }
+    h.pop_back();
+    std::reverse(pts.begin(), pts.end());
+  }
+  return h;
+}
+
 }  // namespace
 
 // The C-space against the exact offset, one obstacle at a time: no point closer than the clearance
@@ -218,16 +239,18 @@ TEST(Oracle, EveryRegionContainsTheExactOffsetAndStaysWithinTheArcBound) {
           ++outer;
         }
       }
+      const std::vector<Point> hull_ring = exact_hull(o.polygon);
       for (const Region& r : cs.regions())
         for (size_t k = 0, stride = std::max<size_t>(1, r.outer.size() / 100); k < r.outer.size();
              k += stride) {
           const Point& v = r.outer[k];
           const mpq_class d2 = exact_sqdist(v, o.polygon);
           ASSERT_GE(d2, c2) << "seed " << seed << ": a region vertex inside the clearance";
-          if (!hull) {
-            ASSERT_LE(d2, b2) << "seed " << seed << " obstacle " << o.id
-                              << ": a region vertex beyond the arc bound";
-          }
+          // The exact construction stays within the arc bound of the obstacle, the fallback
+          // within the arc bound of its convex hull.
+          ASSERT_LE(hull ? exact_sqdist(v, hull_ring) : d2, b2)
+              << "seed " << seed << " obstacle " << o.id << (hull ? " (hull)" : "")
+              << ": a region vertex beyond the arc bound";
           ++vertices;
         }
     }
