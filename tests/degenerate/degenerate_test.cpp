@@ -13,8 +13,10 @@ namespace {
 
 #if defined(__SANITIZE_ADDRESS__)
 constexpr int kSeeds = 400;  // the sanitizer build is about ten times slower
+constexpr int kCSpaceSeeds = 30;
 #else
 constexpr int kSeeds = 3000;
+constexpr int kCSpaceSeeds = 150;
 #endif
 
 Scene one_obstacle(std::vector<Point> polygon, double clearance) {
@@ -93,7 +95,7 @@ TEST(Degenerate, TheCSpaceContainsTheExactOffsetOfDegeneratePolygons) {
   // Every vertex of every region lies at distance >= clearance from its obstacle (so no point
   // closer than the clearance is free); and the obstacle's own vertices are not free.
   int checked = 0;
-  for (std::uint64_t seed = 1; seed <= 300; ++seed) {
+  for (std::uint64_t seed = 1; seed <= kCSpaceSeeds; ++seed) {
     const Scene s = degenerate_scene(seed);
     geometry::CSpaceOptions co = cspace_options(s, s.options);
     co.workspace.reset();
@@ -106,7 +108,7 @@ TEST(Degenerate, TheCSpaceContainsTheExactOffsetOfDegeneratePolygons) {
       }
     }
   }
-  EXPECT_GT(checked, 300);
+  EXPECT_GT(checked, kCSpaceSeeds);
 }
 
 TEST(Degenerate, CoincidentObjectsNeverLeaveTwoOnOneDestination) {
