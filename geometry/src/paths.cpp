@@ -80,8 +80,11 @@ std::vector<std::optional<FoundPath>> VisibilityGraph::shortest_paths(
   MinQueue queue;
   d[src] = 0;
   queue.push({0.0, src});
+  // Settled targets never change, so the search ends once every target (or max_targets) is
+  // settled: with no targets at all it ends at once.
+  const std::size_t wanted = std::min(max_targets, targets.size());
   std::size_t found = 0;
-  while (!queue.empty() && found < max_targets) {
+  while (!queue.empty() && found < wanted) {
     const double dx = queue.top().first;
     const int x = queue.top().second;
     queue.pop();

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <set>
@@ -481,6 +482,20 @@ std::string write_scene(const Scene& s) {
   if (s.workspace)
     doc["workspace"] = {{"min", point_json(s.workspace->min)},
                         {"max", point_json(s.workspace->max)}};
+  json options = json::object();
+  for (const auto& [name, text] : changed_planner_options(s.options)) {
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text == "true" || text == "false")
+      options[name] = text == "true";
+    else if (!text.empty() && *end == '\0' && text.find_first_of(".eE") == std::string::npos)
+      options[name] = std::stoll(text);
+    else if (!text.empty() && *end == '\0')
+      options[name] = v;
+    else
+      options[name] = text;
+  }
+  if (!options.empty()) doc["options"] = options;
   if (!s.extra_json.empty()) doc["extra"] = json::parse(s.extra_json);
   return doc.dump(1) + "\n";
 }

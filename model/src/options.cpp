@@ -153,6 +153,31 @@ void set_planner_option(PlannerOptions& options, const std::string& name, const 
   text.bad("unknown option \"" + name + "\"");
 }
 
+std::vector<std::pair<std::string, std::string>> changed_planner_options(const PlannerOptions& o) {
+  const PlannerOptions d;
+  std::vector<std::pair<std::string, std::string>> out;
+  auto number = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", v);  // reads back bit for bit
+    return std::string(buf);
+  };
+  if (o.max_arc_angle_deg != d.max_arc_angle_deg)
+    out.push_back({"max_arc_angle_deg", number(o.max_arc_angle_deg)});
+  if (o.assignment != d.assignment) out.push_back({"assignment", to_string(o.assignment)});
+  if (o.path_finder != d.path_finder) out.push_back({"path_finder", to_string(o.path_finder)});
+  if (o.seed != d.seed) out.push_back({"seed", std::to_string(o.seed)});
+  if (o.prm_max_samples != d.prm_max_samples)
+    out.push_back({"prm_max_samples", std::to_string(o.prm_max_samples)});
+  if (o.prm_growth != d.prm_growth) out.push_back({"prm_growth", number(o.prm_growth)});
+  if (o.repair_rounds != d.repair_rounds)
+    out.push_back({"repair_rounds", std::to_string(o.repair_rounds)});
+  if (o.resolve_cycles != d.resolve_cycles)
+    out.push_back({"resolve_cycles", o.resolve_cycles ? "true" : "false"});
+  if (o.cost != d.cost) out.push_back({"cost", to_string(o.cost)});
+  if (o.turn_penalty != d.turn_penalty) out.push_back({"turn_penalty", number(o.turn_penalty)});
+  return out;
+}
+
 void PlannerOptions::validate() const {
   auto fail = [](const std::string& why) { throw std::invalid_argument("PlannerOptions." + why); };
   if (!kArcAngle.contains(max_arc_angle_deg)) fail(kArcAngle.describe("max_arc_angle_deg"));

@@ -1,4 +1,5 @@
-// The long degenerate soak run: `degenerate_soak COUNT [FIRST_SEED]` plans and verifies COUNT
+// The long degenerate soak run: `degenerate_soak COUNT [FIRST_SEED [CLASS_MASK]]` plans and
+// verifies COUNT
 // structured degenerate scenes in process, prints progress every 10,000 seeds and every failure
 // (with the command that reproduces it), and exits 1 when any seed failed. A crash stops the run
 // with the last progress line naming the range it was in.
@@ -10,13 +11,23 @@
 int main(int argc, char** argv) {
   const unsigned long long count = argc > 1 ? std::strtoull(argv[1], nullptr, 10) : 100000;
   const unsigned long long first = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
+  // A class mask as degenerate_fuzzer reads it (bit k: class k), to replay a fuzzer's input.
+  const auto mask = static_cast<std::uint32_t>(argc > 3 ? std::strtoul(argv[3], nullptr, 0) : 0);
+  if (const char* dump = std::getenv("NANOPLAN_SOAK_DUMP")) {  // the first scene as JSON, to study
+    const auto classes = nanoplan::soak::classes_of(mask);
+    nanoplan::io::write_text_file_atomically(
+        dump,
+        nanoplan::io::write_scene(classes.empty() ? nanoplan::degenerate_scene(first)
+                                                  : nanoplan::degenerate_scene(first, classes)));
+    return 0;
+  }
   unsigned long long failed = 0, rejected = 0, slow = 0;
   double total_ms = 0, worst_ms = 0;
   for (unsigned long long k = 0; k < count; ++k) {
     const unsigned long long seed = first + k;
     if (k % 10000 == 0)
       std::fprintf(stderr, "degenerate_soak: seeds %llu.. (%llu failed so far)\n", seed, failed);
-    const auto o = nanoplan::soak::run_seed(seed);
+    const auto o = nanoplan::soak::run_seed(seed, mask);
     rejected += o.rejected;
     total_ms += o.ms;
     worst_ms = std::max(worst_ms, o.ms);

@@ -37,7 +37,7 @@ void expect_plans_and_verifies(const Scene& s, const std::string& what) {
 TEST(Degenerate, ThousandsOfStructuredScenesPlanAndVerify) {
   int rejected = 0, planned = 0;
   for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
-    const soak::Outcome o = soak::run_seed(seed);
+    const soak::Outcome o = soak::run_seed(seed, 0, /*bounded=*/true);
     rejected += o.rejected;
     planned += !o.rejected;
     EXPECT_EQ(o.problem, "") << "seed " << seed << " (nanoplan generate --layout degenerate --seed "

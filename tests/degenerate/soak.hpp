@@ -19,17 +19,35 @@ struct Outcome {
   double ms = 0;          ///< planning time
 };
 
-/// Plans and verifies the degenerate scene of `seed`.
-inline Outcome run_seed(std::uint64_t seed) {
+/// The classes of a bit mask (bit k: Degeneracy k), as degenerate_fuzzer reads its input.
+inline std::vector<Degeneracy> classes_of(std::uint32_t mask) {
+  std::vector<Degeneracy> classes;
+  for (size_t k = 0; k < degeneracy_names().size(); ++k)
+    if (mask >> k & 1u) classes.push_back(static_cast<Degeneracy>(k));
+  return classes;
+}
+
+/// The smallest arc angle the bounded runs (the test suite, the fuzz smoke run) plan with. Below
+/// it, scenes with large clearances get corner fans of thousands of vertices, and the visibility
+/// graph's search, quadratic in its nodes, takes minutes (issue 14's shortest-path work); the
+/// long soak run keeps the generator's angles and reports such scenes as over 10 s.
+inline constexpr double kBoundedArcAngle = 5;
+
+/// Plans and verifies the degenerate scene of `seed` (with the classes of `mask`, or those the
+/// seed picks when it is 0); `bounded` raises the arc angle to kBoundedArcAngle.
+inline Outcome run_seed(std::uint64_t seed, std::uint32_t mask = 0, bool bounded = false) {
   Outcome out;
   Scene scene;
   try {
-    scene = io::parse_scene(io::write_scene(degenerate_scene(seed)), "degenerate");
+    const Scene made = mask ? degenerate_scene(seed, classes_of(mask)) : degenerate_scene(seed);
+    scene = io::parse_scene(io::write_scene(made), "degenerate");
   } catch (const InputError&) {
     out.rejected = true;
     return out;
   }
   scene.options.prm_max_samples = std::min(scene.options.prm_max_samples, 200);
+  if (bounded)
+    scene.options.max_arc_angle_deg = std::max(scene.options.max_arc_angle_deg, kBoundedArcAngle);
   const auto t = std::chrono::steady_clock::now();
   Plan plan;
   try {

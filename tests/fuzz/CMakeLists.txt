@@ -7,4 +7,5 @@ foreach(name scene_fuzzer assign_fuzzer degenerate_fuzzer)
 endforeach()
 target_link_libraries(scene_fuzzer PRIVATE nanoplan::planner nanoplan::io nanoplan::verify)
 target_link_libraries(assign_fuzzer PRIVATE nanoplan::io nanoplan::matching)
-target_link_libraries(degenerate_fuzzer PRIVATE nanoplan::planner nanoplan::scenes nanoplan::verify)
+target_link_libraries(degenerate_fuzzer PRIVATE nanoplan::planner nanoplan::scenes nanoplan::io
+                                                nanoplan::verify)
