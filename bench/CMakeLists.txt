@@ -8,6 +8,7 @@ foreach(name matching geometry planner)
   add_executable(bench_${name} bench_${name}.cpp)
   target_link_libraries(bench_${name} PRIVATE nanoplan_bench_instances benchmark::benchmark)
   set_target_properties(bench_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+  target_compile_definitions(bench_${name} PRIVATE NANOPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   nanoplan_warnings(bench_${name})
 endforeach()
 

@@ -2,5 +2,7 @@
 nanoplan_library(geometry SOURCES
   src/cspace.cpp
   src/query.cpp
-  src/paths.cpp)
+  src/paths.cpp
+  src/mesh_build.cpp
+  src/mesh_search.cpp)
 target_link_libraries(nanoplan_geometry PUBLIC nanoplan_model PRIVATE CGAL::CGAL)

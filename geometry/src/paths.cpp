@@ -1,11 +1,14 @@
-// Paths around obstacles: the reduced visibility graph searched lazily by Dijkstra, the naive
-// all-pairs graph kept as its oracle, and the paper's PRM alternative. Only exact predicates
-// (orientation, segment_is_safe) decide which segments exist; lengths are doubles.
+// Paths around obstacles: the any-angle search over the navigation mesh, the reduced visibility
+// graph searched lazily by Dijkstra (the fallback where the mesh cannot answer with certainty),
+// the naive all-pairs graph kept as their oracle, and the paper's PRM alternative. Only exact
+// predicates (orientation, segment_is_safe) decide which segments exist; lengths are doubles.
 #include "cspace_impl.hpp"
+#include "mesh.hpp"
 
 #include <nanoplan/geometry/paths.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <queue>
 #include <random>
@@ -31,6 +34,12 @@ Polyline trace(const std::vector<int>& parent, const std::vector<Point>& pos, in
 struct VisibilityGraph::Impl {
   const CSpace* cspace = nullptr;
   std::vector<Point> nodes, before, after;  // a node and its ring neighbours
+  Mesh mesh;
+  mutable std::atomic<std::size_t> fallbacks{0};
+
+  std::vector<std::optional<FoundPath>> lazy_search(const Point& source,
+                                                    const std::vector<Point>& targets,
+                                                    std::size_t max_targets) const;
 
   // A line through node n toward x is tangent at n when both ring neighbours lie on one side.
   bool tangent(int n, const Point& x) const {
@@ -53,6 +62,7 @@ VisibilityGraph::VisibilityGraph(const CSpace& cspace) : impl_(std::make_unique<
     add_ring(r.outer);
     for (const auto& h : r.holes) add_ring(h);
   }
+  impl_->mesh = build_mesh(cspace);
 }
 
 VisibilityGraph::~VisibilityGraph() = default;
@@ -67,6 +77,34 @@ const std::vector<Point>& VisibilityGraph::nodes() const {
 std::vector<std::optional<FoundPath>> VisibilityGraph::shortest_paths(
     const Point& source, const std::vector<Point>& targets, std::size_t max_targets) const {
   const Impl& g = *impl_;
+  if (g.mesh.usable && g.cspace->point_is_free(source)) {
+    MeshAnswer a = mesh_shortest_paths(g.mesh, source, targets, max_targets);
+    // Where crossing constraints added rounded vertices, every path is checked exactly.
+    bool certified = a.complete;
+    for (size_t k = 0; certified && !g.mesh.exact && k < a.paths.size(); ++k)
+      certified = !a.paths[k] || g.cspace->path_is_safe(a.paths[k]->path);
+    if (certified) return std::move(a.paths);
+    ++g.fallbacks;
+  }
+  return g.lazy_search(source, targets, max_targets);
+}
+
+std::vector<std::optional<FoundPath>> VisibilityGraph::shortest_paths_by_graph(
+    const Point& source, const std::vector<Point>& targets, std::size_t max_targets) const {
+  return impl_->lazy_search(source, targets, max_targets);
+}
+
+bool VisibilityGraph::has_mesh() const {
+  return impl_->mesh.usable;
+}
+
+std::size_t VisibilityGraph::graph_fallbacks() const {
+  return impl_->fallbacks;
+}
+
+std::vector<std::optional<FoundPath>> VisibilityGraph::Impl::lazy_search(
+    const Point& source, const std::vector<Point>& targets, std::size_t max_targets) const {
+  const Impl& g = *this;
   const int nv = static_cast<int>(g.nodes.size()), nt = static_cast<int>(targets.size());
   const int src = nv + nt;
   std::vector<Point> pos(g.nodes);

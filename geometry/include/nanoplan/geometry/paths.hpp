@@ -1,6 +1,7 @@
 #pragma once
-/// \file Paths around obstacles: the reduced visibility graph with Dijkstra (the paper's
-/// FindPaths) and the paper's probabilistic-roadmap alternative.
+/// \file Paths around obstacles: exact shortest paths (the paper's FindPaths) over a navigation
+/// mesh of the free space, the reduced visibility graph they are checked against, and the paper's
+/// probabilistic-roadmap alternative.
 
 #include <nanoplan/geometry/cspace.hpp>
 
@@ -17,12 +18,16 @@ struct FoundPath {
   double length = 0;  ///< Euclidean length of `path`
 };
 
-/// The reduced visibility graph of a C-space: nodes are the free convex region vertices; a
-/// segment is only used when it is tangent to the regions at both ends. Edges are found lazily
-/// during a search, so building it is cheap and only the part a search reaches is tested.
+/// Shortest paths among the regions of a C-space. Their turning points are the nodes of the
+/// reduced visibility graph (free convex region vertices, segments tangent at both ends); they
+/// are found by an any-angle search over a constrained triangulation of the free space (in the
+/// manner of Polyanya), whose visibility decisions are exact orientations. Where the mesh cannot
+/// answer with certainty (a point beyond it, a face it could not classify, a path that fails
+/// segment_is_safe where crossing boundaries made it round a vertex) the graph itself is searched,
+/// its edges found lazily.
 class VisibilityGraph {
  public:
-  /// Collects the nodes. \pre `cspace` outlives the graph.
+  /// Collects the nodes and builds the mesh. \pre `cspace` outlives the graph.
   explicit VisibilityGraph(const CSpace& cspace);
   ~VisibilityGraph();
   VisibilityGraph(VisibilityGraph&&) noexcept;
@@ -37,6 +42,16 @@ class VisibilityGraph {
   std::vector<std::optional<FoundPath>> shortest_paths(const Point& source,
                                                        const std::vector<Point>& targets,
                                                        std::size_t max_targets = SIZE_MAX) const;
+
+  /// The same answer from the lazily searched reduced visibility graph alone: the fallback, and
+  /// the oracle of the mesh search. Quadratic in the nodes per search.
+  std::vector<std::optional<FoundPath>> shortest_paths_by_graph(
+      const Point& source, const std::vector<Point>& targets,
+      std::size_t max_targets = SIZE_MAX) const;
+  /// True when the navigation mesh answers queries (false: only the graph does).
+  bool has_mesh() const;
+  /// How many shortest_paths calls so far the graph answered because the mesh could not.
+  std::size_t graph_fallbacks() const;
 
   /// All edges between nodes (eager construction of the whole reduced graph, for benchmarks and
   /// tests); each pair of node indices once, i < j.

@@ -1,0 +1,68 @@
+#pragma once
+// Private: the navigation mesh of the free space, a constrained triangulation whose constraints
+// are the C-space region boundaries (and the workspace), flattened into plain arrays so the
+// search needs no CGAL type. Built by mesh_build.cpp (CGAL), searched by mesh_search.cpp.
+
+#include <nanoplan/geometry/cspace.hpp>
+#include <nanoplan/geometry/paths.hpp>
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace nanoplan::geometry {
+
+/// Where a point lies in the mesh.
+struct MeshLocation {
+  bool outside = false;    ///< beyond the mesh's bounding box: the mesh cannot answer
+  std::vector<int> faces;  ///< the free faces whose closure contains the point
+  int vertex = -1;         ///< the mesh vertex at the point, if there is one
+};
+
+struct MeshLocator;  // the CGAL triangulation kept for point location
+
+struct Mesh {
+  std::vector<Point> pts;              // vertices
+  std::vector<char> corner;            // a free convex region vertex: a path may turn there
+  std::vector<std::array<int, 3>> fv;  // face vertices, counter-clockwise
+  std::vector<std::array<int, 3>> fn;  // free neighbour across the edge opposite fv[k], or -1
+  std::vector<std::array<int, 3>> fm;  // that edge's index in the neighbour
+  std::vector<char> free;              // the face's interior is free space
+  std::vector<int> fan_start, fan;     // faces around each vertex, counter-clockwise (-1: none)
+  // Free edges between two blocked faces (where regions share a boundary: a corridor of zero
+  // width that segments may run along), as adjacency lists of their end vertices.
+  std::vector<int> pinch_start, pinch;
+  bool usable = false;  // built, and every face classified with certainty
+  bool exact = false;   // no vertex was constructed where constraints cross: paths need no check
+  std::shared_ptr<MeshLocator> locator;
+  const CSpace* cspace = nullptr;  // the C-space it was built from
+
+  /// A free point no free face holds and no corner is at: a boundary point where regions pinch
+  /// the free space to zero width, which segments may still reach; the mesh cannot answer.
+  bool pinched(const MeshLocation& at, const Point& p) const {
+    return at.faces.empty() && !(at.vertex >= 0 && corner[at.vertex]) && cspace->point_is_free(p);
+  }
+
+  MeshLocation locate(const Point& p) const;
+};
+
+/// Builds the mesh of `cs`; `usable` is false when the construction failed or left a face whose
+/// side could not be decided, and then only the visibility graph answers.
+Mesh build_mesh(const CSpace& cs);
+
+/// One search's answer: a path per target the mesh reached, and whether the mesh could answer
+/// for every target (false: a point beyond the mesh; the caller falls back to the graph).
+struct MeshAnswer {
+  std::vector<std::optional<FoundPath>> paths;
+  bool complete = true;
+};
+
+/// Shortest paths from `source` to `targets` over the mesh: an any-angle interval search in the
+/// manner of Polyanya (Cui, Harabor & Grastien 2017) whose cones are bounded by lines through
+/// exact points, so every visibility decision is an exact orientation. Stops after
+/// `max_targets` targets. Paths are not yet certified by segment_is_safe.
+MeshAnswer mesh_shortest_paths(const Mesh& mesh, const Point& source,
+                               const std::vector<Point>& targets, std::size_t max_targets);
+
+}  // namespace nanoplan::geometry

@@ -1,0 +1,274 @@
+// The navigation mesh: a CGAL constrained Delaunay triangulation of every region boundary (and
+// the workspace), inside a box far beyond them. Faces are classified free or blocked per
+// connected set of faces (no region boundary runs between faces joined by an unconstrained edge),
+// with one exact point_is_free test each.
+#include "cspace_impl.hpp"
+#include "mesh.hpp"
+
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+
+namespace nanoplan::geometry {
+namespace {
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
+using Fbb = CGAL::Triangulation_face_base_with_info_2<int, K>;
+using Fb = CGAL::Constrained_triangulation_face_base_2<K, Fbb>;
+using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
+using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>;
+using Vh = Cdt::Vertex_handle;
+using Fh = Cdt::Face_handle;
+
+Point pt(const K::Point_2& p) {
+  return Point{p.x(), p.y()};
+}
+
+// The box the mesh spans: a thousand times the scene's size beyond every region and the
+// workspace, so queries between points anywhere near the scene stay inside it.
+Box mesh_box(const CSpace& cs) {
+  Box b{{INFINITY, INFINITY}, {-INFINITY, -INFINITY}};
+  auto grow = [&](const Point& p) {
+    b.min.x = std::min(b.min.x, p.x), b.min.y = std::min(b.min.y, p.y);
+    b.max.x = std::max(b.max.x, p.x), b.max.y = std::max(b.max.y, p.y);
+  };
+  for (const Region& r : cs.regions())
+    for (const Point& p : r.outer) grow(p);
+  if (cs.workspace()) grow(cs.workspace()->min), grow(cs.workspace()->max);
+  const double size = std::max({b.max.x - b.min.x, b.max.y - b.min.y, std::fabs(b.min.x),
+                                std::fabs(b.min.y), std::fabs(b.max.x), std::fabs(b.max.y)});
+  const double margin = 1000 * std::max(size, 1e-300);
+  return Box{{b.min.x - margin, b.min.y - margin}, {b.max.x + margin, b.max.y + margin}};
+}
+
+}  // namespace
+
+struct MeshLocator {
+  Cdt cdt;
+  Box box;
+  mutable std::mutex mutex;  // CGAL's walk keeps state between calls
+};
+
+namespace {
+
+void insert_ring(Cdt& cdt, const std::vector<Point>& ring, std::vector<Vh>& handles) {
+  handles.clear();
+  Fh hint;
+  for (const Point& p : ring) {
+    Vh v = cdt.insert(K::Point_2(p.x, p.y), hint);
+    hint = v->face();
+    handles.push_back(v);
+  }
+  for (size_t i = 0; i < handles.size(); ++i) {
+    Vh a = handles[i], b = handles[(i + 1) % handles.size()];
+    if (a != b) cdt.insert_constraint(a, b);
+  }
+}
+
+// Numbers the finite vertices and faces and copies them into the flat arrays.
+void flatten(Cdt& cdt, Mesh& m) {
+  int n = 0;
+  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
+    v->info() = n++;
+    m.pts.push_back(pt(v->point()));
+  }
+  cdt.infinite_vertex()->info() = -1;
+  int f = 0;
+  for (auto h = cdt.finite_faces_begin(); h != cdt.finite_faces_end(); ++h) h->info() = f++;
+  for (auto h = cdt.all_faces_begin(); h != cdt.all_faces_end(); ++h)
+    if (cdt.is_infinite(h)) h->info() = -1;
+  m.fv.resize(f), m.fn.resize(f), m.fm.resize(f);
+  m.free.assign(f, 0);
+  for (auto h = cdt.finite_faces_begin(); h != cdt.finite_faces_end(); ++h)
+    for (int k = 0; k < 3; ++k) {
+      m.fv[h->info()][k] = h->vertex(k)->info();
+      m.fn[h->info()][k] = h->neighbor(k)->info();
+      m.fm[h->info()][k] = h->neighbor(k)->index(h);
+    }
+}
+
+// A point strictly inside the triangle, if the centroid or a point near a vertex rounds to one.
+std::optional<Point> interior_point(const Mesh& m, int f) {
+  const Point &a = m.pts[m.fv[f][0]], &b = m.pts[m.fv[f][1]], &c = m.pts[m.fv[f][2]];
+  const double w[4][3] = {
+      {1 / 3.0, 1 / 3.0, 1 / 3.0}, {0.5, 0.25, 0.25}, {0.25, 0.5, 0.25}, {0.25, 0.25, 0.5}};
+  for (const auto& wi : w) {
+    Point p{wi[0] * a.x + wi[1] * b.x + wi[2] * c.x, wi[0] * a.y + wi[1] * b.y + wi[2] * c.y};
+    if (orient(a, b, p) > 0 && orient(b, c, p) > 0 && orient(c, a, p) > 0) return p;
+  }
+  return std::nullopt;
+}
+
+// Free or blocked for every face, one exact test per set of faces joined by unconstrained edges;
+// false when some set had no face with a representable interior point.
+bool classify(const Cdt& cdt, const CSpace& cs, Mesh& m) {
+  const int nf = static_cast<int>(m.fv.size());
+  std::vector<int> component(nf, -1), stack;
+  std::vector<std::vector<char>> constrained(nf);
+  for (auto h = cdt.finite_faces_begin(); h != cdt.finite_faces_end(); ++h)
+    constrained[h->info()] = {h->is_constrained(0), h->is_constrained(1), h->is_constrained(2)};
+  bool certain = true;
+  for (int seed = 0; seed < nf; ++seed) {
+    if (component[seed] >= 0) continue;
+    std::vector<int> members;
+    component[seed] = seed, stack.push_back(seed);
+    while (!stack.empty()) {
+      int f = stack.back();
+      stack.pop_back();
+      members.push_back(f);
+      for (int k = 0; k < 3; ++k) {
+        int g = m.fn[f][k];
+        if (g >= 0 && !constrained[f][k] && component[g] < 0)
+          component[g] = seed, stack.push_back(g);
+      }
+    }
+    std::optional<Point> probe;
+    for (int f : members)
+      if ((probe = interior_point(m, f))) break;
+    if (!probe) certain = false;
+    const char is_free = probe && cs.point_is_free(*probe);
+    for (int f : members) m.free[f] = is_free;
+  }
+  return certain;
+}
+
+// Corners are the reduced visibility graph's nodes: free convex region vertices.
+void mark_corners(const CSpace& cs, const std::vector<std::vector<Vh>>& ring_handles,
+                  const std::vector<const std::vector<Point>*>& rings, Mesh& m) {
+  m.corner.assign(m.pts.size(), 0);
+  for (size_t r = 0; r < rings.size(); ++r) {
+    const auto& ring = *rings[r];
+    const size_t n = ring.size();
+    for (size_t i = 0; i < n; ++i)
+      if (orient(ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]) > 0 &&
+          cs.point_is_free(ring[i]))
+        m.corner[ring_handles[r][i]->info()] = 1;
+  }
+}
+
+// Constrained edges with a blocked face on both sides whose closed segment is free: the shared
+// boundary of touching regions. Their ends become corners, so a path can run along them.
+void find_pinches(const Cdt& cdt, const CSpace& cs, Mesh& m) {
+  std::vector<std::vector<int>> adj(m.pts.size());
+  for (auto h = cdt.finite_faces_begin(); h != cdt.finite_faces_end(); ++h) {
+    const int f = h->info();
+    if (m.free[f]) continue;
+    for (int k = 0; k < 3; ++k) {
+      const int g = h->neighbor(k)->info();
+      if (!h->is_constrained(k) || (g >= 0 && (m.free[g] || g < f))) continue;
+      const int a = m.fv[f][(k + 1) % 3], b = m.fv[f][(k + 2) % 3];
+      if (!cs.segment_is_safe(m.pts[a], m.pts[b])) continue;
+      adj[a].push_back(b), adj[b].push_back(a);
+      m.corner[a] = m.corner[b] = 1;
+    }
+  }
+  m.pinch_start.assign(m.pts.size() + 1, 0);
+  for (size_t v = 0; v < adj.size(); ++v) {
+    m.pinch_start[v] = static_cast<int>(m.pinch.size());
+    m.pinch.insert(m.pinch.end(), adj[v].begin(), adj[v].end());
+  }
+  m.pinch_start[m.pts.size()] = static_cast<int>(m.pinch.size());
+}
+
+void build_fans(const Cdt& cdt, Mesh& m) {
+  m.fan_start.assign(m.pts.size() + 1, 0);
+  std::vector<Vh> by_index(m.pts.size());
+  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v)
+    by_index[v->info()] = v;
+  for (size_t i = 0; i < m.pts.size(); ++i) {
+    m.fan_start[i] = static_cast<int>(m.fan.size());
+    if (!m.corner[i]) continue;
+    auto c = cdt.incident_faces(by_index[i]), end = c;
+    do m.fan.push_back(c->info() >= 0 && m.free[c->info()] ? c->info() : -1);
+    while (++c != end);
+  }
+  m.fan_start[m.pts.size()] = static_cast<int>(m.fan.size());
+}
+
+}  // namespace
+
+Mesh build_mesh(const CSpace& cs) {
+  Mesh m;
+  if (cs.regions().empty()) return m;
+  auto loc = std::make_shared<MeshLocator>();
+  try {
+    Cdt& cdt = loc->cdt;
+    loc->box = mesh_box(cs);
+    const Box& b = loc->box;
+    for (const Point& p : {b.min, Point{b.max.x, b.min.y}, b.max, Point{b.min.x, b.max.y}})
+      cdt.insert(K::Point_2(p.x, p.y));
+    std::vector<const std::vector<Point>*> rings;
+    for (const Region& r : cs.regions()) {
+      rings.push_back(&r.outer);
+      for (const auto& h : r.holes) rings.push_back(&h);
+    }
+    std::vector<std::vector<Vh>> handles(rings.size());
+    std::vector<Vh> workspace;
+    for (size_t r = 0; r < rings.size(); ++r) insert_ring(cdt, *rings[r], handles[r]);
+    if (const auto& w = cs.workspace())
+      insert_ring(cdt, {w->min, {w->max.x, w->min.y}, w->max, {w->min.x, w->max.y}}, workspace);
+    std::vector<Vh> inserted(workspace);
+    for (const auto& h : handles) inserted.insert(inserted.end(), h.begin(), h.end());
+    std::sort(inserted.begin(), inserted.end());
+    const std::size_t distinct =
+        4 +
+        static_cast<std::size_t>(std::unique(inserted.begin(), inserted.end()) - inserted.begin());
+    flatten(cdt, m);
+    const bool certain = classify(cdt, cs, m);
+    for (auto& row : m.fn)
+      for (int& g : row)
+        if (g >= 0 && !m.free[g]) g = -1;
+    mark_corners(cs, handles, rings, m);
+    find_pinches(cdt, cs, m);
+    build_fans(cdt, m);
+    m.usable = certain;
+    m.exact = cdt.number_of_vertices() == distinct;  // else crossings added vertices
+  } catch (const std::exception&) {  // CGAL's failure handler throws; the graph answers instead
+    return Mesh{};
+  }
+  m.locator = std::move(loc);
+  m.cspace = &cs;
+  return m;
+}
+
+MeshLocation Mesh::locate(const Point& p) const {
+  MeshLocation out;
+  const Box& b = locator->box;
+  if (!(p.x > b.min.x && p.x < b.max.x && p.y > b.min.y && p.y < b.max.y)) {
+    out.outside = true;
+    return out;
+  }
+  std::lock_guard<std::mutex> lock(locator->mutex);
+  const Cdt& cdt = locator->cdt;
+  Cdt::Locate_type lt;
+  int li = 0;
+  Fh f = cdt.locate(K::Point_2(p.x, p.y), lt, li);
+  auto add = [&](Fh h) {
+    if (!cdt.is_infinite(h) && free[h->info()]) out.faces.push_back(h->info());
+  };
+  switch (lt) {
+    case Cdt::VERTEX: {
+      out.vertex = f->vertex(li)->info();
+      auto c = cdt.incident_faces(f->vertex(li)), end = c;
+      do add(c);
+      while (++c != end);
+      break;
+    }
+    case Cdt::EDGE:
+      add(f), add(f->neighbor(li));
+      break;
+    case Cdt::FACE:
+      add(f);
+      break;
+    default:
+      out.outside = true;
+  }
+  return out;
+}
+
+}  // namespace nanoplan::geometry
