@@ -66,4 +66,30 @@ struct CSpace::Impl {
   void for_each_cell_on_segment(const Point& p, const Point& q, F&& f) const;
 };
 
+/// Calls f(r, i, u, v, w) for every vertex v = ring[i] of every region ring (numbered r over
+/// each region's outer ring then its holes) that turns strictly left between its nearest distinct
+/// neighbours u and w and lies in no region's interior: where a shortest path may turn (the
+/// reduced visibility graph's nodes, the mesh's corners). Rounding can repeat a vertex, so equal
+/// neighbours are skipped rather than read as a straight angle.
+template <class F>
+void for_each_convex_free_vertex(const CSpace& cs, F&& f) {
+  int r = 0;
+  auto visit = [&](const std::vector<Point>& ring) {
+    const size_t n = ring.size();
+    for (size_t i = 0; i < n; ++i) {
+      const Point& v = ring[i];
+      size_t a = (i + n - 1) % n, b = (i + 1) % n;
+      while (a != i && ring[a] == v) a = (a + n - 1) % n;
+      while (b != i && ring[b] == v) b = (b + 1) % n;
+      if (a == i) continue;  // every vertex of the ring is v
+      if (orient(ring[a], v, ring[b]) > 0 && cs.point_is_free(v)) f(r, i, ring[a], v, ring[b]);
+    }
+    ++r;
+  };
+  for (const Region& region : cs.regions()) {
+    visit(region.outer);
+    for (const auto& h : region.holes) visit(h);
+  }
+}
+
 }  // namespace nanoplan::geometry

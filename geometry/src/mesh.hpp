@@ -56,6 +56,7 @@ Mesh build_mesh(const CSpace& cs);
 struct MeshAnswer {
   std::vector<std::optional<FoundPath>> paths;
   bool complete = true;
+  std::size_t cones = 0, roots = 0;  // search nodes expanded, corners turned at
 };
 
 /// Shortest paths from `source` to `targets` over the mesh: an any-angle interval search in the

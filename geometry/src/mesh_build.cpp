@@ -70,6 +70,34 @@ void insert_ring(Cdt& cdt, const std::vector<Point>& ring, std::vector<Vh>& hand
   }
 }
 
+// True when the constraint from a to b is a chain of triangulation edges lying exactly on the
+// segment: CGAL may route a constraint through a vertex a hair off it, or cross it with another.
+bool exactly_inserted(const Cdt& cdt, Vh a, Vh b) {
+  const K::Point_2 &pa = a->point(), &pb = b->point();
+  for (Vh at = a; at != b;) {
+    Vh next;
+    auto e = cdt.incident_edges(at), end = e;
+    do {
+      const Vh w = e->first->vertex(Cdt::ccw(e->second)) == at
+                       ? e->first->vertex(Cdt::cw(e->second))
+                       : e->first->vertex(Cdt::ccw(e->second));
+      if (cdt.is_infinite(w) || !cdt.is_constrained(*e)) continue;
+      if (CGAL::collinear(pa, pb, w->point()) &&
+          CGAL::collinear_are_strictly_ordered_along_line(at->point(), w->point(), pb)) {
+        next = w;
+        break;
+      }
+      if (w == b) {
+        next = w;
+        break;
+      }
+    } while (++e != end);
+    if (next == Vh()) return false;
+    at = next;
+  }
+  return true;
+}
+
 // Numbers the finite vertices and faces and copies them into the flat arrays.
 void flatten(Cdt& cdt, Mesh& m) {
   int n = 0;
@@ -138,17 +166,11 @@ bool classify(const Cdt& cdt, const CSpace& cs, Mesh& m) {
 }
 
 // Corners are the reduced visibility graph's nodes: free convex region vertices.
-void mark_corners(const CSpace& cs, const std::vector<std::vector<Vh>>& ring_handles,
-                  const std::vector<const std::vector<Point>*>& rings, Mesh& m) {
+void mark_corners(const CSpace& cs, const std::vector<std::vector<Vh>>& ring_handles, Mesh& m) {
   m.corner.assign(m.pts.size(), 0);
-  for (size_t r = 0; r < rings.size(); ++r) {
-    const auto& ring = *rings[r];
-    const size_t n = ring.size();
-    for (size_t i = 0; i < n; ++i)
-      if (orient(ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]) > 0 &&
-          cs.point_is_free(ring[i]))
-        m.corner[ring_handles[r][i]->info()] = 1;
-  }
+  for_each_convex_free_vertex(cs, [&](int r, size_t i, const Point&, const Point&, const Point&) {
+    m.corner[ring_handles[r][i]->info()] = 1;
+  });
 }
 
 // Constrained edges with a blocked face on both sides whose closed segment is free: the shared
@@ -223,11 +245,18 @@ Mesh build_mesh(const CSpace& cs) {
     for (auto& row : m.fn)
       for (int& g : row)
         if (g >= 0 && !m.free[g]) g = -1;
-    mark_corners(cs, handles, rings, m);
+    mark_corners(cs, handles, m);
     find_pinches(cdt, cs, m);
     build_fans(cdt, m);
     m.usable = certain;
-    m.exact = cdt.number_of_vertices() == distinct;  // else crossings added vertices
+    // Exact when crossings added no vertex and every boundary edge lies on the triangulation.
+    m.exact = cdt.number_of_vertices() == distinct;
+    handles.push_back(workspace);
+    for (const auto& ring : handles)
+      for (size_t i = 0; m.exact && i < ring.size(); ++i) {
+        const Vh from = ring[i], to = ring[(i + 1) % ring.size()];
+        m.exact = from == to || exactly_inserted(cdt, from, to);
+      }
   } catch (const std::exception&) {  // CGAL's failure handler throws; the graph answers instead
     return Mesh{};
   }

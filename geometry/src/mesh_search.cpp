@@ -11,6 +11,9 @@
 #include <algorithm>
 #include <cmath>
 #include <queue>
+#ifdef MESH_TRACE
+#include <cstdio>
+#endif
 
 namespace nanoplan::geometry {
 namespace {
@@ -136,6 +139,7 @@ class Search {
     for (size_t t = 0; t < targets_.size(); ++t) {
       MeshLocation at = m_.locate(targets_[t]);
       if (at.outside || m_.pinched(at, targets_[t])) return false;
+      if (targets_[t] == source_) push_target(static_cast<int>(t), nv_, 0);
       for (int f : at.faces) face_targets_.push_back({f, static_cast<int>(t)});
       if (at.faces.empty() && at.vertex >= 0) vertex_targets_.push_back({at.vertex, int(t)});
     }
@@ -197,6 +201,7 @@ class Search {
   }
 
   void expand(const Cone& c) {
+    ++answer_.cones;
     const int f = c.face, i = c.edge, apex = m_.fv[f][i];
     const Point& r = pos(c.root);
     const Point& pc = m_.pts[apex];
@@ -230,6 +235,11 @@ class Search {
     const int p = e.vertex, q = e.prev;
     if (settled_[p]) return;
     settled_[p] = 1, parent_[p] = q, g_[p] = e.g;
+#ifdef MESH_TRACE
+    std::fprintf(stderr, "turn at %d (%.17g %.17g) from %d g %.17g\n", p, m_.pts[p].x, m_.pts[p].y,
+                 q, e.g);
+#endif
+    ++answer_.roots;
     for_each_of(vertex_targets_, p, [&](int t) { push_target(t, q, e.g); });
     const int begin = m_.fan_start[p], n = m_.fan_start[p + 1] - begin;
     const int* fan = &m_.fan[begin];

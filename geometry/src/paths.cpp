@@ -49,19 +49,11 @@ struct VisibilityGraph::Impl {
 
 VisibilityGraph::VisibilityGraph(const CSpace& cspace) : impl_(std::make_unique<Impl>()) {
   impl_->cspace = &cspace;
-  for (const Region& r : cspace.regions()) {
-    auto add_ring = [&](const std::vector<Point>& ring) {
-      const size_t n = ring.size();
-      for (size_t i = 0; i < n; ++i) {
-        const Point &u = ring[(i + n - 1) % n], &v = ring[i], &w = ring[(i + 1) % n];
-        // Reflex vertices never carry a shortest path; neither do vertices inside another region.
-        if (orient(u, v, w) <= 0 || !cspace.point_is_free(v)) continue;
+  // Reflex vertices never carry a shortest path; neither do vertices inside another region.
+  for_each_convex_free_vertex(
+      cspace, [&](int, size_t, const Point& u, const Point& v, const Point& w) {
         impl_->nodes.push_back(v), impl_->before.push_back(u), impl_->after.push_back(w);
-      }
-    };
-    add_ring(r.outer);
-    for (const auto& h : r.holes) add_ring(h);
-  }
+      });
   impl_->mesh = build_mesh(cspace);
 }
 
@@ -80,9 +72,17 @@ std::vector<std::optional<FoundPath>> VisibilityGraph::shortest_paths(
   if (g.mesh.usable && g.cspace->point_is_free(source)) {
     MeshAnswer a = mesh_shortest_paths(g.mesh, source, targets, max_targets);
     // Where crossing constraints added rounded vertices, every path is checked exactly.
+    // there a way may also have been closed off, so a free target not reached is searched again.
     bool certified = a.complete;
-    for (size_t k = 0; certified && !g.mesh.exact && k < a.paths.size(); ++k)
-      certified = !a.paths[k] || g.cspace->path_is_safe(a.paths[k]->path);
+    std::size_t reached = 0, free_unreached = 0;
+    for (size_t k = 0; certified && !g.mesh.exact && k < a.paths.size(); ++k) {
+      if (a.paths[k])
+        certified = g.cspace->path_is_safe(a.paths[k]->path), ++reached;
+      else
+        free_unreached += g.cspace->point_is_free(targets[k]);
+    }
+    if (!g.mesh.exact && free_unreached > 0 && reached < std::min(max_targets, targets.size()))
+      certified = false;
     if (certified) return std::move(a.paths);
     ++g.fallbacks;
   }

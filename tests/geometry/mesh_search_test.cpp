@@ -50,8 +50,14 @@ std::vector<Point> query_points(const Scene& s, const CSpace& cs, std::mt19937_6
   return pts;
 }
 
+std::string coords(const Point& p) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g %.17g", p.x, p.y);
+  return buf;
+}
+
 struct Tally {
-  int compared = 0, reached = 0, meshes = 0, fallbacks = 0;
+  int compared = 0, reached = 0, meshes = 0, fallbacks = 0, better = 0;
 };
 
 // From a few sources to every query point: the mesh's answer against the graph's.
@@ -69,18 +75,20 @@ void compare(const Scene& s, std::mt19937_64& rng, Tally& tally, const std::stri
       auto show = [](const std::optional<FoundPath>& p) {
         std::string text;
         if (p)
-          for (const Point& q : p->path)
-            text += " (" + std::to_string(q.x) + "," + std::to_string(q.y) + ")";
+          for (const Point& q : p->path) text += " " + coords(q);
         return text;
       };
       const std::string detail = " graph:" + show(slow[t]) + " mesh:" + show(fast[t]);
-      ASSERT_EQ(fast[t].has_value(), slow[t].has_value())
-          << what << detail << ": from " << src.x << "," << src.y << " to " << pts[t].x << ","
-          << pts[t].y;
-      if (!slow[t]) continue;
+      // The mesh reaches every target the graph reaches, never by a longer path; where the
+      // graph's tangent and convexity tests miss a way (micro-edges a few ulps long), the mesh may
+      // find a shorter or the only one: exactly safe all the same.
+      ASSERT_TRUE(fast[t].has_value() || !slow[t].has_value()) << what << detail;
+      if (!fast[t]) continue;
       ++tally.reached;
-      ASSERT_NEAR(fast[t]->length, slow[t]->length, 1e-9 * (1 + slow[t]->length)) << what << detail;
-      ASSERT_TRUE(cs.path_is_safe(fast[t]->path)) << what;
+      ASSERT_LE(fast[t]->length, slow[t] ? slow[t]->length * (1 + 1e-9) : INFINITY)
+          << what << detail;
+      tally.better += !slow[t] || fast[t]->length < slow[t]->length * (1 - 1e-9);
+      ASSERT_TRUE(cs.path_is_safe(fast[t]->path)) << what << detail;
       ASSERT_EQ(fast[t]->path.front(), pts[t]);
       ASSERT_EQ(fast[t]->path.back(), src);
     }
@@ -105,6 +113,7 @@ TEST(MeshSearch, AgreesWithTheGraphOnGeneratedLayouts) {
   EXPECT_EQ(tally.meshes, 72);
   EXPECT_GT(tally.reached, tally.compared / 2);
   EXPECT_LT(tally.fallbacks, 72 * 3 / 10);  // the mesh answers almost every search
+  EXPECT_EQ(tally.better, 0);               // and with the graph's own lengths
 }
 
 TEST(MeshSearch, AgreesWithTheGraphOnDegenerateScenes) {
@@ -119,9 +128,12 @@ TEST(MeshSearch, AgreesWithTheGraphOnDegenerateScenes) {
   if (const char* env = std::getenv("NANOPLAN_MESH_SEEDS")) seeds = std::strtoull(env, nullptr, 10);
   for (std::uint64_t seed = 1; seed <= seeds; ++seed)
     compare(degenerate_scene(seed), rng, tally, "degenerate " + std::to_string(seed));
-  std::printf("%d scenes with a mesh, %d searches answered by the graph, %d of %d reached\n",
-              tally.meshes, tally.fallbacks, tally.reached, tally.compared);
+  std::printf(
+      "%d scenes with a mesh, %d searches answered by the graph, %d of %d reached, %d "
+      "shorter than the graph's\n",
+      tally.meshes, tally.fallbacks, tally.reached, tally.compared, tally.better);
   EXPECT_GT(tally.meshes, static_cast<int>(seeds) * 9 / 10);
   EXPECT_GT(tally.reached, tally.compared / 3);
   EXPECT_LT(tally.fallbacks, tally.meshes * 3);  // not every search falls back
+  EXPECT_LT(tally.better, tally.reached / 100);  // shorter only in rare degenerate corners
 }
