@@ -3,6 +3,7 @@
 #include "resting_index.hpp"
 
 #include <map>
+#include <memory>
 
 namespace nanoplan::pipeline {
 namespace {
@@ -15,13 +16,21 @@ std::vector<char> moved_objects(const Scene& s, const std::vector<MatchedPush>& 
   return moved;
 }
 
-// A path around the never-moved objects, which become discs of their interference distance, or
-// none when the search finds none or its path still disturbs one of them.
+// The C-space with every never-moved object as a disc of its interference distance, and its
+// path finder, built once per pushed type and round (a mesh costs far more than one search).
+struct Around {
+  geometry::CSpace space;
+  geometry::VisibilityGraph graph;
+  explicit Around(geometry::CSpace cs) : space(std::move(cs)), graph(space) {}
+};
+
+// A path around the never-moved objects, or none when the search finds none or its path still
+// disturbs one of them.
 std::optional<Polyline> reroute(Context& ctx, const MatchedPush& p, const RestingObjects& resting,
-                                const geometry::CSpace& around) {
+                                const Around& around) {
   const Scene& s = ctx.scene();
-  geometry::VisibilityGraph g(around);
-  auto found = g.shortest_paths(s.destinations[p.destination].at, {s.objects[p.object].at}, 1);
+  auto found =
+      around.graph.shortest_paths(s.destinations[p.destination].at, {s.objects[p.object].at}, 1);
   if (!found[0] || resting.disturbed_by(p.object, found[0]->path)) return std::nullopt;
   return found[0]->path;
 }
@@ -34,7 +43,7 @@ bool repair_round(Context& ctx, std::vector<TypeProblem>& problems, int round) {
   const RestingObjects resting(ctx, moved);
   const bool may_reroute = round < ctx.options().repair_rounds &&
                            ctx.options().path_finder == PathFinderKind::Visibility;
-  std::map<std::string, std::optional<geometry::CSpace>> around;  // per pushed type
+  std::map<std::string, std::unique_ptr<Around>> around;  // per pushed type
   bool changed = false;
   for (const MatchedPush& p : pushes) {
     if (!resting.disturbed_by(p.object, p.path)) continue;
@@ -50,7 +59,7 @@ bool repair_round(Context& ctx, std::vector<TypeProblem>& problems, int round) {
         for (size_t i = 0; i < s.objects.size(); ++i)
           if (!moved[i])
             discs.push_back({{s.objects[i].at}, ctx.interference(type, s.objects[i].type)});
-        space.emplace(ctx.cspace().with_extra_obstacles(discs));
+        space = std::make_unique<Around>(ctx.cspace().with_extra_obstacles(discs));
       }
       path = reroute(ctx, p, resting, *space);
     }
