@@ -41,6 +41,16 @@ double normal_angle(const Point& from, const Point& to) {
 // The vertices that replace the arc at a convex corner v between outward normal angles a_in and
 // a_in + turn: the tangent lines at a_in (the incoming offset edge), at k evenly spaced
 // mid-angles, and at a_in + turn meet pairwise; radii are pushed out by `margin`.
+// Rings never repeat a vertex: at clearances far below the coordinates' resolution consecutive
+// tangent points round to the same double, and a zero-length edge would read as a straight angle.
+void push_unique(std::vector<Point>& ring, const Point& p) {
+  if (ring.empty() || ring.back() != p) ring.push_back(p);
+}
+
+void close_ring(std::vector<Point>& ring) {
+  while (ring.size() > 1 && ring.front() == ring.back()) ring.pop_back();
+}
+
 void corner_fan(const Point& v, double a_in, double turn, double c, double max_arc, double margin,
                 std::vector<Point>& out) {
   int k = std::max(1, static_cast<int>(std::ceil(turn / max_arc - 1e-12)));
@@ -49,7 +59,7 @@ void corner_fan(const Point& v, double a_in, double turn, double c, double max_a
   tangents.push_back(a_in + turn);
   for (size_t j = 0; j + 1 < tangents.size(); ++j) {
     double half = 0.5 * (tangents[j + 1] - tangents[j]);
-    out.push_back(along(v, tangents[j] + half, c / std::cos(half) + margin));
+    push_unique(out, along(v, tangents[j] + half, c / std::cos(half) + margin));
   }
 }
 
@@ -79,14 +89,6 @@ std::vector<Corner> corners(const std::vector<Point>& poly, double c, double mar
   return out;
 }
 
-void push_unique(std::vector<Point>& ring, const Point& p) {
-  if (ring.empty() || ring.back() != p) ring.push_back(p);
-}
-
-void close_ring(std::vector<Point>& ring) {
-  while (ring.size() > 1 && ring.front() == ring.back()) ring.pop_back();
-}
-
 // Convex obstacles (points and segments included) need no Boolean operation: the offset chain
 // is itself the region.
 std::vector<Region> convex_region(const std::vector<Point>& poly, double c, double max_arc,
@@ -96,7 +98,8 @@ std::vector<Region> convex_region(const std::vector<Point>& poly, double c, doub
     int k = std::max(3, static_cast<int>(std::ceil(2 * kPi / max_arc - 1e-12)));
     double half = kPi / k;
     for (int j = 0; j < k; ++j)
-      r.outer.push_back(along(poly[0], 2 * half * j, c / std::cos(half) + margin));
+      push_unique(r.outer, along(poly[0], 2 * half * j, c / std::cos(half) + margin));
+    close_ring(r.outer);
     return {r};
   }
   auto ks = corners(poly, c, margin);

@@ -124,9 +124,12 @@ TEST(MeshSearch, AgreesWithTheGraphOnDegenerateScenes) {
 #else
   std::uint64_t seeds = 400;
 #endif
-  // A longer run: NANOPLAN_MESH_SEEDS=100000 tests/mesh_search_test.
+  // A longer run: NANOPLAN_MESH_SEEDS=100000 tests/mesh_search_test (NANOPLAN_MESH_FIRST=k
+  // starts at seed k).
+  std::uint64_t first = 1;
   if (const char* env = std::getenv("NANOPLAN_MESH_SEEDS")) seeds = std::strtoull(env, nullptr, 10);
-  for (std::uint64_t seed = 1; seed <= seeds; ++seed)
+  if (const char* env = std::getenv("NANOPLAN_MESH_FIRST")) first = std::strtoull(env, nullptr, 10);
+  for (std::uint64_t seed = first; seed < first + seeds; ++seed)
     compare(degenerate_scene(seed), rng, tally, "degenerate " + std::to_string(seed));
   std::printf(
       "%d scenes with a mesh, %d searches answered by the graph, %d of %d reached, %d "
