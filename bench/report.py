@@ -71,7 +71,7 @@ if under10:
         f"{layout} {max(n for n, l in under10 if l == layout)}" for layout in sorted({l for _, l in under10})) + ".")
 lines += ["", "## Geometry stage (Google Benchmark)", "", "| benchmark | time (ms) | counters |", "|---|---|---|"]
 for b in load("geometry.json"):
-    extra = ", ".join(f"{k}={v:.0f}" for k, v in b.items() if k in ("nodes", "edges", "items_per_second"))
+    extra = ", ".join(f"{k}={v:.0f}" for k, v in b.items() if k in ("nodes", "edges", "fallbacks", "items_per_second"))
     lines.append(f"| {b['name']} | {b['real_time']:.1f} | {extra} |")
 lines += ["", "## Assignment: nanoplan against scipy.optimize.linear_sum_assignment", "",
           "Same instances (bench/instances.cpp), median of three solves each, the solver call alone; "
