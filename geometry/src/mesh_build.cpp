@@ -165,12 +165,15 @@ bool classify(const Cdt& cdt, const CSpace& cs, Mesh& m) {
   return certain;
 }
 
-// Corners are the reduced visibility graph's nodes: free convex region vertices.
-void mark_corners(const CSpace& cs, const std::vector<std::vector<Vh>>& ring_handles, Mesh& m) {
+// Corners: every vertex a blocked face touches (Polyanya's corners), the graph's nodes among them.
+// Which of them a path may bend around is decided per arrival by the taut-side rule of the
+// search; a region vertex that the ring's own orientation calls straight or reflex can still be
+// where the free space bends once other regions and rounding have had their say.
+void mark_corners(const Cdt& cdt, Mesh& m) {
   m.corner.assign(m.pts.size(), 0);
-  for_each_convex_free_vertex(cs, [&](int r, size_t i, const Point&, const Point&, const Point&) {
-    m.corner[ring_handles[r][i]->info()] = 1;
-  });
+  for (auto h = cdt.finite_faces_begin(); h != cdt.finite_faces_end(); ++h)
+    if (!m.free[h->info()])
+      for (int k = 0; k < 3; ++k) m.corner[h->vertex(k)->info()] = 1;
 }
 
 // Constrained edges with a blocked face on both sides whose closed segment is free: the shared
@@ -245,7 +248,7 @@ Mesh build_mesh(const CSpace& cs) {
     for (auto& row : m.fn)
       for (int& g : row)
         if (g >= 0 && !m.free[g]) g = -1;
-    mark_corners(cs, handles, m);
+    mark_corners(cdt, m);
     find_pinches(cdt, cs, m);
     build_fans(cdt, m);
     m.usable = certain;
