@@ -153,19 +153,39 @@ bool CSpace::Impl::point_strictly_inside(const Point& p, int region) const {
   // Crossing parity of a rightward ray, half-open rule on the vertices; a point on any edge
   // is on the boundary and so not strictly inside.
   bool inside = false;
-  for (std::uint32_t ring : region_rings[region]) {
-    const Ring& rg = rings[ring];
-    for (std::uint32_t g = rg.begin; g < rg.begin + rg.count; ++g) {
-      const Point &a = pts[g], &c = pts[next(g)];
-      int o = orient(a, c, p);
-      if (o == 0 && in_box(a, c, p)) return false;
-      if ((a.y > p.y) != (c.y > p.y)) {
-        // The edge straddles the ray's line: p is left of the upward edge iff crossing right.
-        bool upward = c.y > a.y;
-        if ((upward && o > 0) || (!upward && o < 0)) inside = !inside;
-      }
+  auto visit = [&](std::uint32_t g) {
+    const Point &a = pts[g], &c = pts[next(g)];
+    const int o = orient(a, c, p);
+    if (o == 0 && in_box(a, c, p)) return false;
+    if ((a.y > p.y) != (c.y > p.y)) {
+      // The edge straddles the ray's line: p is left of the upward edge iff crossing right.
+      const bool upward = c.y > a.y;
+      if ((upward && o > 0) || (!upward && o < 0)) inside = !inside;
     }
+    return true;
+  };
+  std::uint32_t edges = 0;
+  for (std::uint32_t ring : region_rings[region]) edges += rings[ring].count;
+  if (edges <= 64) {
+    for (std::uint32_t ring : region_rings[region])
+      for (std::uint32_t g = rings[ring].begin; g < rings[ring].begin + rings[ring].count; ++g)
+        if (!visit(g)) return false;
+    return inside;
   }
+  // A large region: only the edges binned in the cells of p's row, from p's cell to the box's
+  // right end, can meet the ray (an edge crossing it at x holds that point in its box) or hold p.
+  thread_local std::vector<std::uint32_t> stamp;
+  thread_local std::uint32_t epoch = 0;
+  if (stamp.size() < pts.size()) stamp.assign(pts.size(), 0), epoch = 0;
+  if (++epoch == 0) std::fill(stamp.begin(), stamp.end(), 0), epoch = 1;
+  const size_t row = static_cast<size_t>(cell_y(p.y)) * nx;
+  for (int cx = cell_x(p.x), end = cell_x(b.max.x); cx <= end; ++cx)
+    for (std::uint32_t k = edge_cell_start[row + cx]; k < edge_cell_start[row + cx + 1]; ++k) {
+      const std::uint32_t g = edge_cell_items[k];
+      if (stamp[g] == epoch || rings[ring_of[g]].region != region) continue;
+      stamp[g] = epoch;
+      if (!visit(g)) return false;
+    }
   return inside;
 }
 

@@ -71,6 +71,70 @@ TEST(Oracle, IndexedQueryAgreesWithBruteForceOnAdversarialSegments) {
   }
 }
 
+namespace {
+// Exact point-in-region by crossing parity over every ring, with GMP rationals: strictly inside
+// (on an edge counts as outside, as in the contract).
+int exact_orient(const Point& a, const Point& b, const Point& c) {
+  const mpq_class d = (mpq_class(b.x) - a.x) * (mpq_class(c.y) - a.y) -
+                      (mpq_class(b.y) - a.y) * (mpq_class(c.x) - a.x);
+  return sgn(d);
+}
+bool exactly_free(const CSpace& cs, const Point& p) {
+  for (const Region& r : cs.regions()) {
+    double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+    for (const Point& v : r.outer)
+      x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x),
+      y1 = std::max(y1, v.y);
+    if (p.x < x0 || p.x > x1 || p.y < y0 || p.y > y1) continue;  // outside its box: not inside
+    bool inside = false;
+    std::vector<const std::vector<Point>*> rings{&r.outer};
+    for (const auto& h : r.holes) rings.push_back(&h);
+    for (const auto* ring : rings)
+      for (size_t i = 0; i < ring->size(); ++i) {
+        const Point &a = (*ring)[i], &c = (*ring)[(i + 1) % ring->size()];
+        const int o = exact_orient(a, c, p);
+        if (o == 0 && std::min(a.x, c.x) <= p.x && p.x <= std::max(a.x, c.x) &&
+            std::min(a.y, c.y) <= p.y && p.y <= std::max(a.y, c.y))
+          return true;  // on the boundary: free
+        if ((a.y > p.y) != (c.y > p.y) && ((c.y > a.y && o > 0) || (c.y < a.y && o < 0)))
+          inside = !inside;
+      }
+    if (inside) return false;
+  }
+  return true;
+}
+}  // namespace
+
+// The point query, which walks a large region's grid row instead of its whole ring, against
+// exact parity over every ring: random points, region vertices and edge midpoints.
+TEST(Oracle, PointQueryAgreesWithExactParityOnLargeRegions) {
+  Scene s = scene("cups", 10, 8, 4);
+  s.obstacles.push_back(Obstacle{"dot", 7, {{300, 300}}});
+  CSpaceOptions co;
+  co.max_arc_angle_deg = 1;  // hundreds of edges per region: the grid path
+  const CSpace cs(obstacle_shapes(s), co);
+  size_t largest = 0;
+  std::vector<Point> special;
+  for (const Region& r : cs.regions()) {
+    largest = std::max(largest, r.outer.size());
+    for (size_t i = 0; i < r.outer.size(); ++i) {
+      const Point &a = r.outer[i], &b = r.outer[(i + 1) % r.outer.size()];
+      special.push_back(a), special.push_back(Point{(a.x + b.x) / 2, (a.y + b.y) / 2});
+    }
+  }
+  ASSERT_GT(largest, 200u);
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(-50, 900);
+  int inside = 0;
+  for (int i = 0; i < 6000; ++i) {
+    const Point p = i % 2 ? Point{u(rng), u(rng)} : special[rng() % special.size()];
+    const bool free = cs.point_is_free(p);
+    ASSERT_EQ(free, exactly_free(cs, p)) << p.x << "," << p.y;
+    inside += !free;
+  }
+  EXPECT_GT(inside, 300);
+}
+
 TEST(Oracle, ReducedVisibilityGraphFindsTheNaiveShortestPaths) {
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     Scene s = scene(seed % 2 ? "uniform" : "cups", 6, 6, seed);
