@@ -7,12 +7,16 @@
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Spatial_sort_traits_adapter_2.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/property_map.h>
+#include <CGAL/spatial_sort.h>
 
 #include <algorithm>
 #include <cmath>
 #include <mutex>
+#include <numeric>
 
 namespace nanoplan::geometry {
 namespace {
@@ -56,18 +60,34 @@ struct MeshLocator {
 
 namespace {
 
-void insert_ring(Cdt& cdt, const std::vector<Point>& ring, std::vector<Vh>& handles) {
-  handles.clear();
+// Every vertex of every ring first, in spatial order with the last vertex as the hint (ring
+// order along a finely divided arc makes each insertion flip across the whole arc), then every
+// ring edge as a constraint.
+void insert_rings(Cdt& cdt, const std::vector<const std::vector<Point>*>& rings,
+                  std::vector<std::vector<Vh>>& handles) {
+  std::vector<K::Point_2> points;
+  std::vector<std::pair<size_t, size_t>> owner;  // (ring, index) of each point
+  for (size_t r = 0; r < rings.size(); ++r)
+    for (size_t i = 0; i < rings[r]->size(); ++i)
+      points.emplace_back((*rings[r])[i].x, (*rings[r])[i].y), owner.push_back({r, i});
+  std::vector<std::size_t> order(points.size());
+  std::iota(order.begin(), order.end(), 0);
+  using Traits =
+      CGAL::Spatial_sort_traits_adapter_2<K, CGAL::Pointer_property_map<K::Point_2>::type>;
+  CGAL::spatial_sort(order.begin(), order.end(), Traits(CGAL::make_property_map(points)));
+  handles.assign(rings.size(), {});
+  for (size_t r = 0; r < rings.size(); ++r) handles[r].resize(rings[r]->size());
   Fh hint;
-  for (const Point& p : ring) {
-    Vh v = cdt.insert(K::Point_2(p.x, p.y), hint);
+  for (std::size_t k : order) {
+    const Vh v = cdt.insert(points[k], hint);
     hint = v->face();
-    handles.push_back(v);
+    handles[owner[k].first][owner[k].second] = v;
   }
-  for (size_t i = 0; i < handles.size(); ++i) {
-    Vh a = handles[i], b = handles[(i + 1) % handles.size()];
-    if (a != b) cdt.insert_constraint(a, b);
-  }
+  for (const auto& ring : handles)
+    for (size_t i = 0; i < ring.size(); ++i) {
+      const Vh a = ring[i], b = ring[(i + 1) % ring.size()];
+      if (a != b) cdt.insert_constraint(a, b);
+    }
 }
 
 // True when the constraint from a to b is a chain of triangulation edges lying exactly on the
@@ -232,11 +252,17 @@ Mesh build_mesh(const CSpace& cs) {
       rings.push_back(&r.outer);
       for (const auto& h : r.holes) rings.push_back(&h);
     }
-    std::vector<std::vector<Vh>> handles(rings.size());
+    const std::vector<Point> box_ring =
+        cs.workspace() ? std::vector<Point>{cs.workspace()->min,
+                                            {cs.workspace()->max.x, cs.workspace()->min.y},
+                                            cs.workspace()->max,
+                                            {cs.workspace()->min.x, cs.workspace()->max.y}}
+                       : std::vector<Point>{};
+    if (cs.workspace()) rings.push_back(&box_ring);
+    std::vector<std::vector<Vh>> handles;
+    insert_rings(cdt, rings, handles);
     std::vector<Vh> workspace;
-    for (size_t r = 0; r < rings.size(); ++r) insert_ring(cdt, *rings[r], handles[r]);
-    if (const auto& w = cs.workspace())
-      insert_ring(cdt, {w->min, {w->max.x, w->min.y}, w->max, {w->min.x, w->max.y}}, workspace);
+    if (cs.workspace()) workspace = handles.back(), handles.pop_back(), rings.pop_back();
     std::vector<Vh> inserted(workspace);
     for (const auto& h : handles) inserted.insert(inserted.end(), h.begin(), h.end());
     std::sort(inserted.begin(), inserted.end());
