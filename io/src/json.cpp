@@ -13,6 +13,7 @@
 #include <limits>
 #include <set>
 #include <sstream>
+#include <string_view>
 #include <unordered_set>
 
 namespace nanoplan::io {
@@ -213,7 +214,8 @@ std::string format_number(double v) {
 
 template <class Item>
 void check_unique_ids(const Reader& r, const std::vector<Item>& items, const std::string& field) {
-  std::unordered_set<std::string> seen;
+  std::unordered_set<std::string_view> seen;  // views of the items' own ids: no copies
+  seen.reserve(items.size());
   for (size_t i = 0; i < items.size(); ++i)
     if (!seen.insert(items[i].id).second)
       r.fail(Reader::index(field, i) + ".id", "duplicate id \"" + items[i].id + "\"");
@@ -259,15 +261,23 @@ void read_objects_and_destinations(const Reader& r, const json& doc, Scene& s) {
   };
   auto read_placed = [&](const char* field, auto& out) {
     const json& a = r.array(r.require(doc, "", field), field);
+    out.reserve(a.size());
+    // Field paths are built in reused buffers: a million objects must not cost four million
+    // string allocations for messages that are almost never printed.
+    std::string p, leaf;
+    auto at_leaf = [&](const char* name) -> const std::string& {
+      return leaf.assign(p).append(name);
+    };
     for (size_t i = 0; i < a.size(); ++i) {
-      std::string p = Reader::index(field, i);
+      p.assign(field).append("[").append(std::to_string(i)).append("]");
       r.expect_object(a[i], p, {"id", "at", "type"});
       typename std::decay_t<decltype(out)>::value_type item;
-      item.id = r.string(r.require(a[i], p, "id"), p + ".id");
-      item.at = r.point(r.require(a[i], p, "at"), p + ".at");
-      if (auto t = a[i].find("type"); t != a[i].end()) item.type = r.string(*t, p + ".type");
-      if (!type_known(item.type)) r.fail(p + ".type", "type \"" + item.type + "\" is not declared");
-      out.push_back(item);
+      item.id = r.string(r.require(a[i], p, "id"), at_leaf(".id"));
+      item.at = r.point(r.require(a[i], p, "at"), at_leaf(".at"));
+      if (auto t = a[i].find("type"); t != a[i].end()) item.type = r.string(*t, at_leaf(".type"));
+      if (!type_known(item.type))
+        r.fail(at_leaf(".type"), "type \"" + item.type + "\" is not declared");
+      out.push_back(std::move(item));
     }
   };
   read_placed("objects", s.objects);
@@ -413,9 +423,20 @@ Scene parse_scene(const std::string& text, const std::string& file) {
 std::string read_text_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  // One read into a buffer of the file's size (a stream copy doubles a large file several
+  // times); a pipe, which has no size, is read as a stream.
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in ? static_cast<std::streamoff>(in.tellg()) : -1;
+  if (size < 0) {
+    in.clear();
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+  in.seekg(0);
+  std::string text(static_cast<size_t>(size), '\0');
+  if (!in.read(text.data(), size)) throw InputError(path, "", "cannot read file");
+  return text;
 }
 
 Scene read_scene_file(const std::string& path) {
