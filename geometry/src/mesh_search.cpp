@@ -326,7 +326,21 @@ class Search {
 
 MeshAnswer mesh_shortest_paths(const Mesh& mesh, const Point& source,
                                const std::vector<Point>& targets, std::size_t max_targets) {
-  return Search(mesh, source, targets).run(max_targets);
+  // A few targets, all wanted: one guided search each (A* toward its target explores a sliver of
+  // what one unguided search to all of them does around finely divided arcs).
+  constexpr std::size_t kSeparately = 8;
+  if (targets.size() < 2 || targets.size() > kSeparately || max_targets < targets.size())
+    return Search(mesh, source, targets).run(max_targets);
+  MeshAnswer all;
+  all.paths.resize(targets.size());
+  for (size_t t = 0; t < targets.size() && all.complete; ++t) {
+    const std::vector<Point> one{targets[t]};
+    MeshAnswer a = Search(mesh, source, one).run(1);
+    all.complete = a.complete, all.cones += a.cones, all.roots += a.roots;
+    if (a.paths[0])
+      all.paths[t] = FoundPath{static_cast<int>(t), a.paths[0]->path, a.paths[0]->length};
+  }
+  return all;
 }
 
 }  // namespace nanoplan::geometry

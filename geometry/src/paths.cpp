@@ -71,8 +71,8 @@ std::vector<std::optional<FoundPath>> VisibilityGraph::shortest_paths(
   const Impl& g = *impl_;
   if (g.mesh.usable && g.cspace->point_is_free(source)) {
     MeshAnswer a = mesh_shortest_paths(g.mesh, source, targets, max_targets);
-    // Where crossing constraints added rounded vertices, every path is checked exactly.
-    // there a way may also have been closed off, so a free target not reached is searched again.
+    // Where crossing constraints added rounded vertices, every path is checked exactly, and as a
+    // way may have been closed off there, a free target not reached is searched again.
     bool certified = a.complete;
     std::size_t reached = 0, free_unreached = 0;
     for (size_t k = 0; certified && !g.mesh.exact && k < a.paths.size(); ++k) {

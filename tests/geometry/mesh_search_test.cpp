@@ -65,9 +65,15 @@ void compare(const Scene& s, std::mt19937_64& rng, Tally& tally, const std::stri
   const CSpace cs = cspace_of(s);
   const VisibilityGraph g(cs);
   tally.meshes += g.has_mesh();
-  const std::vector<Point> pts = query_points(s, cs, rng);
-  for (int k = 0; k < 3 && !pts.empty(); ++k) {
-    const Point src = pts[rng() % pts.size()];
+  const std::vector<Point> query = query_points(s, cs, rng);
+  const std::vector<Point>& all = query;
+  for (int k = 0; k < 4 && !all.empty(); ++k) {
+    const Point src = all[rng() % all.size()];
+    // The last round asks for five targets: one guided search per target instead of one
+    // search to all of them.
+    const std::vector<Point> pts =
+        k < 3 ? all
+              : std::vector<Point>(all.begin(), all.begin() + std::min<size_t>(5, all.size()));
     const auto fast = g.shortest_paths(src, pts);
     const auto slow = g.shortest_paths_by_graph(src, pts);
     for (size_t t = 0; t < pts.size(); ++t) {
