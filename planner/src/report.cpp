@@ -3,6 +3,7 @@
 #include <nanoplan/model/names.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <sstream>
 
@@ -76,6 +77,30 @@ struct ByName {
   }
 };
 
+// For crowded destinations: the first one's nearest neighbour, their spacing and the
+// interference distance it is compared with, so that a lattice finer than the interference says
+// so with both numbers.
+std::string crowding(const Scene& s, const std::string& id) {
+  size_t d = 0;
+  while (d < s.destinations.size() && s.destinations[d].id != id) ++d;
+  if (d == s.destinations.size()) return "";
+  const Destination& a = s.destinations[d];
+  size_t best = d;
+  double gap = INFINITY;
+  for (size_t e = 0; e < s.destinations.size(); ++e) {
+    const double g = std::hypot(s.destinations[e].at.x - a.at.x, s.destinations[e].at.y - a.at.y);
+    if (e != d && g < gap) gap = g, best = e;
+  }
+  if (best == d) return "";
+  const Destination& b = s.destinations[best];
+  const double limit =
+      std::max(interference_distance(s, a.type, b.type), interference_distance(s, b.type, a.type));
+  std::ostringstream m;
+  m << " (" << a.id << " and " << b.id << " are " << gap << " apart; the interference distance is "
+    << limit << ")";
+  return m.str();
+}
+
 std::string message(const Scene& s, const std::map<Reason, std::vector<std::string>, ByName>& by,
                     const SequenceResult& seq) {
   static const std::map<Reason, std::string> kWhy{
@@ -93,6 +118,7 @@ std::string message(const Scene& s, const std::map<Reason, std::vector<std::stri
     for (size_t k = 0; k < ids.size() && k < 8; ++k) m << (k ? ", " : "") << ids[k];
     if (ids.size() > 8) m << ", ...";
     m << " " << kWhy.at(why);
+    if (why == Reason::Crowded) m << crowding(s, ids[0]);
     first = false;
   }
   if (!seq.ok) {

@@ -138,6 +138,13 @@ TEST(Planner, CrowdedDestinationsAndStuckObjects) {
   Scene s = load("crowded-stuck-infeasible.json");
   Plan p = plan_scene(s);
   EXPECT_EQ(reason(p, "d1"), "crowded");
+  // The message compares the spacing with the interference distance, both numbers given.
+  std::ostringstream both;
+  both << "are "
+       << std::hypot(s.destinations[1].at.x - s.destinations[0].at.x,
+                     s.destinations[1].at.y - s.destinations[0].at.y)
+       << " apart; the interference distance is " << 2 * s.object_radius;
+  EXPECT_NE(p.message.find(both.str()), std::string::npos) << p.message;
   EXPECT_EQ(p.stuck, (std::vector<std::string>{"stuck"}));
   for (const auto& st : p.steps) EXPECT_NE(st.object, "stuck");
   expect_valid(s, p, "crowded");
