@@ -127,13 +127,22 @@ int main(int argc, char** argv) {
   generate->add_option("--destinations", go.destinations,
                        "Number of destinations (default: as many as objects)");
   generate->add_option("--obstacles", go.obstacles, "Number of obstacles (default: the layout's)");
-  generate->add_option("--layout", go.layout, "uniform, lattice, cups, corridor, wires or discs");
+  generate->add_option("--layout", go.layout,
+                       "uniform, lattice, cups, corridor, wires, discs, array or degenerate");
   generate->add_option("--seed", go.seed, "Random seed");
   generate->add_option("--size", go.size, "Side of the square scene (default: from the counts)");
   generate->add_option("--radius", go.radius, "Object radius");
   generate->add_option("--clearance-min", go.clearance_min, "Smallest obstacle clearance");
   generate->add_option("--clearance-max", go.clearance_max, "Largest obstacle clearance");
   generate->add_option("--density", go.density, "discs layout: fraction of the workspace covered");
+  generate->add_option("--grid", go.grid, "array layout: traps per side (30)");
+  generate->add_option("--load", go.load, "array layout: probability a trap holds an atom (0.5)");
+  generate->add_option(
+      "--block", go.block,
+      "array layout: side of the centred target block (0: 10 % more atoms than sites)");
+  generate->add_option("--spacing", go.spacing, "array layout: trap spacing (0: four radii)");
+  generate->add_option("--interference", go.interference,
+                       "array layout: interference distance (0: the spacing)");
   generate->add_option("-o,--output", layout_out, "Scene JSON to write (default: standard output)");
 
   std::string matrix;

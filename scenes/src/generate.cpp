@@ -157,6 +157,30 @@ void lattice_layout(Builder& b, const GenerateOptions& o) {
   b.scatter(true, n, geometry::Box{{0, 0}, {size, size}}, gap, obj_taken);
 }
 
+// The defect-free-array problem: a square grid of traps, each loaded with probability `load`
+// (objects exactly on trap sites), the centred `block` x `block` sites as destinations, no
+// obstacles, the interference distance a given fraction of the spacing (default: neighbours
+// touch). Destinations are numbered row by row, objects in trap order.
+void array_layout(Builder& b, const GenerateOptions& o) {
+  const int n = o.grid;
+  const double pitch = o.spacing > 0 ? o.spacing : 4 * o.radius;
+  int block = o.block;
+  if (block <= 0)  // the largest block with 10 % more atoms expected than sites
+    block = static_cast<int>(std::floor(std::sqrt(o.load * n * n / 1.1)));
+  block = std::clamp(block, 1, n);
+  const int first = (n - block) / 2;
+  b.s.interference = o.interference > 0 ? o.interference : pitch;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      if (b.rng.uniform() < o.load)
+        b.s.objects.push_back(Object{"a" + std::to_string(b.s.objects.size()),
+                                     snap(Point{i * pitch, j * pitch}), "default"});
+  for (int i = first; i < first + block; ++i)
+    for (int j = first; j < first + block; ++j)
+      b.s.destinations.push_back(Destination{"s" + std::to_string(b.s.destinations.size()),
+                                             snap(Point{i * pitch, j * pitch}), "default"});
+}
+
 // Concave cups with objects hidden inside; destinations behind them.
 void cups_layout(Builder& b, const GenerateOptions& o) {
   const int n = o.objects, d = o.destinations < 0 ? o.objects : o.destinations;
@@ -272,6 +296,7 @@ const std::pair<const char*, Layout> kLayouts[] = {
     {"corridor", corridor_layout},
     {"wires", wires_layout},
     {"discs", discs_layout},
+    {"array", array_layout},
     {"degenerate", [](Builder& b, const GenerateOptions& o) { b.s = degenerate_scene(o.seed); }}};
 
 void check(const GenerateOptions& o) {
@@ -286,6 +311,13 @@ void check(const GenerateOptions& o) {
     throw InputError("", "--clearance-min", "needs 0 < clearance-min <= clearance-max");
   if (!(o.density >= 0.01 && o.density <= 0.45))
     throw InputError("", "--density", "must be in [0.01, 0.45]");
+  if (o.grid < 1 || o.grid > 1000) throw InputError("", "--grid", "must be in [1, 1000]");
+  if (!(o.load >= 0 && o.load <= 1)) throw InputError("", "--load", "must be in [0, 1]");
+  if (o.block < 0 || o.block > o.grid) throw InputError("", "--block", "must be in [0, grid]");
+  if (!(o.spacing >= 0 && o.spacing <= 1e12))
+    throw InputError("", "--spacing", "must be in [0, 1e12] (0: four radii)");
+  if (!(o.interference >= 0 && o.interference <= 1e12))
+    throw InputError("", "--interference", "must be in [0, 1e12] (0: the spacing)");
 }
 
 }  // namespace
@@ -300,7 +332,7 @@ Scene generate_scene(const GenerateOptions& o) {
     }
   throw InputError("", "--layout",
                    "unknown layout \"" + o.layout +
-                       "\" (uniform, lattice, cups, corridor, wires, discs, degenerate)");
+                       "\" (uniform, lattice, cups, corridor, wires, discs, array, degenerate)");
 }
 
 }  // namespace nanoplan

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <sstream>
 
 using namespace nanoplan;
@@ -416,4 +417,42 @@ TEST(Planner, PushCostSurvivesQuarterTurnsMirrorsAndDyadicTranslations) {
     }
   }
   EXPECT_EQ(compared, 12);
+}
+
+// `generate --layout array`: every atom on a trap site, about `load` of the traps filled, the
+// centred block as destinations with 10 % more atoms expected than sites, neighbours touching by
+// default; reproducible; and every plan of the family passes the verifier, whatever its status.
+TEST(Planner, ArrayLayoutIsTheTrapGridFamilyAndItsPlansVerify) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed)
+    for (double load : {0.5, 0.7}) {
+      GenerateOptions g = default_generate_options();
+      g.layout = "array", g.grid = 12, g.load = load, g.seed = seed;
+      const Scene s = generate_scene(g);
+      const double pitch = 4 * g.radius, traps = double(g.grid) * g.grid;
+      const double sigma = std::sqrt(traps * load * (1 - load));
+      EXPECT_NEAR(double(s.objects.size()), load * traps, 5 * sigma);
+      std::set<std::pair<double, double>> sites;
+      for (const Object& o : s.objects) {
+        const double i = o.at.x / pitch, j = o.at.y / pitch;
+        EXPECT_EQ(i, std::round(i));
+        EXPECT_EQ(j, std::round(j));
+        EXPECT_TRUE(i >= 0 && i < g.grid && j >= 0 && j < g.grid);
+        EXPECT_TRUE(sites.insert({o.at.x, o.at.y}).second) << "two atoms in one trap";
+      }
+      const double block = std::sqrt(double(s.destinations.size()));
+      ASSERT_EQ(block, std::round(block));
+      EXPECT_GE(load * traps, 1.1 * block * block);
+      EXPECT_LT(load * traps, 1.1 * (block + 1) * (block + 1));
+      double cx = 0, cy = 0;
+      for (const Destination& d : s.destinations) cx += d.at.x, cy += d.at.y;
+      const double centre = (g.grid - 1) * pitch / 2, n = double(s.destinations.size());
+      EXPECT_LE(std::fabs(cx / n - centre), pitch / 2 + 1e-9);
+      EXPECT_LE(std::fabs(cy / n - centre), pitch / 2 + 1e-9);
+      ASSERT_TRUE(s.interference.has_value());
+      EXPECT_EQ(*s.interference, pitch);
+      const Scene again = generate_scene(g);
+      ASSERT_EQ(again.objects.size(), s.objects.size());
+      for (size_t k = 0; k < s.objects.size(); ++k) EXPECT_EQ(again.objects[k].at, s.objects[k].at);
+      expect_valid(s, plan_scene(s), "array seed " + std::to_string(seed));
+    }
 }

@@ -10,7 +10,7 @@ namespace nanoplan {
 
 /// Parameters of a generated scene, at their documented defaults.
 struct GenerateOptions {
-  std::string layout = "uniform";  ///< uniform, lattice, cups, corridor, wires or discs
+  std::string layout = "uniform";  ///< uniform, lattice, cups, corridor, wires, discs or array
   int objects = 50;                ///< number of objects
   int destinations = -1;           ///< number of destinations (-1: as many as objects)
   int obstacles = -1;              ///< number of obstacles (-1: the layout's default)
@@ -20,6 +20,12 @@ struct GenerateOptions {
   double clearance_min = 2.0;      ///< smallest obstacle clearance
   double clearance_max = 5.0;      ///< largest obstacle clearance
   double density = 0.2;            ///< discs layout: fraction of the workspace the discs cover
+  int grid = 30;                   ///< array layout: traps per side of the square trap grid
+  double load = 0.5;               ///< array layout: probability that a trap holds an atom
+  int block = 0;  ///< array layout: side of the centred target block (0: the largest with 10 % more
+                  ///< atoms expected than sites)
+  double spacing = 0;       ///< array layout: trap spacing (0: four object radii)
+  double interference = 0;  ///< array layout: the scene's interference distance (0: the spacing)
 };
 
 /// The documented defaults: uniform, 50 objects and destinations, 10 obstacles, seed 1.
