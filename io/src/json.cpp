@@ -392,9 +392,10 @@ void check_destination_spacing(const Reader& r, const Scene& s) {
 Scene parse_scene(const std::string& text, const std::string& file) {
   Reader r(file);
   json doc = parse_strict(text, file);
-  r.expect_object(doc, "",
-                  {"format", "units", "object_radius", "interference", "types", "objects",
-                   "destinations", "obstacles", "robot", "workspace", "options"});
+  r.expect_object(
+      doc, "",
+      {"format", "units", "object_radius", "interference", "placement_tolerance", "types",
+       "objects", "destinations", "obstacles", "robot", "workspace", "options"});
   Scene s;
   if (auto it = doc.find("format"); it != doc.end()) {
     if (r.string(*it, "format") != "nanoplan-scene/1")
@@ -409,6 +410,10 @@ Scene parse_scene(const std::string& text, const std::string& file) {
     double v = r.number(*it, "interference");
     if (v < 0) r.fail("interference", "must be >= 0");
     s.interference = v;
+  }
+  if (auto it = doc.find("placement_tolerance"); it != doc.end()) {
+    s.placement_tolerance = r.number(*it, "placement_tolerance");
+    if (s.placement_tolerance < 0) r.fail("placement_tolerance", "must be >= 0");
   }
   read_types(r, doc, s);
   read_objects_and_destinations(r, doc, s);
@@ -476,6 +481,7 @@ std::string write_scene(const Scene& s) {
   doc["units"] = s.units;
   doc["object_radius"] = s.object_radius;
   if (s.interference) doc["interference"] = *s.interference;
+  if (s.placement_tolerance > 0) doc["placement_tolerance"] = s.placement_tolerance;
   if (!s.types.empty()) {
     json t = json::array();
     for (const auto& ty : s.types) t.push_back({{"name", ty.name}, {"radius", ty.radius}});

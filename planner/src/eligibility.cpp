@@ -2,11 +2,38 @@
 
 #include "resting_index.hpp"
 
+#include <cmath>
 #include <map>
 
 namespace nanoplan::pipeline {
 
 namespace {
+
+// With a placement tolerance, a destination still empty takes the nearest free object of its
+// type closer than the tolerance (the exact test decides; distances in doubles only choose).
+void place_objects_within_tolerance(const Scene& s, Eligibility& out) {
+  std::vector<char> taken(s.objects.size(), 0);
+  for (int o : out.placed)
+    if (o >= 0) taken[o] = 1;
+  PointIndex objects;
+  for (size_t i = 0; i < s.objects.size(); ++i) objects.add(s.objects[i].at, static_cast<int>(i));
+  objects.finish();
+  const double tol = s.placement_tolerance;
+  for (size_t d = 0; d < s.destinations.size(); ++d) {
+    if (out.placed[d] >= 0) continue;
+    const Destination& dest = s.destinations[d];
+    int best = -1;
+    double best_d = INFINITY;
+    objects.near(Box{dest.at, dest.at}, tol, [&](int i) {
+      const Object& o = s.objects[i];
+      if (taken[i] || out.stuck[i] || o.type != dest.type) return;
+      if (!geometry::closer_than(o.at, {dest.at}, tol)) return;
+      const double g = std::hypot(o.at.x - dest.at.x, o.at.y - dest.at.y);
+      if (g < best_d || (g == best_d && i < best)) best_d = g, best = i;
+    });
+    if (best >= 0) out.placed[d] = best, taken[best] = 1;
+  }
+}
 
 // An object exactly on a destination of its type fills it where it is: pushing it there would be
 // a zero-length step, and pushing another there would leave two. The lowest index wins a tie.
@@ -22,6 +49,7 @@ void place_objects_already_there(const Scene& s, Eligibility& out) {
     if (out.placed[d] < 0 && s.destinations[d].type == s.objects[i].type)
       out.placed[d] = static_cast<int>(i);
   }
+  if (s.placement_tolerance > 0) place_objects_within_tolerance(s, out);
 }
 
 }  // namespace

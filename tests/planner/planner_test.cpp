@@ -456,3 +456,30 @@ TEST(Planner, ArrayLayoutIsTheTrapGridFamilyAndItsPlansVerify) {
       expect_valid(s, plan_scene(s), "array seed " + std::to_string(seed));
     }
 }
+
+// `placement_tolerance`: an object closer than it to a destination of its type stays and fills
+// it (no step, the verifier agrees); without it the same object is pushed; a plan that leaves it
+// there is invalid once the tolerance is gone; the field reads and writes back.
+TEST(Planner, PlacementToleranceKeepsNearlyPlacedObjects) {
+  Scene s;
+  s.objects = {{"near", {10.3, 0}, "default"}, {"far", {40, 30}, "default"}};
+  s.destinations = {{"d0", {10, 0}, "default"}, {"d1", {60, 30}, "default"}};
+  const Plan exact = plan_scene(s);
+  ASSERT_EQ(exact.status, PlanStatus::Ok);
+  EXPECT_EQ(exact.steps.size(), 2u);  // both pushed: 0.3 is not 0
+  s.placement_tolerance = 0.5;
+  const Plan tolerant = plan_scene(s);
+  ASSERT_EQ(tolerant.status, PlanStatus::Ok) << tolerant.message;
+  ASSERT_EQ(tolerant.steps.size(), 1u);
+  EXPECT_EQ(tolerant.steps[0].object, "far");
+  expect_valid(s, tolerant, "tolerant");
+  Scene strict = s;
+  strict.placement_tolerance = 0.3;  // closer than 0.3 is required: 0.3 away does not count
+  EXPECT_FALSE(verify::verify_plan(strict, tolerant).valid);
+  EXPECT_EQ(plan_scene(strict).steps.size(), 2u);
+  const Scene back = io::parse_scene(io::write_scene(s), "round trip");
+  EXPECT_EQ(back.placement_tolerance, s.placement_tolerance);
+  EXPECT_THROW(io::parse_scene(R"({"objects": [], "destinations": [], "placement_tolerance": -1})",
+                               "negative"),
+               InputError);
+}

@@ -456,6 +456,12 @@ class Replay {
       } else if (auto it = final_at.find({d.at.x, d.at.y}); it != final_at.end()) {
         for (size_t i : it->second) ++count, typed += scene_.objects[i].type == d.type;
       }
+      if (count == 0 && scene_.placement_tolerance > 0) {
+        // The scene's placement tolerance: an object of its type closer than that fills it.
+        size_t near = 0;
+        for (size_t i : within_placement_tolerance(d.at)) near += scene_.objects[i].type == d.type;
+        if (near > 0) continue;
+      }
       if (count == 0)
         violation("destination " + d.id + " is left empty");
       else if (count > 1)
@@ -463,6 +469,27 @@ class Replay {
       else if (typed == 0)
         violation("destination " + d.id + " holds an object of the wrong type");
     }
+  }
+
+  // The objects whose final position is exactly closer than the placement tolerance to `at`,
+  // found in a window of the final positions sorted by x.
+  std::vector<size_t> within_placement_tolerance(const Point& at) {
+    if (by_x_.empty()) {
+      for (size_t i = 0; i < where_.size(); ++i) by_x_.push_back(i);
+      std::sort(by_x_.begin(), by_x_.end(), [&](size_t a, size_t b) {
+        return where_[a].x < where_[b].x || (where_[a].x == where_[b].x && a < b);
+      });
+    }
+    const double t = scene_.placement_tolerance;
+    const mpq_class t2 = mpq_class(t) * t;
+    auto it = std::lower_bound(by_x_.begin(), by_x_.end(), at.x - 2 * t,
+                               [&](size_t i, double x) { return where_[i].x < x; });
+    std::vector<size_t> out;
+    for (; it != by_x_.end() && where_[*it].x <= at.x + 2 * t; ++it) {
+      const mpq_class dx = mpq_class(where_[*it].x) - at.x, dy = mpq_class(where_[*it].y) - at.y;
+      if (dx * dx + dy * dy < t2) out.push_back(*it);
+    }
+    return out;
   }
 
   const Scene& scene_;
@@ -474,6 +501,7 @@ class Replay {
   std::vector<Point> where_;
   std::vector<Obs> obstacles_;
   std::set<std::string> stuck_;
+  std::vector<size_t> by_x_;  // objects by final x, built on first use
 };
 
 }  // namespace

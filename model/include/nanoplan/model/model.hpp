@@ -99,15 +99,17 @@ using Workspace = Box;
 
 /// A whole scene (`nanoplan-scene/1`).
 struct Scene {
-  std::string units = "nm";               ///< informational length unit
-  double object_radius = 1;               ///< radius of types without their own
-  std::optional<double> interference;     ///< fixed interference distance, else contact distance
-  std::vector<ObjectType> types;          ///< declared types
-  std::vector<Object> objects;            ///< movable objects
-  std::vector<Destination> destinations;  ///< target centres
-  std::vector<Obstacle> obstacles;        ///< immovable obstacles
-  std::optional<Point> robot_start;       ///< where the tip starts
-  std::optional<Workspace> workspace;     ///< bounds of every path
+  std::string units = "nm";            ///< informational length unit
+  double object_radius = 1;            ///< radius of types without their own
+  std::optional<double> interference;  ///< fixed interference distance, else contact distance
+  double placement_tolerance =
+      0;  ///< an object closer than this to a destination of its type is placed there
+  std::vector<ObjectType> types;                       ///< declared types
+  std::vector<Object> objects;                         ///< movable objects
+  std::vector<Destination> destinations;               ///< target centres
+  std::vector<Obstacle> obstacles;                     ///< immovable obstacles
+  std::optional<Point> robot_start;                    ///< where the tip starts
+  std::optional<Workspace> workspace;                  ///< bounds of every path
   PlannerOptions options = default_planner_options();  ///< options from the scene's `options`
   std::string extra_json;  ///< the top-level `extra` object, verbatim, or empty
 };
