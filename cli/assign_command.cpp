@@ -15,7 +15,7 @@
 namespace nanoplan::cli {
 
 int run_assign(const std::string& path) {
-  matching::CostMatrix m = io::parse_matrix(io::read_text_file(path), path);
+  matching::CostMatrix m = io::parse_matrix(io::read_text_file(path), io::input_name(path));
   auto t0 = std::chrono::steady_clock::now();
   matching::Assignment a = matching::solve_assignment(m, matching::AssignmentMode::Full);
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

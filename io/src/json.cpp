@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -425,7 +426,17 @@ Scene parse_scene(const std::string& text, const std::string& file) {
   return s;
 }
 
+std::string input_name(const std::string& path) {
+  return path == "-" ? "<stdin>" : path;
+}
+
 std::string read_text_file(const std::string& path) {
+  if (path == "-") {  // standard input
+    std::ostringstream ss;
+    ss << std::cin.rdbuf();
+    if (std::cin.bad()) throw InputError(input_name(path), "", "cannot read standard input");
+    return ss.str();
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot open file");
   // One read into a buffer of the file's size (a stream copy doubles a large file several
@@ -445,10 +456,10 @@ std::string read_text_file(const std::string& path) {
 }
 
 Scene read_scene_file(const std::string& path) {
-  return parse_scene(read_text_file(path), path);
+  return parse_scene(read_text_file(path), input_name(path));
 }
 Plan read_plan_file(const std::string& path) {
-  return parse_plan(read_text_file(path), path);
+  return parse_plan(read_text_file(path), input_name(path));
 }
 
 void write_text_file_atomically(const std::string& path, const std::string& content) {

@@ -36,10 +36,10 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-Outcome run(const std::string& args) {
+Outcome run(const std::string& args, const std::string& input = "/dev/null") {
   fs::path out = scratch() / "stdout", err = scratch() / "stderr";
   std::string cmd = std::string("'") + NANOPLAN_BINARY + "' " + args + " >'" + out.string() +
-                    "' 2>'" + err.string() + "' </dev/null";
+                    "' 2>'" + err.string() + "' <'" + input + "'";
   int status = std::system(cmd.c_str());
   return Outcome{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
 }
@@ -67,6 +67,28 @@ TEST(Cli, PlanWritesAPlanThatVerifies) {
   Outcome stdout_plan = run("plan '" + data("repair.json") + "'");
   EXPECT_EQ(stdout_plan.code, 0);
   EXPECT_EQ(nanoplan::io::parse_plan(stdout_plan.out).steps.size(), 1u);
+}
+
+// `-` reads the first input file from standard input: the same plan as from the file itself,
+// a plan verified from stdin, and errors naming <stdin>.
+TEST(Cli, DashReadsTheInputFromStandardInput) {
+  const Outcome from_file = run("plan '" + data("repair.json") + "'");
+  const Outcome from_stdin = run("plan -", data("repair.json"));
+  ASSERT_EQ(from_stdin.code, 0) << from_stdin.err;
+  const auto a = nanoplan::io::parse_plan(from_stdin.out),
+             b0 = nanoplan::io::parse_plan(from_file.out);
+  ASSERT_EQ(a.steps.size(), b0.steps.size());
+  for (size_t k = 0; k < a.steps.size(); ++k) EXPECT_EQ(a.steps[k].path, b0.steps[k].path);
+  EXPECT_EQ(a.cost.total, b0.cost.total);  // the same plan; only the timings differ
+  fs::path plan = scratch() / "stdin.plan.json";
+  std::ofstream(plan, std::ios::binary) << from_stdin.out;
+  const Outcome v = run("verify - '" + plan.string() + "'", data("repair.json"));
+  EXPECT_EQ(v.code, 0) << v.out << v.err;
+  fs::path bad = scratch() / "bad-stdin.json";
+  std::ofstream(bad, std::ios::binary) << R"({"objects": 3})";
+  const Outcome b = run("plan -", bad.string());
+  EXPECT_EQ(b.code, 1);
+  EXPECT_EQ(b.err.rfind("nanoplan: <stdin>: objects:", 0), 0u) << b.err;
 }
 
 TEST(Cli, InfeasibleExitsTwoAndStillWritesThePlan) {
