@@ -3,6 +3,7 @@
 #include "commands.hpp"
 
 #include <nanoplan/io/json.hpp>
+#include <nanoplan/io/tables.hpp>
 #include <nanoplan/model/names.hpp>
 #include <nanoplan/model/options.hpp>
 #include <nanoplan/planner/planner.hpp>
@@ -151,6 +152,29 @@ int main(int argc, char** argv) {
   assign->add_option("matrix", matrix, "First line 'rows cols', then the rows; inf = forbidden")
       ->required();
 
+  io::TableOptions to = io::default_table_options();
+  std::string objects_csv, destinations_csv, obstacles_file, scene_out;
+  double image_height = 0, interference = 0;
+  auto* table = app.add_subcommand(
+      "scene", "Build a scene from CSV tables (Gwyddion, ImageJ) and an obstacle file");
+  table->add_option("--objects", objects_csv, "CSV of the particles (header row; '-': stdin)")
+      ->required();
+  table->add_option("--destinations", destinations_csv, "CSV of the destinations")->required();
+  table->add_option("--obstacles", obstacles_file,
+                    "JSON array of {id, clearance, polygon} or CSV rows obstacle,x,y[,clearance]");
+  table->add_option("--x", to.x_column, "Header of the x column (default x)");
+  table->add_option("--y", to.y_column, "Header of the y column (default y)");
+  table->add_option("--id", to.id_column, "Header of the id column, if any (default id)");
+  table->add_option("--type", to.type_column, "Header of the type column, if any (default type)");
+  table->add_option("--scale", to.scale, "Multiply every coordinate by this (a unit change)");
+  table->add_option("--image-height", image_height,
+                    "Image coordinates with y down: y becomes this minus y (before scaling)");
+  table->add_option("--clearance", to.clearance, "Clearance of obstacles that give none");
+  table->add_option("--radius", to.radius, "The scene's object radius");
+  table->add_option("--interference", interference, "A fixed interference distance");
+  table->add_option("--units", to.units, "The scene's unit name (default nm)");
+  table->add_option("-o,--output", scene_out, "Scene JSON to write (default: standard output)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -176,6 +200,21 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*assign) return nanoplan::cli::run_assign(matrix);
+    if (*table) {
+      if (table->count("--image-height")) to.image_height = image_height;
+      if (table->count("--interference")) to.interference = interference;
+      const Scene built = io::scene_from_tables(
+          io::read_text_file(objects_csv), io::input_name(objects_csv),
+          io::read_text_file(destinations_csv), io::input_name(destinations_csv),
+          obstacles_file.empty() ? "" : io::read_text_file(obstacles_file),
+          io::input_name(obstacles_file), to);
+      const std::string text = io::write_scene(built);
+      if (scene_out.empty())
+        std::cout << text;
+      else
+        io::write_text_file_atomically(scene_out, text);
+      return 0;
+    }
   } catch (const InputError& e) {
     std::cerr << "nanoplan: " << one_line(e.what()) << "\n";
     return 1;

@@ -2,6 +2,7 @@
 # planner, no geometry kernel.
 nanoplan_library(io SOURCES
   src/json.cpp
-  src/matrix.cpp)
+  src/matrix.cpp
+  src/tables.cpp)
 target_link_libraries(nanoplan_io PUBLIC nanoplan_model nanoplan_matching
                                   PRIVATE nlohmann_json::nlohmann_json)

@@ -91,6 +91,33 @@ TEST(Cli, DashReadsTheInputFromStandardInput) {
   EXPECT_EQ(b.err.rfind("nanoplan: <stdin>: objects:", 0), 0u) << b.err;
 }
 
+// `nanoplan scene`: CSV tables as ImageJ writes them (a row-number column, units in the headers,
+// y down) become a scene that plans and verifies; a missing column is exit 1, nothing written.
+TEST(Cli, SceneFromTablesPlansAndVerifies) {
+  const fs::path objects = scratch() / "particles.csv", sites = scratch() / "sites.csv",
+                 obstacles = scratch() / "obstacles.csv", scene = scratch() / "table.scene.json",
+                 plan = scratch() / "table.plan.json";
+  std::ofstream(objects) << " ,X (um),Y (um),Area\n1,0.1,0.9,3\n2,0.3,0.7,3\n3,0.5,0.95,4\n";
+  std::ofstream(sites) << "id;x;y\nA;0.2;0.2\nB;0.4;0.2\n";
+  std::ofstream(obstacles) << "obstacle,x,y,clearance\nw,0.25,0.45,0.01\nw,0.45,0.45\nw,0.45,0.5\n";
+  const std::string args = "scene --objects '" + objects.string() + "' --destinations '" +
+                           sites.string() + "' --obstacles '" + obstacles.string() +
+                           "' --scale 1000 --image-height 1 --radius 5 -o '" + scene.string() + "'";
+  const Outcome built = run(args);
+  ASSERT_EQ(built.code, 0) << built.err;
+  const Outcome planned = run("plan '" + scene.string() + "' -o '" + plan.string() + "'");
+  EXPECT_EQ(planned.code, 0) << planned.err;
+  const Outcome v = run("verify '" + scene.string() + "' '" + plan.string() + "'");
+  EXPECT_EQ(v.code, 0) << v.out;
+  const fs::path none = scratch() / "none.scene.json";
+  const Outcome bad = run("scene --objects '" + objects.string() + "' --destinations '" +
+                          sites.string() + "' --x XM -o '" + none.string() + "'");
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_EQ(lines(bad.err), 1) << bad.err;
+  EXPECT_NE(bad.err.find("no column named \"XM\""), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(none));
+}
+
 TEST(Cli, InfeasibleExitsTwoAndStillWritesThePlan) {
   fs::path plan = scratch() / "inf.plan.json";
   Outcome r = run("plan '" + data("enclosed-infeasible.json") + "' -o '" + plan.string() + "'");
