@@ -6,6 +6,7 @@
 #include <nanoplan/io/tables.hpp>
 #include <nanoplan/model/names.hpp>
 #include <nanoplan/model/options.hpp>
+#include <nanoplan/model/warnings.hpp>
 #include <nanoplan/planner/planner.hpp>
 #include <nanoplan/render/svg.hpp>
 #include <nanoplan/scenes/generate.hpp>
@@ -30,6 +31,8 @@ std::string one_line(std::string text) {
 int run_plan(const std::string& scene_path, const std::string& out, const std::string& svg,
              const std::map<std::string, std::string>& overrides, bool progress) {
   Scene scene = io::read_scene_file(scene_path);
+  for (const std::string& w : scene_warnings(scene))
+    std::cerr << "nanoplan: warning: " << w << "\n";
   PlannerOptions options = scene.options;
   for (const auto& [name, value] : overrides)
     set_planner_option(options, name, value, "<command line>", "--" + name);

@@ -4,5 +4,6 @@ nanoplan_library(model SOURCES
   src/model.cpp
   src/names.cpp
   src/options.cpp
-  src/polygon.cpp)
+  src/polygon.cpp
+  src/warnings.cpp)
 target_link_libraries(nanoplan_model PRIVATE PkgConfig::GMPXX)

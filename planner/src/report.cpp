@@ -101,6 +101,16 @@ std::string crowding(const Scene& s, const std::string& id) {
   return m.str();
 }
 
+// An infeasible plan names its stuck objects: all of them stuck usually means a unit mistake.
+std::string stuck_clause(const std::vector<std::string>& stuck) {
+  std::ostringstream m;
+  m << "; " << stuck.size() << " object" << (stuck.size() > 1 ? "s " : " ");
+  for (size_t k = 0; k < stuck.size() && k < 8; ++k) m << (k ? ", " : "") << stuck[k];
+  if (stuck.size() > 8) m << ", ...";
+  m << (stuck.size() > 1 ? " are" : " is") << " stuck in forbidden space and cannot be pushed";
+  return m.str();
+}
+
 std::string message(const Scene& s, const std::map<Reason, std::vector<std::string>, ByName>& by,
                     const SequenceResult& seq) {
   static const std::map<Reason, std::string> kWhy{
@@ -187,6 +197,7 @@ Plan report(const Context& ctx, const Findings& found, Clock::time_point start) 
   plan.status = plan.unreachable.empty() ? PlanStatus::Ok : PlanStatus::Infeasible;
   plan.cost = compute_cost(s, plan.steps);
   if (!plan.unreachable.empty()) plan.message = message(s, by_reason, found.sequence);
+  if (!plan.unreachable.empty() && !plan.stuck.empty()) plan.message += stuck_clause(plan.stuck);
   plan.stats = stats_of(ctx, plan, found);
   plan.stats.planning_ms = ms_since(start);
   return plan;

@@ -3,6 +3,7 @@
 #include <nanoplan/model/measure.hpp>
 #include <nanoplan/model/names.hpp>
 #include <nanoplan/model/options.hpp>
+#include <nanoplan/model/warnings.hpp>
 
 #include <gtest/gtest.h>
 
@@ -154,4 +155,37 @@ TEST(Model, MeasuresOfPolylines) {
   EXPECT_EQ(push_kind({{0, 0}, {1, 1}}), StepKind::Direct);
   EXPECT_TRUE(near_box(b, {4, 5}, 1));
   EXPECT_FALSE(near_box(b, {4.5, 5}, 1));
+}
+
+// Lab-mistake warnings: each fires on the mistake it names, with its numbers, and a clean scene
+// gives none.
+TEST(Model, WarningsCatchDuplicatesUnitMixUpsAndOversizedRadii) {
+  Scene clean;
+  clean.object_radius = 7.5;
+  for (int k = 0; k < 5; ++k) {
+    clean.objects.push_back({"o" + std::to_string(k), {100.0 * k, 0}, "default"});
+    clean.destinations.push_back({"d" + std::to_string(k), {100.0 * k, 300}, "default"});
+  }
+  EXPECT_TRUE(scene_warnings(clean).empty());
+
+  Scene twice = clean;
+  twice.objects.push_back({"echo", {5, 0}, "default"});  // 5 apart, radii adding to 15
+  const auto w = scene_warnings(twice);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("o0 and echo overlap (5 apart, radii adding to 15)"), std::string::npos)
+      << w[0];
+
+  Scene big = clean;
+  for (auto& o : big.objects) o.at.x /= 100, o.at.y /= 100;  // the field shrinks to 4 x 3
+  for (auto& d : big.destinations) d.at.x /= 100, d.at.y /= 100;
+  const auto r = scene_warnings(big);
+  ASSERT_FALSE(r.empty());
+  EXPECT_NE(r.back().find("radius of 7.5"), std::string::npos) << r.back();
+
+  Scene mixed = clean;
+  for (auto& o : mixed.objects) o.at.x /= 1000;  // objects in µm, destinations in nm
+  mixed.object_radius = 0.001;
+  const auto m = scene_warnings(mixed);
+  ASSERT_FALSE(m.empty());
+  EXPECT_NE(m.back().find("mixed units"), std::string::npos) << m.back();
 }

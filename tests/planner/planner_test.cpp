@@ -147,6 +147,8 @@ TEST(Planner, CrowdedDestinationsAndStuckObjects) {
        << " apart; the interference distance is " << 2 * s.object_radius;
   EXPECT_NE(p.message.find(both.str()), std::string::npos) << p.message;
   EXPECT_EQ(p.stuck, (std::vector<std::string>{"stuck"}));
+  EXPECT_NE(p.message.find("1 object stuck is stuck in forbidden space"), std::string::npos)
+      << p.message;  // an infeasible plan names its stuck objects
   for (const auto& st : p.steps) EXPECT_NE(st.object, "stuck");
   expect_valid(s, p, "crowded");
   // Too few objects of a type.
