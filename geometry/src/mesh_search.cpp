@@ -11,9 +11,6 @@
 #include <algorithm>
 #include <cmath>
 #include <queue>
-#ifdef MESH_TRACE
-#include <cstdio>
-#endif
 
 namespace nanoplan::geometry {
 namespace {
@@ -235,10 +232,6 @@ class Search {
     const int p = e.vertex, q = e.prev;
     if (settled_[p]) return;
     settled_[p] = 1, parent_[p] = q, g_[p] = e.g;
-#ifdef MESH_TRACE
-    std::fprintf(stderr, "turn at %d (%.17g %.17g) from %d g %.17g\n", p, m_.pts[p].x, m_.pts[p].y,
-                 q, e.g);
-#endif
     ++answer_.roots;
     for_each_of(vertex_targets_, p, [&](int t) { push_target(t, q, e.g); });
     const int begin = m_.fan_start[p], n = m_.fan_start[p + 1] - begin;
