@@ -14,6 +14,7 @@
 #include <CGAL/spatial_sort.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <mutex>
 #include <numeric>
@@ -157,9 +158,9 @@ std::optional<Point> interior_point(const Mesh& m, int f) {
 bool classify(const Cdt& cdt, const CSpace& cs, Mesh& m) {
   const int nf = static_cast<int>(m.fv.size());
   std::vector<int> component(nf, -1), stack;
-  std::vector<std::vector<char>> constrained(nf);
+  std::vector<std::array<char, 3>> constrained(nf);
   for (auto h = cdt.finite_faces_begin(); h != cdt.finite_faces_end(); ++h)
-    constrained[h->info()] = {h->is_constrained(0), h->is_constrained(1), h->is_constrained(2)};
+    for (int k = 0; k < 3; ++k) constrained[h->info()][k] = h->is_constrained(k);
   bool certain = true;
   for (int seed = 0; seed < nf; ++seed) {
     if (component[seed] >= 0) continue;
