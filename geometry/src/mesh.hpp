@@ -35,6 +35,8 @@ struct Mesh {
   std::vector<int> pinch_start, pinch;
   bool usable = false;  // built, and every face classified with certainty
   bool exact = false;   // no vertex was constructed where constraints cross: paths need no check
+  bool connectivity_exact =
+      false;  // exact, or its crossings are isolated: what it cannot reach is unreachable
   std::shared_ptr<MeshLocator> locator;
   const CSpace* cspace = nullptr;  // the C-space it was built from
 

@@ -93,28 +93,56 @@ void insert_rings(Cdt& cdt, const std::vector<const std::vector<Point>*>& rings,
 
 // True when the constraint from a to b is a chain of triangulation edges lying exactly on the
 // segment: CGAL may route a constraint through a vertex a hair off it, or cross it with another.
-bool exactly_inserted(const Cdt& cdt, Vh a, Vh b) {
+// With `through_crossings`, the chain may also pass through vertices CGAL constructed where
+// another constraint crosses (not in `inputs`, sorted), taking the constrained edge that
+// continues the segment's direction: the question is then only whether it was snapped.
+bool exactly_inserted(const Cdt& cdt, Vh a, Vh b, const std::vector<Vh>& inputs,
+                      bool through_crossings) {
   const K::Point_2 &pa = a->point(), &pb = b->point();
+  const double dx = pb.x() - pa.x(), dy = pb.y() - pa.y(), len = std::hypot(dx, dy);
   for (Vh at = a; at != b;) {
-    Vh next;
+    Vh next, crossing;
+    double best = 0.999999;  // cosine of the continuation through a crossing
     auto e = cdt.incident_edges(at), end = e;
     do {
       const Vh w = e->first->vertex(Cdt::ccw(e->second)) == at
                        ? e->first->vertex(Cdt::cw(e->second))
                        : e->first->vertex(Cdt::ccw(e->second));
       if (cdt.is_infinite(w) || !cdt.is_constrained(*e)) continue;
-      if (CGAL::collinear(pa, pb, w->point()) &&
-          CGAL::collinear_are_strictly_ordered_along_line(at->point(), w->point(), pb)) {
+      // Every step moves strictly farther from a (exactly), so the walk ends.
+      if (CGAL::compare_distance_to_point(pa, w->point(), at->point()) != CGAL::LARGER) continue;
+      if (w == b || (CGAL::collinear(pa, pb, w->point()) &&
+                     CGAL::collinear_are_strictly_ordered_along_line(pa, w->point(), pb))) {
         next = w;
         break;
       }
-      if (w == b) {
-        next = w;
-        break;
+      if (through_crossings && !std::binary_search(inputs.begin(), inputs.end(), w)) {
+        const double wx = w->point().x() - at->point().x(), wy = w->point().y() - at->point().y();
+        const double c = (wx * dx + wy * dy) / (std::hypot(wx, wy) * len);
+        if (c > best) best = c, crossing = w;
       }
     } while (++e != end);
+    if (next == Vh()) next = crossing;
     if (next == Vh()) return false;
     at = next;
+  }
+  return true;
+}
+
+// Where two boundaries cross properly, the free space near the crossing is one wedge: rounding
+// the crossing vertex moves the wedge's apex by an ulp but cannot join or split free space.
+// That holds while every crossing vertex is isolated: no other vertex within a millionth of the
+// mesh box's size (below that, near-coincident crossings and vertices could do either).
+bool crossings_isolated(const Cdt& cdt, const std::vector<Vh>& inputs, const Box& box) {
+  const double near = 1e-6 * std::max(box.max.x - box.min.x, box.max.y - box.min.y) / 2000;
+  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
+    if (std::binary_search(inputs.begin(), inputs.end(), Vh(v))) continue;
+    auto c = cdt.incident_vertices(v), end = c;
+    do {
+      if (cdt.is_infinite(c)) continue;
+      if (std::hypot(c->point().x() - v->point().x(), c->point().y() - v->point().y()) < near)
+        return false;
+    } while (++c != end);
   }
   return true;
 }
@@ -279,14 +307,19 @@ Mesh build_mesh(const CSpace& cs) {
     find_pinches(cdt, cs, m);
     build_fans(cdt, m);
     m.usable = certain;
-    // Exact when crossings added no vertex and every boundary edge lies on the triangulation.
-    m.exact = cdt.number_of_vertices() == distinct;
+    // Exact when every boundary edge lies on the triangulation and crossings added no vertex.
     handles.push_back(workspace);
+    std::sort(inserted.begin(), inserted.end());
+    inserted.erase(std::unique(inserted.begin(), inserted.end()), inserted.end());
+    const bool crossings = cdt.number_of_vertices() != distinct;
+    bool edges_exact = true;
     for (const auto& ring : handles)
-      for (size_t i = 0; m.exact && i < ring.size(); ++i) {
+      for (size_t i = 0; edges_exact && i < ring.size(); ++i) {
         const Vh from = ring[i], to = ring[(i + 1) % ring.size()];
-        m.exact = from == to || exactly_inserted(cdt, from, to);
+        edges_exact = from == to || exactly_inserted(cdt, from, to, inserted, crossings);
       }
+    m.exact = edges_exact && !crossings;
+    m.connectivity_exact = m.exact || (edges_exact && crossings_isolated(cdt, inserted, b));
   } catch (const std::exception&) {  // CGAL's failure handler throws; the graph answers instead
     return Mesh{};
   }

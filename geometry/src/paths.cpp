@@ -71,8 +71,9 @@ std::vector<std::optional<FoundPath>> VisibilityGraph::shortest_paths(
   const Impl& g = *impl_;
   if (g.mesh.usable && g.cspace->point_is_free(source)) {
     MeshAnswer a = mesh_shortest_paths(g.mesh, source, targets, max_targets);
-    // Where crossing constraints added rounded vertices, every path is checked exactly, and as a
-    // way may have been closed off there, a free target not reached is searched again.
+    // Where crossing constraints added rounded vertices, every path is checked exactly, and
+    // unless those crossings are isolated (then they cannot have closed a way), a free target
+    // not reached is searched again.
     bool certified = a.complete;
     std::size_t reached = 0, free_unreached = 0;
     for (size_t k = 0; certified && !g.mesh.exact && k < a.paths.size(); ++k) {
@@ -81,7 +82,8 @@ std::vector<std::optional<FoundPath>> VisibilityGraph::shortest_paths(
       else
         free_unreached += g.cspace->point_is_free(targets[k]);
     }
-    if (!g.mesh.exact && free_unreached > 0 && reached < std::min(max_targets, targets.size()))
+    if (!g.mesh.connectivity_exact && free_unreached > 0 &&
+        reached < std::min(max_targets, targets.size()))
       certified = false;
     if (certified) return std::move(a.paths);
     ++g.fallbacks;
