@@ -295,9 +295,8 @@ Mesh build_mesh(const CSpace& cs) {
     std::vector<Vh> inserted(workspace);
     for (const auto& h : handles) inserted.insert(inserted.end(), h.begin(), h.end());
     std::sort(inserted.begin(), inserted.end());
-    const std::size_t distinct =
-        4 +
-        static_cast<std::size_t>(std::unique(inserted.begin(), inserted.end()) - inserted.begin());
+    inserted.erase(std::unique(inserted.begin(), inserted.end()), inserted.end());
+    const std::size_t distinct = 4 + inserted.size();  // the box corners and every input vertex
     flatten(cdt, m);
     const bool certain = classify(cdt, cs, m);
     for (auto& row : m.fn)
@@ -309,8 +308,6 @@ Mesh build_mesh(const CSpace& cs) {
     m.usable = certain;
     // Exact when every boundary edge lies on the triangulation and crossings added no vertex.
     handles.push_back(workspace);
-    std::sort(inserted.begin(), inserted.end());
-    inserted.erase(std::unique(inserted.begin(), inserted.end()), inserted.end());
     const bool crossings = cdt.number_of_vertices() != distinct;
     bool edges_exact = true;
     for (const auto& ring : handles)

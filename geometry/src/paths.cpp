@@ -77,10 +77,12 @@ std::vector<std::optional<FoundPath>> VisibilityGraph::shortest_paths(
     bool certified = a.complete;
     std::size_t reached = 0, free_unreached = 0;
     for (size_t k = 0; certified && !g.mesh.exact && k < a.paths.size(); ++k) {
-      if (a.paths[k])
-        certified = g.cspace->path_is_safe(a.paths[k]->path), ++reached;
-      else
+      if (a.paths[k]) {
+        certified = g.cspace->path_is_safe(a.paths[k]->path);
+        ++reached;
+      } else {
         free_unreached += g.cspace->point_is_free(targets[k]);
+      }
     }
     if (!g.mesh.connectivity_exact && free_unreached > 0 &&
         reached < std::min(max_targets, targets.size()))
