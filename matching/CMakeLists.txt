@@ -1,3 +1,6 @@
 nanoplan_library(matching SOURCES
   src/hungarian.cpp
+  src/sparse.cpp
+  src/site_grid.cpp
+  src/sparse_graph.cpp
   src/bipartite.cpp)

@@ -1,6 +1,8 @@
 // The lazily tested bipartite graph over the warm Hungarian solver. Rows of the solver are
 // destinations, columns objects; every change of an edge's cost reaches the solver, which then
 // re-searches only the row that lost its edge.
+#include "sparse_graph.hpp"
+
 #include <nanoplan/matching/bipartite.hpp>
 
 #include <algorithm>
@@ -21,6 +23,18 @@ BipartiteGraph::BipartiteGraph(int objects, int destinations, const LowerBound& 
   if (!bound) return;
   for (int d = 0; d < destinations; ++d)
     for (int o = 0; o < objects; ++o) costs_.at(d, o) = bound(o, d);
+}
+
+BipartiteGraph::BipartiteGraph(int objects, int destinations, const LowerBound& bound,
+                               AssignmentMode mode, Layout layout)
+    : objects_(objects), destinations_(destinations), mode_(mode), has_bound_(bool(bound)) {
+  if (!bound) throw std::invalid_argument("BipartiteGraph: a sparse graph needs a lower bound");
+  if (mode != AssignmentMode::Maximum || !SparseGraph::usable(objects, destinations, layout)) {
+    *this = BipartiteGraph(objects, destinations, bound, mode);  // the dense form
+    return;
+  }
+  tested_.resize(static_cast<std::size_t>(destinations));
+  sparse_ = std::make_unique<SparseGraph>(objects, destinations, bound, std::move(layout));
 }
 
 BipartiteGraph::~BipartiteGraph() = default;
@@ -72,6 +86,10 @@ EdgeState BipartiteGraph::state(int object, int destination) const {
 
 double BipartiteGraph::cost(int object, int destination) const {
   check(object, destination);
+  if (sparse_) {
+    const Slot* s = slot(object, destination);
+    return s ? s->cost : sparse_->bound(object, destination);
+  }
   return solver_
              ? solver_->cost(static_cast<std::size_t>(destination),
                              static_cast<std::size_t>(object))
@@ -111,8 +129,41 @@ void BipartiteGraph::for_each_untested(int destination,
   }
 }
 
+std::vector<int> BipartiteGraph::cheapest_untested(int destination, std::size_t k,
+                                                   const Assignment* duals) const {
+  std::vector<std::pair<double, int>> keyed;
+  auto add = [&](int object, double cost) {
+    keyed.push_back({duals ? cost - duals->row_potential[static_cast<std::size_t>(destination)] -
+                                 duals->col_potential[static_cast<std::size_t>(object)]
+                           : cost,
+                     object});
+  };
+  if (sparse_) {
+    sparse_->solver().for_each_edge(static_cast<std::size_t>(destination),
+                                    [&](std::size_t c, double cost) {
+                                      const int o = static_cast<int>(c);
+                                      if (state(o, destination) == EdgeState::Untested)
+                                        add(o, cost);
+                                    });
+  } else {
+    for_each_untested(destination, add);
+  }
+  const std::size_t keep = std::min(keyed.size(), k);
+  std::partial_sort(keyed.begin(), keyed.begin() + static_cast<std::ptrdiff_t>(keep), keyed.end());
+  std::vector<int> out(keep);
+  for (std::size_t q = 0; q < keep; ++q) out[q] = keyed[q].second;
+  return out;
+}
+
+CertificateStats BipartiteGraph::certificate_stats() const {
+  return sparse_ ? sparse_->stats() : CertificateStats{};
+}
+
 void BipartiteGraph::set_cost(int object, int destination, double value) {
-  if (solver_)
+  if (sparse_)
+    sparse_->solver().set_cost(static_cast<std::size_t>(destination),
+                               static_cast<std::size_t>(object), value);
+  else if (solver_)
     solver_->set_cost(static_cast<std::size_t>(destination), static_cast<std::size_t>(object),
                       value);
   else
@@ -122,6 +173,7 @@ void BipartiteGraph::set_cost(int object, int destination, double value) {
 void BipartiteGraph::confirm(int object, int destination) {
   Slot& s = slot_for(object, destination);
   s.state = EdgeState::Open;
+  if (sparse_) set_cost(object, destination, s.cost);  // a tested edge must be a candidate
 }
 
 bool BipartiteGraph::open(const Edge& e) {
@@ -160,6 +212,9 @@ Assignment BipartiteGraph::solve() {
     none.col_potential.assign(none.row_of_col.size(), 0);
     return none;
   }
+  solved_ = true;
+  if (sparse_)
+    return sparse_->solve([this](int o, int d) { return state(o, d) == EdgeState::Untested; });
   if (!solver_) solver_.emplace(std::move(costs_), mode_);
   return solver_->solve();
 }

@@ -23,7 +23,8 @@ double dummy_cost_for(const CostMatrix& m) {
       if (m.at(r, c) != kForbidden) row_max = std::max(row_max, std::fabs(m.at(r, c)));
     sum += row_max;
   }
-  double d = 2 * sum + 1;
+  // Relative to the costs, not by an absolute margin: costs of 1e-200 must not drown in it.
+  double d = sum > 0 ? 3 * sum : 1;
   return std::isfinite(d) ? d : std::numeric_limits<double>::max();
 }
 
@@ -248,7 +249,7 @@ void IncrementalAssignment::set_cost(std::size_t r, std::size_t c, double value)
   if (s.dummy > 0 && value != kForbidden &&
       2 * std::fabs(value) * static_cast<double>(s.n + 1) >= s.dummy) {
     s.dummy = std::min(std::numeric_limits<double>::max(),
-                       4 * std::fabs(value) * static_cast<double>(s.n + 1) + 1);
+                       4 * std::fabs(value) * static_cast<double>(s.n + 1));
     if (s.started)
       for (std::size_t r2 = 0; r2 < s.n; ++r2) s.change_cost(r2, s.m + r2, s.dummy);
   }

@@ -37,6 +37,8 @@ const std::pair<CostKind, const char*> kCosts[] = {{CostKind::Length, "length"},
                                                    {CostKind::LengthPlusTurns, "turns"}};
 const std::pair<PathFinderKind, const char*> kFinders[] = {
     {PathFinderKind::Visibility, "visibility"}, {PathFinderKind::Prm, "prm"}};
+const std::pair<SolverKind, const char*> kSolvers[] = {
+    {SolverKind::Auto, "auto"}, {SolverKind::Dense, "dense"}, {SolverKind::Sparse, "sparse"}};
 
 struct CountStat {
   const char* name;
@@ -87,6 +89,10 @@ const char* to_string(CostKind cost) {
 }
 const char* to_string(PathFinderKind finder) {
   return name_of(kFinders, finder);
+}
+
+const char* to_string(SolverKind solver) {
+  return name_of(kSolvers, solver);
 }
 
 std::optional<StepKind> parse_step_kind(const std::string& name) {

@@ -126,6 +126,13 @@ const OptionRow kOptions[] = {
      }},
     {"turn_penalty", "in [0, 1e15]: added per detour turn with cost turns (default 0)",
      [](PlannerOptions& o, const OptionText& t) { o.turn_penalty = t.number(kTurnPenalty); }},
+    {"solver",
+     "auto, dense or sparse: the assignment solver; sparse keeps a few candidate edges per "
+     "destination and certifies the optimum over every pair, auto picks it for large problems "
+     "(default auto)",
+     [](PlannerOptions& o, const OptionText& t) {
+       o.solver = t.choice({SolverKind::Auto, SolverKind::Dense, SolverKind::Sparse});
+     }},
 };
 
 }  // namespace
@@ -175,6 +182,7 @@ std::vector<std::pair<std::string, std::string>> changed_planner_options(const P
     out.push_back({"resolve_cycles", o.resolve_cycles ? "true" : "false"});
   if (o.cost != d.cost) out.push_back({"cost", to_string(o.cost)});
   if (o.turn_penalty != d.turn_penalty) out.push_back({"turn_penalty", number(o.turn_penalty)});
+  if (o.solver != d.solver) out.push_back({"solver", to_string(o.solver)});
   return out;
 }
 
@@ -194,6 +202,8 @@ void PlannerOptions::validate() const {
   if (cost != CostKind::Length && cost != CostKind::SquaredLength &&
       cost != CostKind::LengthPlusTurns)
     fail("cost is not a CostKind");
+  if (solver != SolverKind::Auto && solver != SolverKind::Dense && solver != SolverKind::Sparse)
+    fail("solver is not a SolverKind");
 }
 
 }  // namespace nanoplan

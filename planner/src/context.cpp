@@ -37,13 +37,19 @@ bool Context::safe(const Point& a, const Point& b) {
 }
 
 double Context::cost_of(const Polyline& path) const {
-  const double len = path_length(path);
+  return cost_of_length(path_length(path), path.size() > 2 ? path.size() - 2 : 0);
+}
+
+double Context::straight_cost(const Point& from, const Point& to) const {
+  return cost_of_length(distance(from, to), 0);
+}
+
+double Context::cost_of_length(double len, size_t turns) const {
   switch (options_.cost) {
     case CostKind::SquaredLength:
       return len * len;
     case CostKind::LengthPlusTurns:
-      return len +
-             options_.turn_penalty * static_cast<double>(path.size() > 2 ? path.size() - 2 : 0);
+      return len + options_.turn_penalty * static_cast<double>(turns);
     case CostKind::Length:
       break;
   }

@@ -89,6 +89,8 @@ class Context {
   /// The pluggable push cost. Its value on the straight segment is a lower bound of its value
   /// on every safe path between the same points, which keeps the lazy edge tests exact.
   double cost_of(const Polyline& path) const;
+  /// cost_of(Polyline{from, to}), without building the polyline.
+  double straight_cost(const Point& from, const Point& to) const;
   /// Interference distance between a pushed object and a resting one (scene indices).
   double interference(int pushed, int resting) const;
   /// Interference distance between a pushed object of type `a` and a resting one of type `b`.
@@ -100,6 +102,8 @@ class Context {
                                              const std::vector<std::pair<Point, double>>& avoid);
 
  private:
+  double cost_of_length(double len, size_t turns) const;
+
   const Scene& scene_;
   const PlannerOptions& options_;
   Progress& progress_;

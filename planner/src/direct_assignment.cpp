@@ -5,6 +5,7 @@
 #include "assignment.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 namespace nanoplan::pipeline {
@@ -31,26 +32,37 @@ bool test_edge(Context& ctx, TypeProblem& tp, int c, int r, bool keep_blocked) {
 // optimal assignment uses are among them, and a blocked edge known now costs nothing, where found
 // later it costs a warm re-solve.
 void pretest_nearest(Context& ctx, TypeProblem& tp, bool geodesic) {
-  std::vector<std::pair<double, int>> nearest;
-  for (int r = 0; r < static_cast<int>(tp.dests.size()); ++r) {
-    nearest.clear();
-    tp.graph.for_each_untested(r, [&](int c, double cost) { nearest.push_back({cost, c}); });
-    const size_t keep = std::min(nearest.size(), kPretested);
-    std::partial_sort(nearest.begin(), nearest.begin() + keep, nearest.end());
-    for (size_t q = 0; q < keep; ++q) test_edge(ctx, tp, nearest[q].second, r, geodesic);
-  }
+  for (int r = 0; r < static_cast<int>(tp.dests.size()); ++r)
+    for (int c : tp.graph.cheapest_untested(r, kPretested)) test_edge(ctx, tp, c, r, geodesic);
 }
 
 // The solver tries a blocked row's cheapest reduced costs next, so test a few of those now rather
 // than one per round.
 void look_ahead(Context& ctx, TypeProblem& tp, int r, const matching::Assignment& a) {
-  std::vector<std::pair<double, int>> cheapest;
-  tp.graph.for_each_untested(r, [&](int j, double cost) {
-    cheapest.push_back({cost - a.row_potential[r] - a.col_potential[j], j});
-  });
-  const size_t keep = std::min(cheapest.size(), kLookahead);
-  std::partial_sort(cheapest.begin(), cheapest.begin() + keep, cheapest.end());
-  for (size_t q = 0; q < keep; ++q) test_edge(ctx, tp, cheapest[q].second, r, false);
+  for (int c : tp.graph.cheapest_untested(r, kLookahead, &a)) test_edge(ctx, tp, c, r, false);
+}
+
+// The dense solver keeps a cost per pair and scans them all in every search; from about a
+// million pairs the sparse one, which keeps a few per destination, is faster and far smaller.
+constexpr size_t kSparseFromPairs = 1000000;
+
+bool use_sparse(const PlannerOptions& o, size_t pairs) {
+  return o.solver == SolverKind::Sparse ||
+         (o.solver == SolverKind::Auto && pairs >= kSparseFromPairs);
+}
+
+// Where the problem's members are, and how far apart a pair must be for its straight cost, the
+// lower bound of every push between them, to reach a given cost.
+matching::Layout layout_of(const Context& ctx, const std::vector<int>& objs,
+                           const std::vector<int>& dests) {
+  matching::Layout layout;
+  const Scene& s = ctx.scene();
+  for (int i : objs) layout.objects.push_back({s.objects[i].at.x, s.objects[i].at.y});
+  for (int d : dests)
+    layout.destinations.push_back({s.destinations[d].at.x, s.destinations[d].at.y});
+  layout.growth = ctx.options().cost == CostKind::SquaredLength ? matching::BoundGrowth::Quadratic
+                                                                : matching::BoundGrowth::Linear;
+  return layout;
 }
 
 }  // namespace
@@ -74,12 +86,17 @@ std::vector<TypeProblem> type_problems(const Context& ctx, const Eligibility& el
   std::vector<TypeProblem> out;
   for (const std::string& t : types) {
     auto& [objs, dests] = members[t];
-    auto bound = [&ctx, &objs = objs, &dests = dests](int c, int r) {
-      return ctx.cost_of(
-          Polyline{ctx.scene().objects[objs[c]].at, ctx.scene().destinations[dests[r]].at});
+    // By value: the sparse graph keeps its bound for as long as it lives.
+    auto bound = [&ctx, objs = objs, dests = dests](int c, int r) {
+      return ctx.straight_cost(ctx.scene().objects[objs[c]].at,
+                               ctx.scene().destinations[dests[r]].at);
     };
-    matching::BipartiteGraph graph(static_cast<int>(objs.size()), static_cast<int>(dests.size()),
-                                   bound, matching::AssignmentMode::Maximum);
+    const int no = static_cast<int>(objs.size()), nd_int = static_cast<int>(dests.size());
+    matching::BipartiteGraph graph =
+        use_sparse(ctx.options(), objs.size() * dests.size())
+            ? matching::BipartiteGraph(no, nd_int, bound, matching::AssignmentMode::Maximum,
+                                       layout_of(ctx, objs, dests))
+            : matching::BipartiteGraph(no, nd_int, bound, matching::AssignmentMode::Maximum);
     const size_t nd = dests.size();
     out.push_back(TypeProblem{t,
                               objs,

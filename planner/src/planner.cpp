@@ -55,7 +55,9 @@ PlanStages run(const Scene& scene, const PlannerOptions& options, const Progress
   // BipartiteGraph, Assignment, FindPaths for the uncovered, ExtendBipartiteGraph, Assignment:
   // one problem per object type.
   std::vector<TypeProblem> problems = stage(said, "assignment", [&] {
+    const auto t = Clock::now();
     std::vector<TypeProblem> tps = type_problems(ctx, eligibility);
+    ctx.counters().assign_ms += ms_since(t);  // a sparse graph finds its candidates here
     for (TypeProblem& tp : tps) assign_type(ctx, tp, &out.direct);
     return tps;
   });

@@ -266,13 +266,15 @@ TEST(Cli, AnInternalFailureIsExit4WithOneLineAndNothingWritten) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit this test sets";
 #else
-  // 12,000 objects and destinations: the dense assignment alone needs over a gigabyte, so under a
-  // 600 MB address-space limit the planner runs out of memory. That is not bad input.
+  // 12,000 objects and destinations: the dense assignment (forced: the default sparse one fits)
+  // alone needs over a gigabyte, so under a 600 MB address-space limit the planner runs out of
+  // memory. That is not bad input.
   const fs::path scene = scratch() / "oom.json", plan = scratch() / "oom.plan.json";
   ASSERT_EQ(run("generate --objects 12000 --obstacles 0 -o '" + scene.string() + "'").code, 0);
   const fs::path err = scratch() / "oom.err";
   const std::string cmd = "ulimit -v 600000; '" + std::string(NANOPLAN_BINARY) + "' plan '" +
-                          scene.string() + "' -o '" + plan.string() + "' 2>'" + err.string() + "'";
+                          scene.string() + "' --solver dense -o '" + plan.string() + "' 2>'" +
+                          err.string() + "'";
   const int status = std::system(("bash -c \"" + cmd + "\"").c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 4);

@@ -70,7 +70,7 @@ TEST(Model, EveryNameRoundTripsAndNamesAreDistinct) {
 
 TEST(Model, TheOptionTableSetsEveryOptionAndRefusesBadValues) {
   const auto& names = planner_option_names();
-  ASSERT_EQ(names.size(), 10u);
+  ASSERT_EQ(names.size(), 11u);
   for (const auto& n : names) EXPECT_FALSE(planner_option_help(n).empty()) << n;
   PlannerOptions o;
   set_planner_option(o, "max_arc_angle_deg", "180", "f", "p");
@@ -83,6 +83,7 @@ TEST(Model, TheOptionTableSetsEveryOptionAndRefusesBadValues) {
   set_planner_option(o, "resolve_cycles", "false", "f", "p");
   set_planner_option(o, "cost", "turns", "f", "p");
   set_planner_option(o, "turn_penalty", "3", "f", "p");
+  set_planner_option(o, "solver", "sparse", "f", "p");
   EXPECT_EQ(o.max_arc_angle_deg, 180);
   EXPECT_EQ(o.assignment, AssignmentMode::Geodesic);
   EXPECT_EQ(o.path_finder, PathFinderKind::Prm);
@@ -93,6 +94,7 @@ TEST(Model, TheOptionTableSetsEveryOptionAndRefusesBadValues) {
   EXPECT_FALSE(o.resolve_cycles);
   EXPECT_EQ(o.cost, CostKind::LengthPlusTurns);
   EXPECT_EQ(o.turn_penalty, 3);
+  EXPECT_EQ(o.solver, SolverKind::Sparse);
   EXPECT_NO_THROW(o.validate());
   auto error = [](const char* name, const char* value) -> std::string {
     PlannerOptions x;
@@ -106,6 +108,9 @@ TEST(Model, TheOptionTableSetsEveryOptionAndRefusesBadValues) {
   EXPECT_EQ(
       error("cost", "cheap"),
       "s.json: options.cost: cost must be \"length\", \"squared\" or \"turns\", got \"cheap\"");
+  EXPECT_EQ(
+      error("solver", "fast"),
+      "s.json: options.solver: solver must be \"auto\", \"dense\" or \"sparse\", got \"fast\"");
   EXPECT_EQ(error("speed", "1"), "s.json: options.speed: unknown option \"speed\"");
   EXPECT_EQ(error("seed", "-1"), "s.json: options.seed: seed out of range");
   EXPECT_EQ(error("max_arc_angle_deg", "x"),

@@ -341,6 +341,41 @@ TEST(Planner, PrmPlansTheCorridor) {
   expect_valid(c, q, "prm reference corridor");
 }
 
+// The sparse (certified) assignment against the dense one, its oracle: the same optimum on every
+// layout, mode and cost, wherever the rest of the pipeline did not depart from the assignment.
+TEST(Planner, TheSparseSolverFindsTheDenseSolversOptimum) {
+  struct Case {
+    const char* layout;
+    int objects, obstacles;
+  };
+  int compared = 0;
+  for (const Case& c : {Case{"uniform", 200, 20}, Case{"cups", 40, -1}, Case{"lattice", 150, -1},
+                        Case{"corridor", 60, -1}, Case{"uniform", 300, 0}}) {
+    for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+      for (int variant = 0; variant < 3; ++variant) {
+        Scene s = generated(c.layout, c.objects, c.obstacles, seed);
+        PlannerOptions dense = s.options, sparse = s.options;
+        if (variant == 1) dense.cost = sparse.cost = CostKind::SquaredLength;
+        if (variant == 2) dense.assignment = sparse.assignment = AssignmentMode::Geodesic;
+        dense.solver = SolverKind::Dense, sparse.solver = SolverKind::Sparse;
+        const std::string what = std::string(c.layout) + " seed " + std::to_string(seed) +
+                                 " variant " + std::to_string(variant);
+        const Plan a = plan_scene(s, dense), b = plan_scene(s, sparse);
+        expect_valid(s, b, what);
+        EXPECT_EQ(a.status, b.status) << what;
+        EXPECT_EQ(a.unreachable.size(), b.unreachable.size()) << what;
+        if (stat(a, "repair_rounds") + stat(b, "repair_rounds") > 0 || variant == 1) continue;
+        // What the assignment chose: the pushes before cycle resolution changed them.
+        const double da = a.cost.push - a.stats.extra_push_length.value_or(0);
+        const double db = b.cost.push - b.stats.extra_push_length.value_or(0);
+        EXPECT_NEAR(da, db, 1e-9 * da) << what;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GE(compared, 12);
+}
+
 TEST(Planner, GeodesicAssignmentIsValidAndNoLongerThanPaper) {
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     Scene s = generated("cups", 12, -1, seed);

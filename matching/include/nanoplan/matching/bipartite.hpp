@@ -7,10 +7,44 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <vector>
 
 namespace nanoplan::matching {
+
+/// A point of the plane: where an object or a destination is.
+struct Site {
+  double x = 0;  ///< x coordinate
+  double y = 0;  ///< y coordinate
+};
+
+/// How an untested pair's lower bound follows the distance d between its sites (the largest
+/// bound of any pair is then known, which keeps a maximum assignment maximum).
+enum class BoundGrowth {
+  Linear,    ///< the bound is at least d (a length)
+  Quadratic  ///< the bound is at least d * d (a squared length)
+};
+
+/// Where a graph's objects and destinations are. With it the graph keeps a few candidate edges
+/// per destination instead of a cost per pair, and certifies its optimum over every pair.
+struct Layout {
+  std::vector<Site> objects;                 ///< one per object
+  std::vector<Site> destinations;            ///< one per destination
+  BoundGrowth growth = BoundGrowth::Linear;  ///< bound(o, d) = growth(|o - d|), up to 1e-9
+  int candidates = 32;  ///< nearest destinations per object and objects per destination to start
+  // (32 measured on 5,000 x 5,000 uniform points: 16 -> 0.54 s, 24 -> 0.41 s, 32 and 48 ->
+  // 0.35 s; fewer candidates cost more rounds of certification and warm re-solves)
+};
+
+/// How the sparse graph's certificate was reached (zero for a dense graph).
+struct CertificateStats {
+  std::size_t rounds = 0;           ///< dual checks over every pair
+  std::size_t added = 0;            ///< pairs the checks added to the candidates
+  std::size_t candidate_edges = 0;  ///< edges the sparse solver holds now
+};
+
+class SparseGraph;
 
 /// One edge: pushing `object` to `destination` costs `cost` along path number `path`.
 struct Edge {
@@ -48,6 +82,12 @@ class BipartiteGraph {
   /// bound an untested edge does not exist (the paper's graph, built by direct() and extend()).
   BipartiteGraph(int objects, int destinations, const LowerBound& bound = {},
                  AssignmentMode mode = AssignmentMode::Maximum);
+  /// The same graph, sparse: untested edges are candidates only near each destination, and
+  /// solve() adds every pair whose bound violates the duals until none does, so the optimum is
+  /// still the one over all pairs. The dense form is the fallback when the layout has no finite
+  /// extent. \pre `bound` given, one site per object and destination.
+  BipartiteGraph(int objects, int destinations, const LowerBound& bound, AssignmentMode mode,
+                 Layout layout);
   ~BipartiteGraph();
   BipartiteGraph(BipartiteGraph&&) noexcept;
   BipartiteGraph& operator=(BipartiteGraph&&) noexcept;
@@ -76,6 +116,14 @@ class BipartiteGraph {
   bool has_candidates(int destination) const;
   /// Calls `f(object, cost)` for every untested edge of `destination`, objects in index order.
   void for_each_untested(int destination, const std::function<void(int, double)>& f) const;
+  /// Up to `k` untested edges of `destination` (objects), cheapest first by cost, or by reduced
+  /// cost under `duals` when given; a sparse graph looks only among its candidates.
+  std::vector<int> cheapest_untested(int destination, std::size_t k,
+                                     const Assignment* duals = nullptr) const;
+  /// True when the graph is sparse (certified); false for the dense form.
+  bool sparse() const { return sparse_ != nullptr; }
+  /// How the sparse graph's certificate was reached.
+  CertificateStats certificate_stats() const;
 
   /// Marks an untested edge tested and open at its lower bound (the straight push is safe).
   void confirm(int object, int destination);
@@ -95,7 +143,7 @@ class BipartiteGraph {
   /// with fewer objects than destinations).
   Assignment solve();
   /// True once solve() has run (later solves are warm).
-  bool solved() const { return solver_.has_value(); }
+  bool solved() const { return solved_; }
   /// The paper's Assignment: the matched edges of solve() (empty when Infeasible).
   std::vector<Match> assign(AssignmentStatus* status = nullptr);
 
@@ -118,6 +166,8 @@ class BipartiteGraph {
   std::vector<std::vector<Slot>> tested_;  // per destination, by object
   CostMatrix costs_;                       // until the first solve moves it into the solver
   std::optional<IncrementalAssignment> solver_;
+  std::unique_ptr<SparseGraph> sparse_;  // the sparse form, when it has one
+  bool solved_ = false;
 };
 
 }  // namespace nanoplan::matching

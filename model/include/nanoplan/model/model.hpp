@@ -44,6 +44,8 @@ enum class AssignmentMode { Paper, Geodesic };
 enum class CostKind { Length, SquaredLength, LengthPlusTurns };
 /// Which path finder produces detours.
 enum class PathFinderKind { Visibility, Prm };
+/// Which solver assigns objects to destinations (the optimum is the same).
+enum class SolverKind { Auto, Dense, Sparse };
 
 /// Planner options; every member starts at its documented default (docs/FORMATS.md).
 struct PlannerOptions {
@@ -57,6 +59,7 @@ struct PlannerOptions {
   bool resolve_cycles = true;  ///< break precedence cycles (exchange, reroute, buffer)
   CostKind cost = CostKind::Length;  ///< length, squared length, or length plus turn penalties
   double turn_penalty = 0.0;         ///< added per detour turn when cost is LengthPlusTurns, >= 0
+  SolverKind solver = SolverKind::Auto;  ///< dense, sparse (certified), or auto (by size)
 
   /// Throws std::invalid_argument naming the first field out of its range.
   void validate() const;

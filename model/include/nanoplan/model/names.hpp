@@ -22,6 +22,8 @@ const char* to_string(AssignmentMode mode);
 const char* to_string(CostKind cost);
 /// `visibility` or `prm`.
 const char* to_string(PathFinderKind finder);
+/// The contract's name of a solver kind.
+const char* to_string(SolverKind solver);
 
 /// The step kind of that name, if any.
 std::optional<StepKind> parse_step_kind(const std::string& name);

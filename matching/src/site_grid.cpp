@@ -1,0 +1,113 @@
+#include "site_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <utility>
+
+namespace nanoplan::matching {
+
+bool SiteGrid::usable(const std::vector<Site>& sites) {
+  double lo_x = 0, hi_x = 0, lo_y = 0, hi_y = 0;
+  for (std::size_t i = 0; i < sites.size(); ++i) {
+    const Site& s = sites[i];
+    if (!std::isfinite(s.x) || !std::isfinite(s.y)) return false;
+    if (i == 0 || s.x < lo_x) lo_x = s.x;
+    if (i == 0 || s.x > hi_x) hi_x = s.x;
+    if (i == 0 || s.y < lo_y) lo_y = s.y;
+    if (i == 0 || s.y > hi_y) hi_y = s.y;
+  }
+  return std::isfinite(hi_x - lo_x) && std::isfinite(hi_y - lo_y);
+}
+
+SiteGrid::SiteGrid(const std::vector<Site>& sites) : sites_(&sites) {
+  const std::size_t n = sites.size();
+  double hi_x = 0, hi_y = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    x0_ = i == 0 ? sites[i].x : std::min(x0_, sites[i].x);
+    y0_ = i == 0 ? sites[i].y : std::min(y0_, sites[i].y);
+    hi_x = i == 0 ? sites[i].x : std::max(hi_x, sites[i].x);
+    hi_y = i == 0 ? sites[i].y : std::max(hi_y, sites[i].y);
+  }
+  const double w = hi_x - x0_, h = hi_y - y0_;
+  const double count = static_cast<double>(std::max<std::size_t>(n, 1));
+  // About two sites per cell over the box; a line of sites (no area) gets cells along it.
+  cell_ = std::max(std::sqrt(2 / count) * std::sqrt(w) * std::sqrt(h), std::max(w, h) / count);
+  if (!(cell_ > 0) || !std::isfinite(cell_)) cell_ = std::max({w, h, 1.0});
+  nx_ = std::max(1L, static_cast<long>(std::min(w / cell_, 4 * count)) + 1);
+  ny_ = std::max(1L, static_cast<long>(std::min(h / cell_, 4 * count)) + 1);
+  const std::size_t cells = static_cast<std::size_t>(nx_ * ny_);
+  site_cell_.resize(n);
+  start_.assign(cells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const long cx = clamp_x((sites[i].x - x0_) / cell_), cy = clamp_y((sites[i].y - y0_) / cell_);
+    site_cell_[i] = static_cast<std::size_t>(cy * nx_ + cx);
+    ++start_[site_cell_[i] + 1];
+  }
+  for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+  order_.resize(n);
+  std::vector<int> fill(start_.begin(), start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i)
+    order_[static_cast<std::size_t>(fill[site_cell_[i]]++)] = static_cast<int>(i);
+}
+
+long SiteGrid::clamp_x(double t) const {
+  if (!(t > 0)) return 0;  // also NaN
+  return t >= static_cast<double>(nx_ - 1) ? nx_ - 1 : static_cast<long>(t);
+}
+long SiteGrid::clamp_y(double t) const {
+  if (!(t > 0)) return 0;
+  return t >= static_cast<double>(ny_ - 1) ? ny_ - 1 : static_cast<long>(t);
+}
+
+double SiteGrid::distance_to_cell(Site q, long cx, long cy) const {
+  // The outer cells reach to infinity on their open sides (sites are clamped into them).
+  const double lx = cx == 0 ? -HUGE_VAL : x0_ + static_cast<double>(cx) * cell_;
+  const double hx = cx == nx_ - 1 ? HUGE_VAL : x0_ + static_cast<double>(cx + 1) * cell_;
+  const double ly = cy == 0 ? -HUGE_VAL : y0_ + static_cast<double>(cy) * cell_;
+  const double hy = cy == ny_ - 1 ? HUGE_VAL : y0_ + static_cast<double>(cy + 1) * cell_;
+  const double dx = q.x < lx ? lx - q.x : (q.x > hx ? q.x - hx : 0);
+  const double dy = q.y < ly ? ly - q.y : (q.y > hy ? q.y - hy : 0);
+  return std::sqrt(dx * dx + dy * dy);
+}
+
+std::vector<int> SiteGrid::nearest(Site q, std::size_t k) const {
+  const std::vector<Site>& sites = *sites_;
+  k = std::min(k, sites.size());
+  std::priority_queue<std::pair<double, int>> best;  // the k best so far, worst on top
+  const long qx = clamp_x((q.x - x0_) / cell_), qy = clamp_y((q.y - y0_) / cell_);
+  auto visit = [&](long cx, long cy) {
+    if (cx < 0 || cy < 0 || cx >= nx_ || cy >= ny_) return;
+    const std::size_t c = static_cast<std::size_t>(cy * nx_ + cx);
+    for (const int* it = begin(c); it != end(c); ++it) {
+      const Site& s = sites[static_cast<std::size_t>(*it)];
+      const double dx = s.x - q.x, dy = s.y - q.y;
+      const std::pair<double, int> entry{dx * dx + dy * dy, *it};
+      if (best.size() < k) {
+        best.push(entry);
+      } else if (entry < best.top()) {
+        best.pop();
+        best.push(entry);
+      }
+    }
+  };
+  const long rings = std::max(nx_, ny_);
+  for (long s = 0; s <= rings && k > 0; ++s) {
+    for (long cx = qx - s; cx <= qx + s; ++cx) {
+      visit(cx, qy - s);
+      if (s > 0) visit(cx, qy + s);
+    }
+    for (long cy = qy - s + 1; cy <= qy + s - 1; ++cy) {
+      visit(qx - s, cy);
+      visit(qx + s, cy);
+    }
+    // Every cell not visited yet is at least s cells away from q's (clamped) cell.
+    const double gap = static_cast<double>(s) * cell_;
+    if (best.size() == k && best.top().first <= gap * gap) break;
+  }
+  std::vector<int> out(best.size());
+  for (std::size_t i = out.size(); i-- > 0;) out[i] = best.top().second, best.pop();
+  return out;
+}
+
+}  // namespace nanoplan::matching

@@ -1,0 +1,342 @@
+// The sparse twin of hungarian.cpp: the same potentials, slack rows and dummy columns (see the
+// comment on IncrementalAssignment::State there for the invariants), with Dijkstra over a binary
+// heap of the columns a search has reached instead of a scan of all of them.
+#include <nanoplan/matching/sparse.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <stdexcept>
+
+namespace nanoplan::matching {
+
+struct SparseAssignment::State {
+  static constexpr int kSlack = -2;
+  std::size_t n = 0, m = 0;
+  bool maximum = false;
+  double dummy = 0;  // cost of a row's private 'uncovered' column m + r (Maximum mode)
+  double slack = 0;
+  bool started = false;
+  bool edited = false;
+  std::size_t searches = 0, edge_count = 0;
+  std::vector<std::vector<RowEdge>> adj;
+  // Everything a search touches per column, together: one cache line per visit.
+  struct Column {
+    double v = 0;            // potential
+    double dist = 0;         // reduced distance in the current search
+    unsigned reached = 0;    // search stamp: dist valid
+    unsigned finalized = 0;  // search stamp: dist final
+    int pred = -1;           // row the search reached it from (kSlack: the slack rows)
+    int row_of = -1;         // matched row, or -1
+  };
+  std::vector<Column> col;
+  std::vector<double> u, u_mark;
+  std::vector<int> col_of, finals, scanned;
+  unsigned stamp = 0;
+
+  struct Entry {
+    double d;
+    bool taken;  // ties go to free columns first, then to the lower index
+    int col;
+    bool operator>(const Entry& o) const {
+      if (d != o.d) return d > o.d;
+      if (taken != o.taken) return taken;
+      return col > o.col;
+    }
+  };
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap;
+
+  std::size_t total() const { return col.size(); }
+
+  void greedy_start() {
+    for (std::size_t r = 0; r < n; ++r) {
+      double best = maximum ? dummy : kForbidden;
+      int arg = maximum ? static_cast<int>(m + r) : -1;
+      for (const RowEdge& e : adj[r])
+        if (e.cost < best || (e.cost == best && e.col < arg)) best = e.cost, arg = e.col;
+      if (arg < 0) continue;
+      u[r] = best;
+      if (col[arg].row_of < 0) col[arg].row_of = static_cast<int>(r), col_of[r] = arg;
+    }
+  }
+
+  // Jonker and Volgenant's augmenting row reduction, run on the free rows after greedy_start: a
+  // free row takes the column of its least reduced cost c - v, whose v drops by the gap to the
+  // second least (so the row's potential is that second value and stays feasible), and the row it
+  // displaces tries next. Each step scans one row, where a search would scan many; the rows still
+  // free afterwards are left to augment(). Potentials stay feasible and matched edges tight.
+  void reduce_rows() {
+    std::vector<int> todo;
+    for (std::size_t r = 0; r < n; ++r)
+      if (col_of[r] < 0) todo.push_back(static_cast<int>(r));
+    for (int pass = 0; pass < 2 && !todo.empty(); ++pass) {
+      std::vector<int> next;
+      std::size_t budget = 4 * todo.size() + 16;  // displacements may cycle on ties: bounded
+      for (std::size_t q = 0; q < todo.size(); ++q) {
+        const int i = todo[q];
+        if (col_of[i] >= 0) continue;
+        double best = kForbidden, second = kForbidden;
+        int j1 = -1, j2 = -1;
+        auto consider = [&](int j, double c) {
+          const double h = c - col[j].v;
+          if (h < best)
+            second = best, j2 = j1, best = h, j1 = j;
+          else if (h < second)
+            second = h, j2 = j;
+        };
+        for (const RowEdge& e : adj[i]) consider(e.col, e.cost);
+        if (maximum) consider(static_cast<int>(m + i), dummy);
+        if (j1 < 0) continue;
+        if (best < second && second != kForbidden) {
+          col[j1].v -= second - best;
+          u[i] = second;
+        } else {
+          if (best == second && col[j1].row_of >= 0 && j2 >= 0 && col[j2].row_of < 0) j1 = j2;
+          u[i] = best;
+        }
+        const int prev = col[j1].row_of;
+        col[j1].row_of = i, col_of[i] = j1;
+        if (prev >= 0) {
+          col_of[prev] = -1;
+          if (budget > 0)
+            --budget, todo.push_back(prev);
+          else
+            next.push_back(prev);
+        }
+      }
+      todo.swap(next);
+    }
+  }
+
+  void unmatch(std::size_t r) {
+    const int j = col_of[r];
+    if (j < 0) return;
+    col_of[r] = -1, col[j].row_of = -1;
+    edited = true;
+  }
+
+  void change_cost(std::size_t r, std::size_t j, double value) {
+    if (!started) return;
+    if (col_of[r] == static_cast<int>(j)) unmatch(r);
+    if (value != kForbidden && u[r] + col[j].v > value) {
+      u[r] = value - col[j].v;
+      unmatch(r);
+    }
+  }
+
+  void relax(int j, double d, int from) {
+    if (col[j].finalized == stamp) return;
+    if (col[j].reached == stamp && !(d < col[j].dist)) return;
+    col[j].reached = stamp, col[j].dist = d, col[j].pred = from;
+    heap.push(Entry{d, col[j].row_of >= 0, j});
+  }
+
+  void scan_row(std::size_t i, double min_val) {
+    scanned.push_back(static_cast<int>(i));
+    const double base = min_val - u[i];
+    for (const RowEdge& e : adj[i]) relax(e.col, base + e.cost - col[e.col].v, static_cast<int>(i));
+    if (maximum) relax(static_cast<int>(m + i), base + dummy - col[m + i].v, static_cast<int>(i));
+  }
+
+  // The next final column of the search, or -1 when the heap is empty.
+  int pop_final() {
+    while (!heap.empty()) {
+      const Entry top = heap.top();
+      heap.pop();
+      if (col[top.col].finalized == stamp || top.d != col[top.col].dist) continue;  // stale
+      col[top.col].finalized = stamp;
+      finals.push_back(top.col);
+      return top.col;
+    }
+    return -1;
+  }
+
+  // One Dijkstra from row `start` over reduced costs, its potential update and augmentation.
+  bool augment(std::size_t start, bool slack_rows_busy) {
+    ++searches;
+    if (++stamp == 0) {  // wrapped: clear the stamps once
+      for (Column& c : col) c.reached = c.finalized = 0;
+      stamp = 1;
+    }
+    heap = {};
+    finals.clear(), scanned.clear();
+    double min_val = 0, slack_at = 0;
+    int slack_entry = -1, sink = -1;
+    scan_row(start, 0);
+    while (sink < 0) {
+      const int j = pop_final();
+      if (j < 0) return false;  // potentials untouched: still valid
+      min_val = col[j].dist;
+      if (col[j].row_of >= 0) {
+        scan_row(static_cast<std::size_t>(col[j].row_of), min_val);
+      } else if (!slack_rows_busy || col[j].v < slack) {
+        sink = j;
+      } else if (slack_entry < 0) {
+        // A parked column: continue through the slack rows, which reach every column.
+        slack_entry = j, slack_at = min_val;
+        for (std::size_t jj = 0; jj < total(); ++jj)
+          relax(static_cast<int>(jj), min_val + slack - col[jj].v, kSlack);
+      }
+    }
+    u[start] += min_val;
+    for (int r : scanned)
+      if (static_cast<std::size_t>(r) != start) u[r] += min_val - col[col_of[r]].dist;
+    if (slack_entry >= 0) slack -= min_val - slack_at;
+    for (int j : finals) col[j].v -= min_val - col[j].dist;
+    for (int j = sink;;) {
+      int r = col[j].pred;
+      if (r == kSlack) {
+        col[j].row_of = -1;
+        j = slack_entry;
+        r = col[j].pred;
+      }
+      col[j].row_of = r;
+      const int prev = col_of[r];
+      col_of[r] = j;
+      if (static_cast<std::size_t>(r) == start) break;
+      j = prev;
+    }
+    // A free column the slack rows reached is parked: its v equals the new slack level, which
+    // rounding may have missed by an ulp. Snap it, or it would count as truly free and steer
+    // later searches away from the columns that really are.
+    if (slack_entry >= 0)
+      for (int jj : finals)
+        if (col[jj].row_of < 0 && col[jj].pred == kSlack) col[jj].v = slack;
+    return true;
+  }
+
+  std::size_t count_truly_free() const {
+    std::size_t k = 0;
+    for (std::size_t j = 0; j < total(); ++j) k += col[j].row_of < 0 && col[j].v < slack;
+    return k;
+  }
+};
+
+SparseAssignment::SparseAssignment(std::size_t rows, std::size_t cols, AssignmentMode mode)
+    : state_(std::make_unique<State>()) {
+  if (mode == AssignmentMode::Full && rows > cols)
+    throw std::invalid_argument("SparseAssignment in Full mode needs rows <= cols");
+  State& s = *state_;
+  s.n = rows, s.m = cols;
+  s.maximum = mode == AssignmentMode::Maximum;
+  s.dummy = 0;  // set by the first nonzero cost (or reserve_cost), else 1 at the first solve
+  s.adj.resize(rows);
+  const std::size_t total = cols + (s.maximum ? rows : 0);
+  s.col.assign(total, State::Column{});
+  s.u.assign(rows, 0), s.col_of.assign(rows, -1);
+}
+
+SparseAssignment::~SparseAssignment() = default;
+SparseAssignment::SparseAssignment(SparseAssignment&&) noexcept = default;
+SparseAssignment& SparseAssignment::operator=(SparseAssignment&&) noexcept = default;
+
+std::size_t SparseAssignment::rows() const {
+  return state_->n;
+}
+std::size_t SparseAssignment::cols() const {
+  return state_->m;
+}
+std::size_t SparseAssignment::edges() const {
+  return state_->edge_count;
+}
+std::size_t SparseAssignment::searches() const {
+  return state_->searches;
+}
+const std::vector<SparseAssignment::RowEdge>& SparseAssignment::row_edges(std::size_t r) const {
+  return state_->adj.at(r);
+}
+
+void SparseAssignment::reserve_cost(double largest) {
+  State& s = *state_;
+  // Keep the dummy above any saving a matching could make: raise it (and re-settle) if needed.
+  // Relative to the costs, not by an absolute margin: costs of 1e-200 must not drown in it.
+  const double need = 2 * std::fabs(largest) * static_cast<double>(s.n + 1);
+  if (!s.maximum || !(need > 0) || need < s.dummy) return;
+  s.dummy = std::min(std::numeric_limits<double>::max(), 2 * need);
+  if (s.started)
+    for (std::size_t r = 0; r < s.n; ++r) s.change_cost(r, s.m + r, s.dummy);
+}
+
+void SparseAssignment::mark_row_potentials() {
+  state_->u_mark = state_->u;
+}
+
+std::vector<std::size_t> SparseAssignment::raised_rows() const {
+  const State& s = *state_;
+  std::vector<std::size_t> out;
+  for (std::size_t r = 0; r < s.n; ++r)
+    if (s.u_mark.empty() || s.u[r] > s.u_mark[r]) out.push_back(r);
+  return out;
+}
+
+double SparseAssignment::cost(std::size_t r, std::size_t c) const {
+  for (const RowEdge& e : state_->adj.at(r))
+    if (e.col == static_cast<int>(c)) return e.cost;
+  return kForbidden;
+}
+
+void SparseAssignment::set_cost(std::size_t r, std::size_t c, double value) {
+  State& s = *state_;
+  if (r >= s.n || c >= s.m) throw std::invalid_argument("SparseAssignment: edge out of range");
+  if (std::isnan(value) || value == -kForbidden) throw std::invalid_argument("cost is NaN or -inf");
+  if (value != kForbidden) reserve_cost(value);
+  auto& row = s.adj[r];
+  auto it = std::find_if(row.begin(), row.end(),
+                         [c](const RowEdge& e) { return e.col == static_cast<int>(c); });
+  if (it == row.end()) {
+    if (value == kForbidden) return;
+    row.push_back(RowEdge{static_cast<int>(c), value});
+    ++s.edge_count;
+  } else {
+    if (it->cost == value) return;
+    if (value == kForbidden) {
+      row.erase(it);
+      --s.edge_count;
+    } else {
+      it->cost = value;
+    }
+  }
+  s.change_cost(r, c, value);
+}
+
+Assignment SparseAssignment::solve() {
+  State& s = *state_;
+  Assignment out;
+  if (!s.started) {
+    s.started = true;
+    if (s.dummy == 0) s.dummy = 1;  // every cost is 0
+    s.greedy_start();
+    s.reduce_rows();
+  }
+  std::size_t free_rows = 0, truly_free = s.edited ? s.count_truly_free() : 0;
+  for (std::size_t r = 0; r < s.n; ++r) free_rows += s.col_of[r] < 0;
+  for (std::size_t r = 0; r < s.n; ++r) {
+    if (s.col_of[r] >= 0) continue;
+    const bool busy = truly_free >= free_rows;
+    if (!s.augment(r, busy)) {
+      out.status = AssignmentStatus::Infeasible;
+      out.col_of_row.assign(s.n, -1), out.row_of_col.assign(s.m, -1);
+      out.row_potential.assign(s.n, 0), out.col_potential.assign(s.m, 0);
+      return out;
+    }
+    --free_rows;
+    if (truly_free > 0) truly_free = s.count_truly_free();
+  }
+  s.edited = false;
+  out.col_of_row.assign(s.n, -1), out.row_of_col.assign(s.m, -1);
+  for (std::size_t r = 0; r < s.n; ++r) {
+    const int c = s.col_of[r];
+    if (c < 0 || static_cast<std::size_t>(c) >= s.m) continue;  // a dummy: uncovered
+    out.col_of_row[r] = c, out.row_of_col[c] = static_cast<int>(r);
+    out.cost += cost(r, static_cast<std::size_t>(c));
+    ++out.matched;
+  }
+  out.row_potential = s.u;
+  for (double& x : out.row_potential) x += s.slack;
+  out.col_potential.resize(s.m);
+  for (std::size_t c = 0; c < s.m; ++c) out.col_potential[c] = s.col[c].v - s.slack;
+  return out;
+}
+
+}  // namespace nanoplan::matching

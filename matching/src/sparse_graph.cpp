@@ -1,0 +1,157 @@
+#include "sparse_graph.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace nanoplan::matching {
+namespace {
+
+constexpr std::size_t kAddPerRow = 16;  // violated pairs a row takes per check, most violated first
+
+struct Box {
+  double x, y, extent;  // lower corner and the larger side
+};
+Box union_box(const Layout& layout) {
+  double lo_x = HUGE_VAL, lo_y = HUGE_VAL, hi_x = -HUGE_VAL, hi_y = -HUGE_VAL;
+  for (const auto* sites : {&layout.objects, &layout.destinations})
+    for (const Site& s : *sites)
+      lo_x = std::min(lo_x, s.x), lo_y = std::min(lo_y, s.y), hi_x = std::max(hi_x, s.x),
+      hi_y = std::max(hi_y, s.y);
+  return Box{lo_x, lo_y, std::max(hi_x - lo_x, hi_y - lo_y)};
+}
+
+// Rounding of the duals, which are sums of many costs: a pair counts as violated only beyond it.
+double tolerance(double u, double v, double bound) {
+  return 1e-12 * (std::fabs(u) + std::fabs(v) + std::fabs(bound));
+}
+
+// Moves every site by the union box's corner and scales by the power of two that brings the
+// box's extent near 1, so that squared distances neither overflow nor underflow. Returns the
+// factor and how far (in normalised units) a moved site or a cell boundary may be off.
+std::pair<double, double> normalise(Layout& layout) {
+  const auto [lo_x, lo_y, extent] = union_box(layout);
+  int exponent = 0;
+  if (extent > 0) std::frexp(extent, &exponent);
+  const double factor = std::ldexp(1.0, -std::clamp(exponent, -1000, 1000));
+  double largest = 0;
+  for (auto* sites : {&layout.objects, &layout.destinations})
+    for (Site& s : *sites) {
+      largest = std::max({largest, std::fabs(s.x), std::fabs(s.y)});
+      s = Site{(s.x - lo_x) * factor, (s.y - lo_y) * factor};
+    }
+  return {factor, 4 * std::ldexp(largest, -52) * factor + 1e-15};
+}
+
+// The largest bound of any pair: growth of the union box's diagonal, rounded up.
+double largest_bound(const Layout& layout) {
+  const double diagonal = std::sqrt(2.0) * union_box(layout).extent * (1 + 1e-9);
+  return layout.growth == BoundGrowth::Quadratic ? diagonal * diagonal : diagonal;
+}
+
+}  // namespace
+
+bool SparseGraph::usable(int objects, int destinations, const Layout& layout) {
+  return layout.candidates > 0 && layout.objects.size() == static_cast<std::size_t>(objects) &&
+         layout.destinations.size() == static_cast<std::size_t>(destinations) &&
+         SiteGrid::usable(layout.objects) && SiteGrid::usable(layout.destinations) &&
+         std::isfinite(union_box(layout).extent);
+}
+
+SparseGraph::SparseGraph(int objects, int destinations, BipartiteGraph::LowerBound bound,
+                         Layout layout)
+    : bound_(std::move(bound)),
+      largest_bound_(largest_bound(layout)),
+      layout_(std::move(layout)),
+      scale_and_slack_(normalise(layout_)),
+      objects_grid_(layout_.objects),
+      solver_(static_cast<std::size_t>(destinations), static_cast<std::size_t>(objects),
+              AssignmentMode::Maximum) {
+  if (!usable(objects, destinations, layout_))
+    throw std::invalid_argument("SparseGraph: layout does not match the graph");
+  solver_.reserve_cost(largest_bound_);
+  const auto k = static_cast<std::size_t>(layout_.candidates);
+  for (int d = 0; d < destinations; ++d)
+    for (int o : objects_grid_.nearest(layout_.destinations[static_cast<std::size_t>(d)], k))
+      solver_.set_cost(static_cast<std::size_t>(d), static_cast<std::size_t>(o), bound_(o, d));
+  const SiteGrid destinations_grid(layout_.destinations);
+  for (int o = 0; o < objects; ++o)
+    for (int d : destinations_grid.nearest(layout_.objects[static_cast<std::size_t>(o)], k))
+      if (solver_.cost(static_cast<std::size_t>(d), static_cast<std::size_t>(o)) == kForbidden)
+        solver_.set_cost(static_cast<std::size_t>(d), static_cast<std::size_t>(o), bound_(o, d));
+}
+
+double SparseGraph::reach(double cost) const {
+  if (!(cost > 0)) return 0;
+  const double d = layout_.growth == BoundGrowth::Quadratic ? std::sqrt(cost) : cost;
+  // Rounded up beyond the bound's own rounding, plus the rounding of the normalised sites.
+  return d * scale_and_slack_.first * (1 + 1e-9) + scale_and_slack_.second;
+}
+
+bool SparseGraph::violations_of_row(int r, const Assignment& a,
+                                    const std::vector<double>& cell_max_v, double max_v,
+                                    const std::function<bool(int, int)>& untested,
+                                    std::vector<std::pair<double, int>>& out) const {
+  out.clear();
+  const double u = a.row_potential[static_cast<std::size_t>(r)];
+  const Site q = layout_.destinations[static_cast<std::size_t>(r)];
+  objects_grid_.for_each_cell_near(q, reach(u + max_v), [&](std::size_t cell, double d) {
+    if (!(d < reach(u + cell_max_v[cell]))) return;
+    for (const int* it = objects_grid_.begin(cell); it != objects_grid_.end(cell); ++it) {
+      const int c = *it;
+      const double v = a.col_potential[static_cast<std::size_t>(c)];
+      const Site& p = layout_.objects[static_cast<std::size_t>(c)];
+      const double dx = p.x - q.x, dy = p.y - q.y, radius = reach(u + v);
+      if (dx * dx + dy * dy >= radius * radius) continue;  // its bound is at least u + v
+      const double lb = bound_(c, r);
+      const double reduced = lb - u - v;
+      if (!(reduced < -tolerance(u, v, lb)) || !untested(c, r)) continue;
+      if (solver_.cost(static_cast<std::size_t>(r), static_cast<std::size_t>(c)) == lb) continue;
+      out.push_back({reduced, c});
+    }
+  });
+  if (out.size() <= kAddPerRow) return false;
+  std::partial_sort(out.begin(), out.begin() + kAddPerRow, out.end());
+  out.resize(kAddPerRow);
+  return true;
+}
+
+Assignment SparseGraph::solve(const std::function<bool(int, int)>& untested) {
+  std::vector<std::pair<double, int>> violated;
+  std::vector<double> cell_max_v(objects_grid_.cells());
+  std::vector<std::size_t> truncated;  // rows that had more violations than they took
+  while (true) {
+    Assignment a = solver_.solve();
+    ++rounds_;
+    // Only rows whose potential rose can have new violations; the rest were checked before.
+    std::vector<std::size_t> rows = solver_.raised_rows();
+    rows.insert(rows.end(), truncated.begin(), truncated.end());
+    std::sort(rows.begin(), rows.end());
+    rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+    truncated.clear();
+    solver_.mark_row_potentials();
+    std::fill(cell_max_v.begin(), cell_max_v.end(), -HUGE_VAL);
+    double max_v = -HUGE_VAL;
+    for (std::size_t c = 0; c < a.col_potential.size(); ++c) {
+      double& m = cell_max_v[objects_grid_.cell_of_site(static_cast<int>(c))];
+      m = std::max(m, a.col_potential[c]);
+      max_v = std::max(max_v, a.col_potential[c]);
+    }
+    std::size_t added = 0;
+    for (std::size_t r : rows) {
+      const int row = static_cast<int>(r);
+      if (violations_of_row(row, a, cell_max_v, max_v, untested, violated)) truncated.push_back(r);
+      for (const auto& [reduced, c] : violated)
+        solver_.set_cost(r, static_cast<std::size_t>(c), bound_(c, row));
+      added += violated.size();
+    }
+    added_ += added;
+    if (added == 0) return a;
+  }
+}
+
+CertificateStats SparseGraph::stats() const {
+  return CertificateStats{rounds_, added_, solver_.edges()};
+}
+
+}  // namespace nanoplan::matching

@@ -1,0 +1,57 @@
+#pragma once
+// The sparse form of BipartiteGraph: candidate edges near each destination in a SparseAssignment,
+// and the certificate that makes its optimum the one over all pairs. Untested pairs stand at
+// their lower bound, which grows with the distance as the Layout says, so with duals u, v only
+// pairs closer than reach(u_r + v_c) can have a negative reduced cost; the
+// grid finds them, they join the candidates, and the warm solve repeats until none is left.
+
+#include "site_grid.hpp"
+
+#include <nanoplan/matching/bipartite.hpp>
+#include <nanoplan/matching/sparse.hpp>
+
+#include <functional>
+
+namespace nanoplan::matching {
+
+class SparseGraph {
+ public:
+  /// True when a layout lets the sparse form work (finite extents, one site per member).
+  static bool usable(int objects, int destinations, const Layout& layout);
+
+  /// The candidates: each destination's nearest objects and each object's nearest destinations.
+  SparseGraph(int objects, int destinations, BipartiteGraph::LowerBound bound, Layout layout);
+
+  /// The lower bound of an untested pair.
+  double bound(int object, int destination) const { return bound_(object, destination); }
+  /// The solver (rows are destinations, columns objects).
+  SparseAssignment& solver() { return solver_; }
+  const SparseAssignment& solver() const { return solver_; }
+
+  /// The optimum over every pair: solves, adds the untested pairs (`untested(object,
+  /// destination)`) whose bound violates the duals, and repeats until the duals hold everywhere.
+  Assignment solve(const std::function<bool(int, int)>& untested);
+
+  /// How the certificate was reached so far.
+  CertificateStats stats() const;
+
+ private:
+  // Untested pairs of row `r` whose bound undercuts the duals, most violated first (at most
+  // kAddPerRow of them); true when there were more.
+  bool violations_of_row(int r, const Assignment& a, const std::vector<double>& cell_max_v,
+                         double max_v, const std::function<bool(int, int)>& untested,
+                         std::vector<std::pair<double, int>>& out) const;
+
+  // A distance (in normalised units) beyond which every pair's bound is at least `cost`.
+  double reach(double cost) const;
+
+  BipartiteGraph::LowerBound bound_;
+  double largest_bound_;  // over every pair, from the layout's extent
+  Layout layout_;         // sites normalised: moved to the union box's corner and scaled
+  std::pair<double, double> scale_and_slack_;  // the scale, and the sites' rounding
+  SiteGrid objects_grid_;
+  SparseAssignment solver_;
+  std::size_t rounds_ = 0, added_ = 0;
+};
+
+}  // namespace nanoplan::matching

@@ -1,0 +1,262 @@
+// The sparse solver against the dense one (the oracle): the same optimum and matched count on
+// random rectangular instances with absent edges, in both modes, cold and after every warm edit,
+// and a certificate checked against every edge.
+#include <nanoplan/matching/hungarian.hpp>
+#include <nanoplan/matching/sparse.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+using namespace nanoplan::matching;
+
+namespace {
+
+CostMatrix random_matrix(std::mt19937_64& rng, std::size_t r, std::size_t c, int absent_percent,
+                         int max_cost) {
+  CostMatrix m{r, c, std::vector<double>(r * c)};
+  for (auto& x : m.cost) {
+    x = static_cast<double>(rng() % static_cast<unsigned>(max_cost + 1));
+    if (static_cast<int>(rng() % 100) < absent_percent) x = kForbidden;
+  }
+  return m;
+}
+
+SparseAssignment sparse_of(const CostMatrix& m, AssignmentMode mode) {
+  SparseAssignment s(m.rows, m.cols, mode);
+  for (std::size_t r = 0; r < m.rows; ++r)
+    for (std::size_t c = 0; c < m.cols; ++c)
+      if (m.at(r, c) != kForbidden) s.set_cost(r, c, m.at(r, c));
+  return s;
+}
+
+// Dual feasibility on every edge, tightness on the matched ones, v <= 0 and free columns at 0.
+void check_certificate(const CostMatrix& m, const Assignment& a) {
+  for (std::size_t r = 0; r < m.rows; ++r)
+    for (std::size_t c = 0; c < m.cols; ++c) {
+      const double x = m.at(r, c);
+      if (x == kForbidden) continue;
+      const double reduced = x - a.row_potential[r] - a.col_potential[c];
+      ASSERT_GE(reduced, -1e-9 * (1 + std::fabs(x))) << r << "," << c;
+      if (a.col_of_row[r] == static_cast<int>(c)) {
+        ASSERT_NEAR(reduced, 0, 1e-9 * (1 + x));
+      }
+    }
+  for (std::size_t c = 0; c < m.cols; ++c) {
+    ASSERT_LE(a.col_potential[c], 1e-9);
+    if (a.row_of_col[c] < 0) {
+      ASSERT_NEAR(a.col_potential[c], 0, 1e-9);
+    }
+  }
+}
+
+void expect_same(const CostMatrix& m, const Assignment& sparse, AssignmentMode mode) {
+  const Assignment dense = solve_assignment(m, mode);
+  ASSERT_EQ(sparse.status, dense.status);
+  if (dense.status != AssignmentStatus::Ok) return;
+  ASSERT_EQ(sparse.matched, dense.matched);
+  ASSERT_NEAR(sparse.cost, dense.cost, 1e-9 * (1 + std::fabs(dense.cost)));
+  double sum = 0;
+  for (std::size_t r = 0; r < m.rows; ++r)
+    if (sparse.col_of_row[r] >= 0) sum += m.at(r, static_cast<std::size_t>(sparse.col_of_row[r]));
+  ASSERT_EQ(sum, sparse.cost);
+  check_certificate(m, sparse);
+}
+
+}  // namespace
+
+TEST(Sparse, ColdSolvesMatchTheDenseSolverOnEveryShape) {
+  std::mt19937_64 rng(11);
+  for (int trial = 0; trial < 600; ++trial) {
+    const std::size_t r = 1 + rng() % 12, c = 1 + rng() % 12;
+    const int absent = static_cast<int>(rng() % 90);
+    const int max_cost = trial % 3 == 0 ? 3 : 1000;  // few distinct values: many ties
+    const CostMatrix m = random_matrix(rng, r, c, absent, max_cost);
+    for (AssignmentMode mode : {AssignmentMode::Maximum, AssignmentMode::Full}) {
+      if (mode == AssignmentMode::Full && r > c) continue;
+      SparseAssignment s = sparse_of(m, mode);
+      expect_same(m, s.solve(), mode);
+    }
+  }
+}
+
+TEST(Sparse, LargerInstancesMatchTheDenseSolver) {
+  std::mt19937_64 rng(12);
+  for (int trial = 0; trial < 20; ++trial) {
+    const std::size_t r = 50 + rng() % 150, c = 50 + rng() % 150;
+    const CostMatrix m = random_matrix(rng, r, c, 60 + static_cast<int>(rng() % 35), 100000);
+    for (AssignmentMode mode : {AssignmentMode::Maximum, AssignmentMode::Full}) {
+      if (mode == AssignmentMode::Full && r > c) continue;
+      SparseAssignment s = sparse_of(m, mode);
+      expect_same(m, s.solve(), mode);
+    }
+  }
+}
+
+TEST(Sparse, WarmSolvesAfterEveryEditMatchFreshDenseSolves) {
+  std::mt19937_64 rng(13);
+  for (int trial = 0; trial < 150; ++trial) {
+    const std::size_t r = 2 + rng() % 10, c = 2 + rng() % 10;
+    const AssignmentMode mode =
+        r <= c && trial % 2 ? AssignmentMode::Full : AssignmentMode::Maximum;
+    CostMatrix m = random_matrix(rng, r, c, 40, 50);
+    SparseAssignment s = sparse_of(m, mode);
+    expect_same(m, s.solve(), mode);
+    for (int edit = 0; edit < 12; ++edit) {
+      const std::size_t er = rng() % r, ec = rng() % c;
+      const unsigned kind = rng() % 3;  // remove, lower or raise
+      double x = kind == 0 ? kForbidden : static_cast<double>(rng() % 60);
+      m.at(er, ec) = x;
+      s.set_cost(er, ec, x);
+      const Assignment warm = s.solve();
+      expect_same(m, warm, mode);
+      if (warm.status != AssignmentStatus::Ok) break;
+    }
+  }
+}
+
+TEST(Sparse, PreconditionsAreChecked) {
+  EXPECT_THROW(SparseAssignment(3, 2, AssignmentMode::Full), std::invalid_argument);
+  SparseAssignment s(2, 2, AssignmentMode::Maximum);
+  EXPECT_THROW(s.set_cost(2, 0, 1), std::invalid_argument);
+  EXPECT_THROW(s.set_cost(0, 0, std::nan("")), std::invalid_argument);
+  EXPECT_THROW(s.set_cost(0, 0, -kForbidden), std::invalid_argument);
+  s.set_cost(0, 1, 5);
+  EXPECT_EQ(s.edges(), 1u);
+  EXPECT_EQ(s.cost(0, 1), 5);
+  s.set_cost(0, 1, kForbidden);
+  EXPECT_EQ(s.edges(), 0u);
+  const Assignment a = s.solve();  // no edges: nothing covered, still a valid result
+  EXPECT_EQ(a.status, AssignmentStatus::Ok);
+  EXPECT_EQ(a.matched, 0u);
+}
+
+// --- The certified sparse graph against the dense graph (the oracle) ---
+
+#include <nanoplan/matching/bipartite.hpp>
+
+namespace {
+
+enum class Shape { Uniform, Clustered, Duplicates, Collinear, Tiny, Huge, FarOffset };
+
+std::vector<Site> sites_of(Shape shape, std::size_t n, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::vector<Site> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    double x = unit(rng) * 100, y = unit(rng) * 100;
+    switch (shape) {
+      case Shape::Clustered: {
+        const double cx = static_cast<double>(rng() % 3) * 40,
+                     cy = static_cast<double>(rng() % 2) * 60;
+        x = cx + unit(rng) * 3, y = cy + unit(rng) * 3;
+        break;
+      }
+      case Shape::Duplicates:
+        x = static_cast<double>(rng() % 4), y = static_cast<double>(rng() % 3);
+        break;
+      case Shape::Collinear:
+        y = 7;
+        break;
+      case Shape::Tiny:
+        x *= 1e-200, y *= 1e-200;
+        break;
+      case Shape::Huge:
+        x *= 1e200, y *= 1e200;
+        break;
+      case Shape::FarOffset:
+        x += 1e12, y -= 3e11;
+        break;
+      case Shape::Uniform:
+        break;
+    }
+    out.push_back({x, y});
+  }
+  return out;
+}
+
+struct GraphPair {
+  BipartiteGraph dense, sparse;
+};
+
+GraphPair graphs(const Layout& layout, bool squared) {
+  const auto objects = layout.objects, destinations = layout.destinations;
+  auto bound = [objects, destinations, squared](int o, int d) {
+    const double len = std::hypot(
+        objects[static_cast<std::size_t>(o)].x - destinations[static_cast<std::size_t>(d)].x,
+        objects[static_cast<std::size_t>(o)].y - destinations[static_cast<std::size_t>(d)].y);
+    return squared ? len * len : len;
+  };
+  const int no = static_cast<int>(objects.size()), nd = static_cast<int>(destinations.size());
+  return GraphPair{BipartiteGraph(no, nd, bound, AssignmentMode::Maximum),
+                   BipartiteGraph(no, nd, bound, AssignmentMode::Maximum, layout)};
+}
+
+void expect_same_optimum(BipartiteGraph& dense, BipartiteGraph& sparse) {
+  const Assignment a = dense.solve(), b = sparse.solve();
+  ASSERT_EQ(a.matched, b.matched);
+  ASSERT_NEAR(a.cost, b.cost, 1e-9 * std::fabs(a.cost) + 1e-300);
+  double sum = 0;  // the sparse optimum is a real assignment at the graph's costs
+  std::vector<char> used(b.row_of_col.size(), 0);
+  for (std::size_t r = 0; r < b.col_of_row.size(); ++r) {
+    const int c = b.col_of_row[r];
+    if (c < 0) continue;
+    ASSERT_FALSE(used[static_cast<std::size_t>(c)]);
+    used[static_cast<std::size_t>(c)] = 1;
+    sum += sparse.cost(c, static_cast<int>(r));
+  }
+  ASSERT_NEAR(sum, b.cost, 1e-12 * std::fabs(sum) + 1e-300);
+}
+
+}  // namespace
+
+TEST(SparseGraph, CertifiedOptimumEqualsTheDenseOneOnEveryShapeAndAfterEdits) {
+  std::mt19937_64 rng(21);
+  std::size_t added = 0, sparse_graphs = 0;
+  for (int trial = 0; trial < 140; ++trial) {
+    const auto shape = static_cast<Shape>(trial % 7);
+    const std::size_t no = 5 + rng() % 120, nd = 5 + rng() % 120;
+    Layout layout{sites_of(shape, no, rng), sites_of(shape, nd, rng),
+                  trial % 3 == 1 ? BoundGrowth::Quadratic : BoundGrowth::Linear,
+                  1 + static_cast<int>(rng() % 4)};
+    const bool squared = layout.growth == BoundGrowth::Quadratic;
+    GraphPair g = graphs(layout, squared);
+    sparse_graphs += g.sparse.sparse();
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    expect_same_optimum(g.dense, g.sparse);
+    // The planner's edits: a used edge tested blocked, a detour dearer than the bound, a ban.
+    for (int edit = 0; edit < 6; ++edit) {
+      const Assignment a = g.dense.solve();
+      const int d = static_cast<int>(rng() % nd);
+      const int o = a.col_of_row[static_cast<std::size_t>(d)] >= 0
+                        ? a.col_of_row[static_cast<std::size_t>(d)]
+                        : static_cast<int>(rng() % no);
+      switch (edit % 3) {
+        case 0:
+          g.dense.forbid(o, d), g.sparse.forbid(o, d);
+          break;
+        case 1: {
+          const double detour = g.dense.cost(o, d) * 1.5;  // relative: costs span scales
+          g.dense.open({o, d, detour, -1}), g.sparse.open({o, d, detour, -1});
+          break;
+        }
+        default: {
+          g.dense.confirm(o, d), g.sparse.confirm(o, d);
+          const int banned = static_cast<int>(rng() % no);
+          g.dense.ban(banned, d), g.sparse.ban(banned, d);
+        }
+      }
+      expect_same_optimum(g.dense, g.sparse);
+    }
+    added += g.sparse.certificate_stats().added;
+  }
+  EXPECT_EQ(sparse_graphs, 140u);  // every shape here has a finite extent
+  EXPECT_GT(added, 100u);          // the certificate did work: the candidates alone were not enough
+}
+
+TEST(SparseGraph, FallsBackToDenseWithoutAFiniteExtent) {
+  Layout layout{{{-1e308, 0}, {1e308, 0}}, {{0, 0}}, BoundGrowth::Linear, 4};
+  GraphPair g = graphs(layout, false);
+  EXPECT_FALSE(g.sparse.sparse());
+  expect_same_optimum(g.dense, g.sparse);
+}
