@@ -78,5 +78,12 @@ lines += ["", "## Assignment: nanoplan against scipy.optimize.linear_sum_assignm
           "ratio = nanoplan / scipy (below 1: nanoplan faster).", ""]
 with open(os.path.join(raw, "assignment.md")) as f:
     lines.append(f.read())
+lines += ["", "## Geometric assignment: the planner against scipy", "",
+          "bench/compare_geometric.py: the planner's whole assignment stage (`stats.assignment_ms`: "
+          "candidates, certification, re-solves) on uniform scenes, and the whole process on the "
+          "reference scene, against scipy's `linear_sum_assignment` call alone on the same "
+          "Euclidean matrix; medians of three in one run.", ""]
+with open(os.path.join(raw, "geometric.md")) as f:
+    lines.append(f.read())
 with open(os.path.join(out, "results.md"), "w") as f:
     f.write("\n".join(lines) + "\n")

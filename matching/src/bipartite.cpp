@@ -155,6 +155,21 @@ std::vector<int> BipartiteGraph::cheapest_untested(int destination, std::size_t 
   return out;
 }
 
+void BipartiteGraph::extend_candidates(int destination, std::size_t count) {
+  if (!sparse_) return;
+  check(0, destination);
+  // Past the tested pairs too: those nearest objects may be tested already.
+  const std::size_t tested = tested_[static_cast<std::size_t>(destination)].size();
+  sparse_->extend_candidates(destination, count + tested,
+                             [this](int o, int d) { return state(o, d) == EdgeState::Untested; });
+}
+
+Assignment BipartiteGraph::solve_over_candidates() {
+  if (!sparse_) return solve();
+  solved_ = true;
+  return sparse_->solver().solve();
+}
+
 CertificateStats BipartiteGraph::certificate_stats() const {
   return sparse_ ? sparse_->stats() : CertificateStats{};
 }

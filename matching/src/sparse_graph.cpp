@@ -150,6 +150,16 @@ Assignment SparseGraph::solve(const std::function<bool(int, int)>& untested) {
   }
 }
 
+void SparseGraph::extend_candidates(int destination, std::size_t count,
+                                    const std::function<bool(int, int)>& untested) {
+  const auto r = static_cast<std::size_t>(destination);
+  std::size_t have = 0;
+  solver_.for_each_edge(r, [&](std::size_t, double) { ++have; });
+  for (int o : objects_grid_.nearest(layout_.destinations[r], have + count))
+    if (solver_.cost(r, static_cast<std::size_t>(o)) == kForbidden && untested(o, destination))
+      solver_.set_cost(r, static_cast<std::size_t>(o), bound_(o, destination));
+}
+
 CertificateStats SparseGraph::stats() const {
   return CertificateStats{rounds_, added_, solver_.edges()};
 }

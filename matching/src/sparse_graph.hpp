@@ -32,6 +32,11 @@ class SparseGraph {
   /// destination)`) whose bound violates the duals, and repeats until the duals hold everywhere.
   Assignment solve(const std::function<bool(int, int)>& untested);
 
+  /// Adds the `count` objects nearest to `destination` whose pair is `untested` to its
+  /// candidates.
+  void extend_candidates(int destination, std::size_t count,
+                         const std::function<bool(int, int)>& untested);
+
   /// How the certificate was reached so far.
   CertificateStats stats() const;
 

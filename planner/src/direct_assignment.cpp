@@ -13,6 +13,7 @@ namespace {
 
 constexpr size_t kPretested = 8;    // nearest objects tested per destination before solving
 constexpr size_t kLookahead = 128;  // cheapest alternatives tested when a used edge is blocked
+constexpr size_t kNearTight = 32;   // sparse graphs: per destination, after a round with changes
 // (measured on the 1000 x 1000 reference scene: 16 -> 1.6 s, 64 -> 0.86 s, 128 -> 0.78 s,
 // 256 -> 0.79 s; the tests trade re-solves for cheap safe-segment queries)
 
@@ -39,6 +40,7 @@ void pretest_nearest(Context& ctx, TypeProblem& tp, bool geodesic) {
 // The solver tries a blocked row's cheapest reduced costs next, so test a few of those now rather
 // than one per round.
 void look_ahead(Context& ctx, TypeProblem& tp, int r, const matching::Assignment& a) {
+  tp.graph.extend_candidates(r, kLookahead);  // a sparse graph: look beyond its candidates
   for (int c : tp.graph.cheapest_untested(r, kLookahead, &a)) test_edge(ctx, tp, c, r, false);
 }
 
@@ -63,6 +65,17 @@ matching::Layout layout_of(const Context& ctx, const std::vector<int>& objs,
   layout.growth = ctx.options().cost == CostKind::SquaredLength ? matching::BoundGrowth::Quadratic
                                                                 : matching::BoundGrowth::Linear;
   return layout;
+}
+
+// A sparse graph, after a round that forbade edges: every destination's cheapest untested
+// candidates by reduced cost. The warm re-solve moves rows along chains onto such edges, and each
+// blocked one found there would cost a round of its own (5,000 + 5,000 + 500 obstacles: 4,496
+// solves and 76 s of assignment without this, 104 solves and 3.7 s with it). The dense graph
+// keeps the paper's one-edge-at-a-time testing (and its plans), and geodesic mode, where a
+// blocked edge is searched around rather than forbidden, does without.
+void test_near_tight(Context& ctx, TypeProblem& tp, const matching::Assignment& a) {
+  for (int r = 0; r < static_cast<int>(tp.dests.size()); ++r)
+    for (int c : tp.graph.cheapest_untested(r, kNearTight, &a)) test_edge(ctx, tp, c, r, false);
 }
 
 }  // namespace
@@ -119,9 +132,12 @@ void assign_with_lazy_edges(Context& ctx, TypeProblem& tp, bool geodesic) {
     pretest_nearest(ctx, tp, geodesic);
     n.direct_ms += ms_since(t);
   }
+  // A sparse graph solves over its candidates until the edges used are all tested, then once
+  // with the certificate; only a certified solve that changes nothing ends the loop.
+  bool certify = !tp.graph.sparse();
   while (true) {
     auto t = Clock::now();
-    const matching::Assignment a = tp.graph.solve();
+    const matching::Assignment a = certify ? tp.graph.solve() : tp.graph.solve_over_candidates();
     ++n.assignment_solves;
     n.assign_ms += ms_since(t);
     if (ctx.progress().wanted())
@@ -142,8 +158,13 @@ void assign_with_lazy_edges(Context& ctx, TypeProblem& tp, bool geodesic) {
         look_ahead(ctx, tp, r, a);
       }
     }
+    if (changed && tp.graph.sparse() && !geodesic) test_near_tight(ctx, tp, a);
     n.direct_ms += ms_since(t);
-    if (!changed) {
+    if (changed) {
+      certify = !tp.graph.sparse();
+    } else if (!certify) {
+      certify = true;
+    } else {
       tp.match = a.col_of_row;
       return;
     }

@@ -120,6 +120,9 @@ class BipartiteGraph {
   /// cost under `duals` when given; a sparse graph looks only among its candidates.
   std::vector<int> cheapest_untested(int destination, std::size_t k,
                                      const Assignment* duals = nullptr) const;
+  /// A sparse graph: makes the `count` objects nearest to `destination` whose edge is untested
+  /// candidates too (so that cheapest_untested sees them). Nothing for a dense graph.
+  void extend_candidates(int destination, std::size_t count);
   /// True when the graph is sparse (certified); false for the dense form.
   bool sparse() const { return sparse_ != nullptr; }
   /// How the sparse graph's certificate was reached.
@@ -142,6 +145,9 @@ class BipartiteGraph {
   /// destinations as possible at least cost; Full covers all or reports Infeasible (always so
   /// with fewer objects than destinations).
   Assignment solve();
+  /// A sparse graph's optimum over its candidate edges only, without the certificate: cheaper,
+  /// for rounds whose edges are tested before the answer counts. solve() for a dense graph.
+  Assignment solve_over_candidates();
   /// True once solve() has run (later solves are warm).
   bool solved() const { return solved_; }
   /// The paper's Assignment: the matched edges of solve() (empty when Infeasible).
