@@ -63,7 +63,7 @@ for n in [1000, 2000] if quick else [1000, 2000, 5000]:
     runs = [plan(path, "--cost", "length") for _ in range(3)]
     ours_s = median([p["stats"]["assignment_ms"] for _, p in runs]) / 1000
     p = runs[0][1]
-    assert p["stats"]["detours"] == 0
+    assert p["stats"]["repair_rounds"] == 0  # the repair loop would change pushes too
     ours_cost = p["cost"]["push"] - p["stats"].get("extra_push_length", 0)
     agree = abs(ours_cost - peer_cost) <= 1e-9 * peer_cost
     rows.append((f"uniform {n} + {n}, no obstacles", "assignment stage", ours_s, peer_s, agree))
