@@ -1,4 +1,5 @@
-// The lazily tested bipartite graph over the warm Hungarian solver. Rows of the solver are
+// The lazily tested bipartite graph over the warm Hungarian solver, dense (a cost per pair) or
+// sparse (candidate edges and a certificate, sparse_graph.cpp). Rows of the solver are
 // destinations, columns objects; every change of an edge's cost reaches the solver, which then
 // re-searches only the row that lost its edge.
 #include "sparse_graph.hpp"

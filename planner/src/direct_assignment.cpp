@@ -5,7 +5,6 @@
 #include "assignment.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <map>
 
 namespace nanoplan::pipeline {
@@ -13,9 +12,9 @@ namespace {
 
 constexpr size_t kPretested = 8;    // nearest objects tested per destination before solving
 constexpr size_t kLookahead = 128;  // cheapest alternatives tested when a used edge is blocked
-constexpr size_t kNearTight = 32;   // sparse graphs: per destination, after a round with changes
 // (measured on the 1000 x 1000 reference scene: 16 -> 1.6 s, 64 -> 0.86 s, 128 -> 0.78 s,
 // 256 -> 0.79 s; the tests trade re-solves for cheap safe-segment queries)
+constexpr size_t kNearTight = 32;  // sparse graphs: per destination, after a round with changes
 
 // Tests the straight push of object column `c` to destination row `r`; blocked edges are
 // forbidden unless `keep_blocked` (geodesic mode searches them instead).
