@@ -64,6 +64,15 @@ void expect_same(const CostMatrix& m, const Assignment& sparse, AssignmentMode m
   check_certificate(m, sparse);
 }
 
+// A cold sparse solve in Maximum mode, and in Full mode where the shape allows it.
+void expect_same_cold_in_both_modes(const CostMatrix& m) {
+  for (AssignmentMode mode : {AssignmentMode::Maximum, AssignmentMode::Full}) {
+    if (mode == AssignmentMode::Full && m.rows > m.cols) continue;
+    SparseAssignment s = sparse_of(m, mode);
+    expect_same(m, s.solve(), mode);
+  }
+}
+
 }  // namespace
 
 TEST(Sparse, ColdSolvesMatchTheDenseSolverOnEveryShape) {
@@ -72,12 +81,7 @@ TEST(Sparse, ColdSolvesMatchTheDenseSolverOnEveryShape) {
     const std::size_t r = 1 + rng() % 12, c = 1 + rng() % 12;
     const int absent = static_cast<int>(rng() % 90);
     const int max_cost = trial % 3 == 0 ? 3 : 1000;  // few distinct values: many ties
-    const CostMatrix m = random_matrix(rng, r, c, absent, max_cost);
-    for (AssignmentMode mode : {AssignmentMode::Maximum, AssignmentMode::Full}) {
-      if (mode == AssignmentMode::Full && r > c) continue;
-      SparseAssignment s = sparse_of(m, mode);
-      expect_same(m, s.solve(), mode);
-    }
+    expect_same_cold_in_both_modes(random_matrix(rng, r, c, absent, max_cost));
   }
 }
 
@@ -85,12 +89,8 @@ TEST(Sparse, LargerInstancesMatchTheDenseSolver) {
   std::mt19937_64 rng(12);
   for (int trial = 0; trial < 20; ++trial) {
     const std::size_t r = 50 + rng() % 150, c = 50 + rng() % 150;
-    const CostMatrix m = random_matrix(rng, r, c, 60 + static_cast<int>(rng() % 35), 100000);
-    for (AssignmentMode mode : {AssignmentMode::Maximum, AssignmentMode::Full}) {
-      if (mode == AssignmentMode::Full && r > c) continue;
-      SparseAssignment s = sparse_of(m, mode);
-      expect_same(m, s.solve(), mode);
-    }
+    expect_same_cold_in_both_modes(
+        random_matrix(rng, r, c, 60 + static_cast<int>(rng() % 35), 100000));
   }
 }
 
