@@ -1,3 +1,5 @@
+#include "free_rows.hpp"
+
 #include <nanoplan/matching/hungarian.hpp>
 
 #include <algorithm>
@@ -58,6 +60,14 @@ struct IncrementalAssignment::State {
     return col - m == r ? dummy : kForbidden;
   }
   std::size_t total() const { return v.size(); }
+  double matched_cost(std::size_t r, std::size_t col) const { return c[r * m + col]; }
+  double col_v(std::size_t col) const { return v[col]; }
+  // Truly free columns (free, below the slack level) only come from edits; a cold solve has none.
+  std::size_t count_truly_free() const {
+    std::size_t k = 0;
+    for (std::size_t j = 0; j < total(); ++j) k += row_of[j] < 0 && v[j] < slack;
+    return k;
+  }
 
   void greedy_start() {
     for (std::size_t r = 0; r < n; ++r) {
@@ -263,58 +273,18 @@ void IncrementalAssignment::set_cost(std::size_t r, std::size_t c, double value)
 
 Assignment IncrementalAssignment::solve() {
   State& s = *state_;
-  Assignment out;
   if (!s.started) {
     s.started = true;
     if (s.m > 0) s.greedy_start();
   }
-  // Truly free columns (free, below the slack level) only come from edits; a cold solve has none.
-  auto count_truly_free = [&s] {
-    std::size_t k = 0;
-    for (std::size_t j = 0; j < s.total(); ++j) k += s.row_of[j] < 0 && s.v[j] < s.slack;
-    return k;
-  };
-  std::size_t free_rows = 0, truly_free = s.edited ? count_truly_free() : 0;
-  for (std::size_t r = 0; r < s.n; ++r) free_rows += s.col_of[r] < 0;
-  for (std::size_t r = 0; r < s.n; ++r) {
-    if (s.col_of[r] >= 0) continue;
-    // With as many truly free columns as free rows, every other free column is held by a slack
-    // row; otherwise any free column at the slack level can end a path.
-    bool busy = truly_free >= free_rows;
-    if (!s.augment(r, busy)) {
-      out.status = AssignmentStatus::Infeasible;
-      out.col_of_row.assign(s.n, -1), out.row_of_col.assign(s.m, -1);
-      out.row_potential.assign(s.n, 0), out.col_potential.assign(s.m, 0);
-      return out;
-    }
-    --free_rows;
-    if (truly_free > 0) truly_free = count_truly_free();
-  }
-  s.edited = false;
-  out.col_of_row.assign(s.n, -1), out.row_of_col.assign(s.m, -1);
-  for (std::size_t r = 0; r < s.n; ++r) {
-    const int c = s.col_of[r];
-    if (c < 0 || static_cast<std::size_t>(c) >= s.m) continue;  // a dummy: uncovered
-    out.col_of_row[r] = c, out.row_of_col[c] = static_cast<int>(r);
-    out.cost += s.c[r * s.m + static_cast<std::size_t>(c)];
-    ++out.matched;
-  }
-  // Shift to the usual rectangular duals (free columns at 0, every v <= 0); sums are unchanged.
-  out.row_potential = s.u;
-  for (double& x : out.row_potential) x += s.slack;
-  out.col_potential.assign(s.v.begin(), s.v.begin() + static_cast<std::ptrdiff_t>(s.m));
-  for (double& x : out.col_potential) x -= s.slack;
-  return out;
+  if (!augment_free_rows(s)) return empty_assignment(s.n, s.m, AssignmentStatus::Infeasible);
+  return assignment_of(s);
 }
 
 Assignment solve_assignment(const CostMatrix& costs, AssignmentMode mode) {
   check_entries(costs);
-  if (costs.rows == 0 || costs.cols == 0) {
-    Assignment out;
-    out.col_of_row.assign(costs.rows, -1), out.row_of_col.assign(costs.cols, -1);
-    out.row_potential.assign(costs.rows, 0), out.col_potential.assign(costs.cols, 0);
-    return out;
-  }
+  if (costs.rows == 0 || costs.cols == 0)
+    return empty_assignment(costs.rows, costs.cols, AssignmentStatus::Ok);
   // Augment over the smaller side in Full mode; Maximum mode keeps rows as the side to cover.
   if (mode == AssignmentMode::Full && costs.rows > costs.cols) {
     CostMatrix t{costs.cols, costs.rows, std::vector<double>(costs.cost.size())};

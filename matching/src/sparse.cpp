@@ -1,6 +1,8 @@
 // The sparse twin of hungarian.cpp: the same potentials, slack rows and dummy columns (see the
 // comment on IncrementalAssignment::State there for the invariants), with Dijkstra over a binary
 // heap of the columns a search has reached instead of a scan of all of them.
+#include "free_rows.hpp"
+
 #include <nanoplan/matching/sparse.hpp>
 
 #include <algorithm>
@@ -48,6 +50,13 @@ struct SparseAssignment::State {
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap;
 
   std::size_t total() const { return col.size(); }
+  double col_v(std::size_t j) const { return col[j].v; }
+  // The cost of edge (r, j), kForbidden when absent (assignment_of asks for the matched ones).
+  double matched_cost(std::size_t r, std::size_t j) const {
+    for (const RowEdge& e : adj[r])
+      if (e.col == static_cast<int>(j)) return e.cost;
+    return kForbidden;
+  }
 
   void greedy_start() {
     for (std::size_t r = 0; r < n; ++r) {
@@ -271,9 +280,8 @@ std::vector<std::size_t> SparseAssignment::raised_rows() const {
 }
 
 double SparseAssignment::cost(std::size_t r, std::size_t c) const {
-  for (const RowEdge& e : state_->adj.at(r))
-    if (e.col == static_cast<int>(c)) return e.cost;
-  return kForbidden;
+  if (r >= state_->n) throw std::out_of_range("SparseAssignment: row out of range");
+  return state_->matched_cost(r, c);
 }
 
 void SparseAssignment::set_cost(std::size_t r, std::size_t c, double value) {
@@ -302,41 +310,14 @@ void SparseAssignment::set_cost(std::size_t r, std::size_t c, double value) {
 
 Assignment SparseAssignment::solve() {
   State& s = *state_;
-  Assignment out;
   if (!s.started) {
     s.started = true;
     if (s.dummy == 0) s.dummy = 1;  // every cost is 0
     s.greedy_start();
     s.reduce_rows();
   }
-  std::size_t free_rows = 0, truly_free = s.edited ? s.count_truly_free() : 0;
-  for (std::size_t r = 0; r < s.n; ++r) free_rows += s.col_of[r] < 0;
-  for (std::size_t r = 0; r < s.n; ++r) {
-    if (s.col_of[r] >= 0) continue;
-    const bool busy = truly_free >= free_rows;
-    if (!s.augment(r, busy)) {
-      out.status = AssignmentStatus::Infeasible;
-      out.col_of_row.assign(s.n, -1), out.row_of_col.assign(s.m, -1);
-      out.row_potential.assign(s.n, 0), out.col_potential.assign(s.m, 0);
-      return out;
-    }
-    --free_rows;
-    if (truly_free > 0) truly_free = s.count_truly_free();
-  }
-  s.edited = false;
-  out.col_of_row.assign(s.n, -1), out.row_of_col.assign(s.m, -1);
-  for (std::size_t r = 0; r < s.n; ++r) {
-    const int c = s.col_of[r];
-    if (c < 0 || static_cast<std::size_t>(c) >= s.m) continue;  // a dummy: uncovered
-    out.col_of_row[r] = c, out.row_of_col[c] = static_cast<int>(r);
-    out.cost += cost(r, static_cast<std::size_t>(c));
-    ++out.matched;
-  }
-  out.row_potential = s.u;
-  for (double& x : out.row_potential) x += s.slack;
-  out.col_potential.resize(s.m);
-  for (std::size_t c = 0; c < s.m; ++c) out.col_potential[c] = s.col[c].v - s.slack;
-  return out;
+  if (!augment_free_rows(s)) return empty_assignment(s.n, s.m, AssignmentStatus::Infeasible);
+  return assignment_of(s);
 }
 
 }  // namespace nanoplan::matching

@@ -77,22 +77,17 @@ TEST(Tables, JsonObstaclesAreScaledAndFlippedLikeTheParticles) {
 TEST(Tables, BadTablesNameFileLineAndColumn) {
   const TableOptions o = default_table_options();
   const std::string ok = "x,y\n1,1\n";
-  EXPECT_NE(message_of([&] {
-              scene_from_tables("a,b\n1,2\n", "o.csv", ok, "d", "", "", o);
-            }).find("o.csv: header: no column named \"x\""),
+  // The message for an objects table `csv` (file o.csv) beside good destinations.
+  auto objects_error = [&](const std::string& csv) {
+    return message_of([&] { scene_from_tables(csv, "o.csv", ok, "d", "", "", o); });
+  };
+  EXPECT_NE(objects_error("a,b\n1,2\n").find("o.csv: header: no column named \"x\""),
             std::string::npos);
-  EXPECT_NE(message_of([&] {
-              scene_from_tables("x,y\n1,1\n2,abc\n", "o.csv", ok, "d", "", "", o);
-            }).find("o.csv: line 3, column y: not a number: \"abc\""),
-            std::string::npos);
-  EXPECT_NE(message_of([&] {
-              scene_from_tables("x,y\n1\n", "o.csv", ok, "d", "", "", o);
-            }).find("line 2, column y: missing value"),
-            std::string::npos);
-  EXPECT_NE(message_of([&] {
-              scene_from_tables("", "o.csv", ok, "d", "", "", o);
-            }).find("o.csv: no header row"),
-            std::string::npos);
+  EXPECT_NE(
+      objects_error("x,y\n1,1\n2,abc\n").find("o.csv: line 3, column y: not a number: \"abc\""),
+      std::string::npos);
+  EXPECT_NE(objects_error("x,y\n1\n").find("line 2, column y: missing value"), std::string::npos);
+  EXPECT_NE(objects_error("").find("o.csv: no header row"), std::string::npos);
   EXPECT_NE(message_of([&] {
               scene_from_tables(ok, "o", ok, "d", "[{\"polygon\": 3}]", "e.json", o);
             }).find("e.json: [0]: expected an object with a polygon"),
