@@ -1,2 +1,5 @@
 nanoplan_library(sequencing SOURCES
-  src/precedence.cpp)
+  src/precedence.cpp
+  src/travel.cpp
+  src/improve.cpp)
+target_link_libraries(nanoplan_sequencing PUBLIC nanoplan_matching)

@@ -25,6 +25,7 @@ nanoplan_test(geometry/oracle_test.cpp nanoplan::geometry nanoplan::scenes PkgCo
 nanoplan_test(matching/hungarian_test.cpp nanoplan::matching)
 nanoplan_test(matching/sparse_test.cpp nanoplan::matching)
 nanoplan_test(sequencing/precedence_test.cpp nanoplan::sequencing)
+nanoplan_test(sequencing/improve_test.cpp nanoplan::sequencing)
 nanoplan_test(io/json_test.cpp nanoplan::io)
 nanoplan_test(io/tables_test.cpp nanoplan::io)
 nanoplan_test(verify/verify_test.cpp nanoplan::verify)

@@ -1,0 +1,45 @@
+#pragma once
+/// \file The tip's travel between pushes as a problem of its own: where each push starts and
+/// ends, the precedence arcs every order keeps, and a lower bound on the travel of any order.
+
+#include <nanoplan/matching/bipartite.hpp>
+#include <nanoplan/sequencing/precedence.hpp>
+
+#include <optional>
+#include <vector>
+
+namespace nanoplan::sequencing {
+
+/// Pushes as the tip's travel sees them: after push i it lifts at `ends[i]` and moves straight
+/// to the start of the next push.
+struct TravelProblem {
+  std::vector<matching::Site> starts;         ///< where push i begins
+  std::vector<matching::Site> ends;           ///< where push i ends
+  std::optional<matching::Site> robot_start;  ///< where the tip is first (none: free first move)
+  PrecedenceGraph precedence;                 ///< arcs every order keeps (nodes = pushes)
+};
+
+/// Straight travel from the end of push `from` (-1: the robot start) to the start of push `to`.
+double travel_between(const TravelProblem& problem, int from, int to);
+
+/// Total travel of `order` (from the robot start when there is one).
+double travel_of(const TravelProblem& problem, const std::vector<int>& order);
+
+/// True when `order` holds every node of `graph` exactly once and keeps every arc.
+bool keeps_precedence(const PrecedenceGraph& graph, const std::vector<int>& order);
+
+/// How travel_lower_bound solves its assignment.
+struct TravelBoundOptions {
+  int dense_up_to = 500;  ///< pushes up to which the dense solver runs; the sparse one above
+};
+
+/// A lower bound on the travel of every order of the pushes, precedence or not: each push's
+/// start has a distinct predecessor (the robot start or another push's end), so any order's
+/// travel is at least the least-cost assignment of predecessors to starts. Dense: exact over
+/// that assignment, a free first move when there is no robot start. Sparse (certified over
+/// every pair): without a robot start, the tip is placed at the centre of the starts' box and
+/// the farthest start from there is subtracted, which keeps the bound valid.
+/// \pre the sites are finite; starts.size() == ends.size().
+double travel_lower_bound(const TravelProblem& problem, const TravelBoundOptions& options = {});
+
+}  // namespace nanoplan::sequencing

@@ -1,0 +1,99 @@
+// The travel of an order and the assignment lower bound on it.
+#include <nanoplan/sequencing/travel.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace nanoplan::sequencing {
+namespace {
+
+using matching::Site;
+
+// sqrt, not hypot: this is the improver's inner loop, and sites stay below 1e15 in magnitude.
+double distance(const Site& a, const Site& b) {
+  const double dx = a.x - b.x, dy = a.y - b.y;
+  return std::sqrt(dx * dx + dy * dy);
+}
+
+void check(const TravelProblem& p) {
+  if (p.starts.size() != p.ends.size())
+    throw std::invalid_argument("TravelProblem: starts and ends differ in size");
+  auto finite = [](const Site& s) { return std::isfinite(s.x) && std::isfinite(s.y); };
+  if (!std::all_of(p.starts.begin(), p.starts.end(), finite) ||
+      !std::all_of(p.ends.begin(), p.ends.end(), finite) ||
+      (p.robot_start && !finite(*p.robot_start)))
+    throw std::invalid_argument("TravelProblem: a site is not finite");
+}
+
+// The least-cost assignment of distinct predecessors (row 0: the tip's start `from`, row i + 1:
+// the end of push i) to the starts of the pushes, a push never its own predecessor. `free_first`
+// makes row 0 cost nothing; otherwise it costs its distance, and a sparse graph may be used.
+double predecessor_assignment(const TravelProblem& p, const Site& from, bool free_first,
+                              bool sparse) {
+  const int n = static_cast<int>(p.starts.size());
+  auto row_site = [&](int r) { return r == 0 ? from : p.ends[r - 1]; };
+  auto bound = [&](int r, int c) {
+    return r == 0 && free_first ? 0.0 : distance(row_site(r), p.starts[c]);
+  };
+  std::optional<matching::BipartiteGraph> g;
+  if (sparse) {
+    matching::Layout layout;
+    for (int r = 0; r <= n; ++r) layout.objects.push_back(row_site(r));
+    layout.destinations = p.starts;
+    g.emplace(n + 1, n, bound, matching::AssignmentMode::Maximum, std::move(layout));
+  } else {
+    g.emplace(n + 1, n, bound, matching::AssignmentMode::Maximum);
+  }
+  for (int i = 0; i < n; ++i) g->forbid(i + 1, i);
+  double sum = 0;
+  for (const matching::Match& m : g->assign()) sum += m.cost;
+  return sum;
+}
+
+}  // namespace
+
+double travel_between(const TravelProblem& p, int from, int to) {
+  if (from >= 0) return distance(p.ends[from], p.starts[to]);
+  return p.robot_start ? distance(*p.robot_start, p.starts[to]) : 0.0;
+}
+
+double travel_of(const TravelProblem& p, const std::vector<int>& order) {
+  double sum = 0;
+  int last = -1;
+  for (int i : order) sum += travel_between(p, last, i), last = i;
+  return sum;
+}
+
+bool keeps_precedence(const PrecedenceGraph& g, const std::vector<int>& order) {
+  if (static_cast<int>(order.size()) != g.nodes) return false;
+  std::vector<int> pos(g.nodes, -1);
+  for (int k = 0; k < g.nodes; ++k) {
+    const int i = order[k];
+    if (i < 0 || i >= g.nodes || pos[i] >= 0) return false;
+    pos[i] = k;
+  }
+  return std::all_of(g.arcs.begin(), g.arcs.end(), [&](const std::pair<int, int>& a) {
+    return a.first == a.second || pos[a.first] < pos[a.second];
+  });
+}
+
+double travel_lower_bound(const TravelProblem& p, const TravelBoundOptions& options) {
+  check(p);
+  const int n = static_cast<int>(p.starts.size());
+  if (n == 0 || (n == 1 && !p.robot_start)) return 0;
+  if (n <= options.dense_up_to)
+    return predecessor_assignment(p, p.robot_start.value_or(Site{}), !p.robot_start, false);
+  if (p.robot_start) return predecessor_assignment(p, *p.robot_start, false, true);
+  // A tip placed at `centre` travels at most `reach` to the first push more than a free start.
+  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+  for (const Site& s : p.starts)
+    x0 = std::min(x0, s.x), x1 = std::max(x1, s.x), y0 = std::min(y0, s.y), y1 = std::max(y1, s.y);
+  const Site centre{x0 + (x1 - x0) / 2, y0 + (y1 - y0) / 2};
+  double reach = 0;
+  for (const Site& s : p.starts) reach = std::max(reach, distance(centre, s));
+  return std::max(0.0, predecessor_assignment(p, centre, false, true) - reach);
+}
+
+}  // namespace nanoplan::sequencing
