@@ -39,6 +39,8 @@ const std::pair<PathFinderKind, const char*> kFinders[] = {
     {PathFinderKind::Visibility, "visibility"}, {PathFinderKind::Prm, "prm"}};
 const std::pair<SolverKind, const char*> kSolvers[] = {
     {SolverKind::Auto, "auto"}, {SolverKind::Dense, "dense"}, {SolverKind::Sparse, "sparse"}};
+const std::pair<OrderKind, const char*> kOrders[] = {{OrderKind::Improved, "improved"},
+                                                     {OrderKind::NearestNext, "nearest_next"}};
 
 struct CountStat {
   const char* name;
@@ -67,8 +69,13 @@ const CountStat kCounts[] = {{"objects", &PlanStats::objects},
 const TimeStat kTimes[] = {
     {"cspace_ms", &PlanStats::cspace_ms},         {"direct_graph_ms", &PlanStats::direct_graph_ms},
     {"assignment_ms", &PlanStats::assignment_ms}, {"path_finding_ms", &PlanStats::path_finding_ms},
-    {"sequencing_ms", &PlanStats::sequencing_ms}, {"planning_ms", &PlanStats::planning_ms}};
-constexpr const char* kExtraPushLength = "extra_push_length";
+    {"sequencing_ms", &PlanStats::sequencing_ms}, {"order_ms", &PlanStats::order_ms},
+    {"planning_ms", &PlanStats::planning_ms}};
+// The stats a plan has only sometimes.
+const std::pair<const char*, std::optional<double> PlanStats::*> kOptional[] = {
+    {"extra_push_length", &PlanStats::extra_push_length},
+    {"travel_lower_bound", &PlanStats::travel_lower_bound},
+    {"travel_gap", &PlanStats::travel_gap}};
 
 }  // namespace
 
@@ -94,6 +101,9 @@ const char* to_string(PathFinderKind finder) {
 const char* to_string(SolverKind solver) {
   return name_of(kSolvers, solver);
 }
+const char* to_string(OrderKind order) {
+  return name_of(kOrders, order);
+}
 
 std::optional<StepKind> parse_step_kind(const std::string& name) {
   return value_of(kStepKinds, name);
@@ -109,7 +119,8 @@ void for_each_stat(const PlanStats& stats,
                    const std::function<void(const char*, double, bool)>& f) {
   for (const CountStat& c : kCounts) f(c.name, static_cast<double>(stats.*c.field), true);
   for (const TimeStat& t : kTimes) f(t.name, stats.*t.field, false);
-  if (stats.extra_push_length) f(kExtraPushLength, *stats.extra_push_length, false);
+  for (const auto& [name, field] : kOptional)
+    if (stats.*field) f(name, *(stats.*field), false);
 }
 
 bool set_stat(PlanStats& stats, const std::string& name, double value) {
@@ -120,7 +131,8 @@ bool set_stat(PlanStats& stats, const std::string& name, double value) {
     }
   for (const TimeStat& t : kTimes)
     if (name == t.name) return stats.*t.field = value, true;
-  if (name == kExtraPushLength) return stats.extra_push_length = value, true;
+  for (const auto& [optional_name, field] : kOptional)
+    if (name == optional_name) return stats.*field = value, true;
   return false;
 }
 

@@ -31,7 +31,7 @@ struct Range {
 constexpr Range kArcAngle{0.1, 180, false};  // below 0.1: millions of corner segments
 constexpr Range kPrmGrowth{1, 100, true};
 constexpr Range kTurnPenalty{0, 1e15, false};
-constexpr long long kMaxPrmSamples = 10'000'000, kMaxRepairRounds = 1000;
+constexpr long long kMaxPrmSamples = 10'000'000, kMaxRepairRounds = 1000, kMaxOrderWork = 1'000'000;
 
 // Reads `value` as the option's type, or says why not.
 class OptionText {
@@ -133,6 +133,16 @@ const OptionRow kOptions[] = {
      [](PlannerOptions& o, const OptionText& t) {
        o.solver = t.choice({SolverKind::Auto, SolverKind::Dense, SolverKind::Sparse});
      }},
+    {"order",
+     "improved or nearest_next: improved runs local search on the paper's nearest-next order "
+     "(exact up to 12 pushes), keeping every precedence arc (default improved)",
+     [](PlannerOptions& o, const OptionText& t) {
+       o.order = t.choice({OrderKind::Improved, OrderKind::NearestNext});
+     }},
+    {"order_work", "0 to 1e6: the order improver's work budget per push (default 2000)",
+     [](PlannerOptions& o, const OptionText& t) {
+       o.order_work = static_cast<int>(t.integer(0, kMaxOrderWork));
+     }},
 };
 
 }  // namespace
@@ -183,6 +193,8 @@ std::vector<std::pair<std::string, std::string>> changed_planner_options(const P
   if (o.cost != d.cost) out.push_back({"cost", to_string(o.cost)});
   if (o.turn_penalty != d.turn_penalty) out.push_back({"turn_penalty", number(o.turn_penalty)});
   if (o.solver != d.solver) out.push_back({"solver", to_string(o.solver)});
+  if (o.order != d.order) out.push_back({"order", to_string(o.order)});
+  if (o.order_work != d.order_work) out.push_back({"order_work", std::to_string(o.order_work)});
   return out;
 }
 
@@ -204,6 +216,9 @@ void PlannerOptions::validate() const {
     fail("cost is not a CostKind");
   if (solver != SolverKind::Auto && solver != SolverKind::Dense && solver != SolverKind::Sparse)
     fail("solver is not a SolverKind");
+  if (order != OrderKind::Improved && order != OrderKind::NearestNext)
+    fail("order is not an OrderKind");
+  if (order_work < 0 || order_work > kMaxOrderWork) fail("order_work must be in [0, 1000000]");
 }
 
 }  // namespace nanoplan

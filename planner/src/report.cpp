@@ -159,6 +159,10 @@ PlanStats stats_of(const Context& ctx, const Plan& plan, const Findings& found) 
   st.repair_rounds = found.repaired.rounds, st.reroutes = n.reroutes + seq.reroutes;
   st.cspace_ms = n.cspace_ms, st.direct_graph_ms = n.direct_ms, st.assignment_ms = n.assign_ms;
   st.path_finding_ms = n.paths_ms + n.graph_ms, st.sequencing_ms = found.sequencing_ms;
+  st.order_ms = seq.order_ms;
+  st.travel_lower_bound = seq.travel_bound;
+  // The bound is below every order's travel; rounding alone could put it a hair above.
+  if (seq.travel_bound > 0) st.travel_gap = std::max(0.0, plan.cost.travel / seq.travel_bound - 1);
   // What resolving cycles cost in push length; only meaningful when every push is in the plan.
   if (plan.status == PlanStatus::Ok)
     st.extra_push_length = plan.cost.push - found.assigned_push_length;

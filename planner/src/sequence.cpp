@@ -1,9 +1,12 @@
 // Stage 7 and the sequencing stage as a whole: build the precedence graph, resolve its cycles,
-// then the paper's topological order that picks the ready push nearest the tip.
+// then the paper's topological order that picks the ready push nearest the tip, improved by
+// local search that keeps every arc (sequencing/improve.hpp).
 #include "sequence.hpp"
 
 #include "cycles.hpp"
 #include "precedence.hpp"
+
+#include <nanoplan/sequencing/improve.hpp>
 
 #include <algorithm>
 #include <tuple>
@@ -27,6 +30,48 @@ std::vector<int> ranks(const Scene& s, const std::vector<Push>& pushes) {
   return rank;
 }
 
+// The ordered pushes as a travel problem: node k is push order[k], with the arcs among them.
+sequencing::TravelProblem travel_problem(const Scene& s, const std::vector<Push>& pushes,
+                                         const std::vector<int>& order,
+                                         const sequencing::PrecedenceGraph& pg) {
+  auto site = [](const Point& p) { return matching::Site{p.x, p.y}; };
+  sequencing::TravelProblem tp;
+  std::vector<int> local(pushes.size(), -1);
+  for (size_t k = 0; k < order.size(); ++k) {
+    local[order[k]] = static_cast<int>(k);
+    tp.starts.push_back(site(pushes[order[k]].path.front()));
+    tp.ends.push_back(site(pushes[order[k]].path.back()));
+  }
+  if (s.robot_start) tp.robot_start = site(*s.robot_start);
+  tp.precedence.nodes = static_cast<int>(order.size());
+  for (auto [a, b] : pg.arcs)
+    if (local[a] >= 0 && local[b] >= 0) tp.precedence.arcs.push_back({local[a], local[b]});
+  return tp;
+}
+
+// Improves `order` (a topological order of the pushes it holds) when the options ask, and
+// bounds the travel of any order of those pushes.
+std::vector<int> improved(Context& ctx, const std::vector<Push>& pushes, std::vector<int> order,
+                          const sequencing::PrecedenceGraph& pg, SequenceResult& res) {
+  const auto t = Clock::now();
+  const PlannerOptions& o = ctx.options();
+  const sequencing::TravelProblem tp = travel_problem(ctx.scene(), pushes, order, pg);
+  if (o.order == OrderKind::Improved && o.order_work > 0) {
+    if (ctx.progress().wanted()) ctx.progress().tick("improving the order");
+    sequencing::ImproveOptions io;
+    io.work_per_push = o.order_work;
+    io.seed = o.seed;
+    std::vector<int> identity(order.size());
+    for (size_t k = 0; k < order.size(); ++k) identity[k] = static_cast<int>(k);
+    std::vector<int> better;
+    for (int k : sequencing::improve_order(tp, identity, io).order) better.push_back(order[k]);
+    order.swap(better);
+  }
+  res.order_ms = ms_since(t);
+  res.travel_bound = sequencing::travel_lower_bound(tp);
+  return order;
+}
+
 }  // namespace
 
 SequenceResult sequence_pushes(Context& ctx, std::vector<Push> pushes) {
@@ -47,7 +92,8 @@ SequenceResult sequence_pushes(Context& ctx, std::vector<Push> pushes) {
   res.arcs = g.pg.arcs.size();
   res.ok = ordered.ok;
   std::vector<char> placed(pushes.size(), 0);
-  for (int i : ordered.order) placed[i] = 1, res.pushes.push_back(pushes[i]);
+  for (int i : improved(ctx, pushes, ordered.order, g.pg, res))
+    placed[i] = 1, res.pushes.push_back(pushes[i]);
   for (size_t i = 0; i < pushes.size(); ++i)
     if (!placed[i]) res.unplaced.push_back(pushes[i]);
   for (int i : ordered.cycle) res.cycle_objects.push_back(pushes[i].object);

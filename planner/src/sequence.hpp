@@ -1,6 +1,7 @@
 #pragma once
 // Stages 5 to 7, sequencing: the precedence graph of the pushes (where objects rest decides the
-// arcs), the resolution of its cycles, and the paper's nearest-next topological order.
+// arcs), the resolution of its cycles, the paper's nearest-next topological order, and its
+// improvement.
 
 #include "context.hpp"
 
@@ -19,10 +20,12 @@ struct SequenceResult {
   int reroutes = 0;                ///< pushes sent around the resting places they disturbed
   int buffer_moves = 0;            ///< temporary moves added
   std::size_t arcs = 0;            ///< precedence arcs of the final graph
+  double travel_bound = 0;         ///< no order of `pushes` travels less (travel_lower_bound)
+  double order_ms = 0;             ///< improving the order (the bound not included)
 };
 
 /// Orders `pushes` (each object at most once on entry) with the nearest-next rule, resolving
-/// cycles first when the options allow.
+/// cycles first when the options allow, then improves the order when the options ask.
 SequenceResult sequence_pushes(Context& ctx, std::vector<Push> pushes);
 
 }  // namespace nanoplan::pipeline

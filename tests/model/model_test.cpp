@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <set>
 
 using namespace nanoplan;
@@ -70,7 +71,7 @@ TEST(Model, EveryNameRoundTripsAndNamesAreDistinct) {
 
 TEST(Model, TheOptionTableSetsEveryOptionAndRefusesBadValues) {
   const auto& names = planner_option_names();
-  ASSERT_EQ(names.size(), 11u);
+  ASSERT_EQ(names.size(), 13u);
   for (const auto& n : names) EXPECT_FALSE(planner_option_help(n).empty()) << n;
   PlannerOptions o;
   set_planner_option(o, "max_arc_angle_deg", "180", "f", "p");
@@ -84,6 +85,8 @@ TEST(Model, TheOptionTableSetsEveryOptionAndRefusesBadValues) {
   set_planner_option(o, "cost", "turns", "f", "p");
   set_planner_option(o, "turn_penalty", "3", "f", "p");
   set_planner_option(o, "solver", "sparse", "f", "p");
+  set_planner_option(o, "order", "nearest_next", "f", "p");
+  set_planner_option(o, "order_work", "0", "f", "p");
   EXPECT_EQ(o.max_arc_angle_deg, 180);
   EXPECT_EQ(o.assignment, AssignmentMode::Geodesic);
   EXPECT_EQ(o.path_finder, PathFinderKind::Prm);
@@ -95,6 +98,8 @@ TEST(Model, TheOptionTableSetsEveryOptionAndRefusesBadValues) {
   EXPECT_EQ(o.cost, CostKind::LengthPlusTurns);
   EXPECT_EQ(o.turn_penalty, 3);
   EXPECT_EQ(o.solver, SolverKind::Sparse);
+  EXPECT_EQ(o.order, OrderKind::NearestNext);
+  EXPECT_EQ(o.order_work, 0);
   EXPECT_NO_THROW(o.validate());
   auto error = [](const char* name, const char* value) -> std::string {
     PlannerOptions x;
@@ -111,6 +116,9 @@ TEST(Model, TheOptionTableSetsEveryOptionAndRefusesBadValues) {
   EXPECT_EQ(
       error("solver", "fast"),
       "s.json: options.solver: solver must be \"auto\", \"dense\" or \"sparse\", got \"fast\"");
+  EXPECT_EQ(error("order", "best"),
+            "s.json: options.order: order must be \"improved\" or \"nearest_next\", got \"best\"");
+  EXPECT_EQ(error("order_work", "1000001"), "s.json: options.order_work: order_work out of range");
   EXPECT_EQ(error("speed", "1"), "s.json: options.speed: unknown option \"speed\"");
   EXPECT_EQ(error("seed", "-1"), "s.json: options.seed: seed out of range");
   EXPECT_EQ(error("max_arc_angle_deg", "x"),
@@ -125,20 +133,28 @@ TEST(Model, TheStatsTableCoversEveryFieldOnce) {
     EXPECT_TRUE(seen.insert(name).second) << name;
     ++k;
   });
-  EXPECT_EQ(k, 22);  // extra_push_length is absent until set
+  EXPECT_EQ(k, 23);  // extra_push_length, travel_lower_bound and travel_gap are absent until set
   double v = 1;
   for (const auto& name : seen) EXPECT_TRUE(set_stat(s, name, v++)) << name;
   EXPECT_TRUE(set_stat(s, "extra_push_length", 0.5));
+  EXPECT_TRUE(set_stat(s, "travel_lower_bound", 0.25));
+  EXPECT_TRUE(set_stat(s, "travel_gap", 0.125));
   EXPECT_FALSE(set_stat(s, "a_stat_of_a_newer_version", 1));
   EXPECT_FALSE(set_stat(s, "objects", 1e300));  // no count that size
   double expect = 1;
   std::set<std::string> again;
+  const std::map<std::string, double> optional{
+      {"extra_push_length", 0.5}, {"travel_lower_bound", 0.25}, {"travel_gap", 0.125}};
+  int optional_seen = 0;
   for_each_stat(s, [&](const char* name, double value, bool) {
-    if (std::string(name) == "extra_push_length")
-      EXPECT_EQ(value, 0.5);
-    else
+    if (!optional.count(name)) {
       again.insert(name);
+      return;
+    }
+    EXPECT_EQ(value, optional.at(name)) << name;
+    ++optional_seen;
   });
+  EXPECT_EQ(optional_seen, 3);
   for (const auto& name : again) {
     double got = -1;
     for_each_stat(s, [&](const char* n, double value, bool) {

@@ -520,3 +520,37 @@ TEST(Planner, PlacementToleranceKeepsNearlyPlacedObjects) {
                                "negative"),
                InputError);
 }
+
+// The order improver only reorders: the same steps as the paper's nearest-next order, never more
+// travel, every plan valid, and the travel bound below the travel of both orders.
+TEST(Planner, TheImprovedOrderReordersTheSameStepsWithNoMoreTravel) {
+  std::vector<std::pair<std::string, Scene>> scenes;
+  for (const auto& e : manifest()) scenes.push_back({e.file, load(e.file)});
+  scenes.push_back({"uniform 300", generated("uniform", 300, 30, 5)});
+  scenes.push_back({"wires 40", generated("wires", 40, 0, 2)});
+  auto key = [](const Step& s) {
+    std::ostringstream k;
+    k.precision(17);
+    k << s.object << ' ' << s.destination.value_or("-");
+    for (const Point& q : s.path) k << ' ' << q.x << ' ' << q.y;
+    return k.str();
+  };
+  int improved_some = 0;
+  for (auto& [name, s] : scenes) {
+    PlannerOptions paper = s.options, ours = s.options;
+    paper.order = OrderKind::NearestNext;
+    const Plan a = plan_scene(s, paper), b = plan_scene(s, ours);
+    expect_valid(s, b, name);
+    std::multiset<std::string> ka, kb;
+    for (const Step& x : a.steps) ka.insert(key(x));
+    for (const Step& x : b.steps) kb.insert(key(x));
+    EXPECT_EQ(ka, kb) << name;
+    EXPECT_LE(b.cost.travel, a.cost.travel * (1 + 1e-12)) << name;
+    improved_some += b.cost.travel < a.cost.travel * (1 - 1e-6);
+    const double bound = b.stats.travel_lower_bound.value_or(-1);
+    EXPECT_GE(bound, 0) << name;
+    EXPECT_LE(bound, b.cost.travel * (1 + 1e-12)) << name;
+    EXPECT_EQ(b.stats.travel_gap.has_value(), bound > 0) << name;
+  }
+  EXPECT_GE(improved_some, 3);
+}

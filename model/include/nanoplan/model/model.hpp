@@ -46,6 +46,11 @@ enum class CostKind { Length, SquaredLength, LengthPlusTurns };
 enum class PathFinderKind { Visibility, Prm };
 /// Which solver assigns objects to destinations (the optimum is the same).
 enum class SolverKind { Auto, Dense, Sparse };
+/// How the pushes are ordered once the precedence graph is acyclic.
+enum class OrderKind {
+  Improved,    ///< the nearest-next order improved by local search (exact for a few pushes)
+  NearestNext  ///< the paper's nearest-next topological order
+};
 
 /// Planner options; every member starts at its documented default (docs/FORMATS.md).
 struct PlannerOptions {
@@ -59,7 +64,9 @@ struct PlannerOptions {
   bool resolve_cycles = true;  ///< break precedence cycles (exchange, reroute, buffer)
   CostKind cost = CostKind::Length;  ///< length, squared length, or length plus turn penalties
   double turn_penalty = 0.0;         ///< added per detour turn when cost is LengthPlusTurns, >= 0
-  SolverKind solver = SolverKind::Auto;  ///< dense, sparse (certified), or auto (by size)
+  SolverKind solver = SolverKind::Auto;   ///< dense, sparse (certified), or auto (by size)
+  OrderKind order = OrderKind::Improved;  ///< improved or the paper's nearest-next
+  int order_work = 2000;  ///< order improver's work budget per push, in [0, 1e6] (0: none)
 
   /// Throws std::invalid_argument naming the first field out of its range.
   void validate() const;
@@ -184,8 +191,11 @@ struct PlanStats {
   double assignment_ms = 0;    ///< solving assignments
   double path_finding_ms = 0;  ///< FindPaths and the visibility graph
   double sequencing_ms = 0;    ///< precedence, cycle resolution and order
+  double order_ms = 0;         ///< the order improver (within sequencing_ms)
   double planning_ms = 0;      ///< the whole plan_scene call
-  std::optional<double> extra_push_length;  ///< push length cycle resolution added (ok plans)
+  std::optional<double> extra_push_length;   ///< push length cycle resolution added (ok plans)
+  std::optional<double> travel_lower_bound;  ///< no order of the plan's pushes travels less
+  std::optional<double> travel_gap;          ///< cost.travel / travel_lower_bound - 1 (bound > 0)
 };
 
 /// A whole plan (`nanoplan-plan/1`).

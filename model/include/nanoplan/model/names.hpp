@@ -24,6 +24,8 @@ const char* to_string(CostKind cost);
 const char* to_string(PathFinderKind finder);
 /// The contract's name of a solver kind.
 const char* to_string(SolverKind solver);
+/// `improved` or `nearest_next`.
+const char* to_string(OrderKind order);
 
 /// The step kind of that name, if any.
 std::optional<StepKind> parse_step_kind(const std::string& name);
@@ -33,7 +35,7 @@ std::optional<PlanStatus> parse_plan_status(const std::string& name);
 std::optional<Reason> parse_reason(const std::string& name);
 
 /// Calls `f(name, value, is_count)` for every stat of `stats` in the contract's order (the
-/// optional `extra_push_length` only when set).
+/// optional ones, `extra_push_length`, `travel_lower_bound` and `travel_gap`, only when set).
 void for_each_stat(const PlanStats& stats,
                    const std::function<void(const char* name, double value, bool is_count)>& f);
 /// Sets the stat `name` from a JSON number; false (nothing changed) for a name it does not know.
