@@ -85,5 +85,11 @@ lines += ["", "## Geometric assignment: the planner against scipy", "",
           "Euclidean matrix; medians of three in one run.", ""]
 with open(os.path.join(raw, "geometric.md")) as f:
     lines.append(f.read())
+lines += ["", "## Order: the improver against the paper's nearest-next order", "",
+          "bench/compare_order.py: the same pushes ordered both ways (travel ratio), the gap of "
+          "each to the plan's `travel_lower_bound`, and the improver's time (`stats.order_ms`) "
+          "against the rest of planning.", ""]
+with open(os.path.join(raw, "order.md")) as f:
+    lines.append(f.read())
 with open(os.path.join(out, "results.md"), "w") as f:
     f.write("\n".join(lines) + "\n")

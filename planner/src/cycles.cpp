@@ -1,6 +1,7 @@
 #include "cycles.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <set>
 #include <tuple>
 
@@ -82,23 +83,42 @@ class CycleResolver {
     accept(trial, res_.exchanges, {i, j});
   }
 
+  // The push length an exchange adds, in straight segments (its detours are found only when it
+  // is tried). The tip's travel is not weighed: an exchange keeps the same push starts and
+  // ends, only paired differently, so the travel bound of every order stays as it was.
+  double exchange_cost(int i, int j) const {
+    const Polyline &a = pushes_[i].path, &b = pushes_[j].path;
+    return distance(a.front(), b.back()) + distance(b.front(), a.back()) -
+           distance(a.front(), a.back()) - distance(b.front(), b.back());
+  }
+
+  // Tries `pairs` cheapest first, while the budget and `limit` last.
+  void try_exchanges_of(std::vector<std::pair<int, int>> pairs, bool limit) {
+    std::vector<std::pair<double, std::pair<int, int>>> by_cost;
+    for (auto [i, j] : pairs) by_cost.push_back({exchange_cost(i, j), {i, j}});
+    std::sort(by_cost.begin(), by_cost.end());
+    for (const auto& [cost, pair] : by_cost) {
+      if (progress_ || out_of_budget() || (limit && trials_ >= 4000)) break;
+      trials_ += limit;
+      try_exchange(pair.first, pair.second);
+    }
+  }
+
   // Pairs with arcs both ways (two-cycles) first, then the other pairs of each component.
   void try_exchanges() {
-    std::vector<std::pair<int, int>> arcs = g_.pg.arcs;
+    std::vector<std::pair<int, int>> arcs = g_.pg.arcs, two_cycles;
     std::sort(arcs.begin(), arcs.end());
-    for (auto [i, j] : arcs) {
-      if (progress_ || out_of_budget()) break;
+    for (auto [i, j] : arcs)
       if (i < j && std::binary_search(arcs.begin(), arcs.end(), std::make_pair(j, i)))
-        try_exchange(i, j);
-    }
+        two_cycles.push_back({i, j});
+    try_exchanges_of(two_cycles, false);
     for (const auto& comp : comps_) {
-      if (progress_) break;
-      for (size_t x = 0; x < comp.size() && !progress_ && trials_ < 4000 && !out_of_budget(); ++x)
-        for (size_t y = x + 1; y < comp.size() && !progress_ && trials_ < 4000 && !out_of_budget();
-             ++y) {
-          ++trials_;
-          try_exchange(comp[x], comp[y]);
-        }
+      if (progress_ || trials_ >= 4000) break;
+      std::vector<std::pair<int, int>> pairs;  // at most the trials left, in index order
+      for (size_t x = 0; x < comp.size() && trials_ + pairs.size() < 4000; ++x)
+        for (size_t y = x + 1; y < comp.size() && trials_ + pairs.size() < 4000; ++y)
+          pairs.push_back({comp[x], comp[y]});
+      try_exchanges_of(std::move(pairs), true);
     }
   }
 
@@ -140,7 +160,10 @@ class CycleResolver {
 
   // Candidate buffer spots for push f, best first: free spots on rings around its start, reached
   // straight from it, ranked by how many resting places and paths lie near (a cheap double
-  // estimate; the exact precedence graph of each trial decides).
+  // estimate; the exact precedence graph of each trial decides), then by what the spot costs:
+  // the push length it adds (straight estimate) and the tip travel it causes. The spot becomes
+  // one more push end and one more push start, so the tip must arrive there from some other
+  // push's end and leave for some other push's start: the nearest of each is the estimate.
   std::vector<std::pair<Polyline, Polyline>> buffer_candidates(int f, size_t limit) const {
     const Scene& s = ctx_.scene();
     const Push& p = pushes_[f];
@@ -149,7 +172,7 @@ class CycleResolver {
     const Box bounds = s.workspace ? *s.workspace : scene_box(s);
     const double max_i = builder_.max_interference(), near = 2 * max_i;
     struct Candidate {
-      double score;
+      double score, cost;
       int order;
       Point b;
     };
@@ -173,15 +196,20 @@ class CycleResolver {
           }
         }
         if (hopeless) continue;
-        for (size_t j = 0; j < pushes_.size(); ++j)
-          if (static_cast<int>(j) != f && distance_to_polyline(b, pushes_[j].path) < near)
-            score += 1;
-        cands.push_back(
-            {score + radius / (1e3 * max_i + 1e-300), static_cast<int>(cands.size()), b});
+        double from_end = std::numeric_limits<double>::infinity(), to_start = from_end;
+        for (size_t j = 0; j < pushes_.size(); ++j) {
+          if (static_cast<int>(j) == f) continue;
+          if (distance_to_polyline(b, pushes_[j].path) < near) score += 1;
+          from_end = std::min(from_end, distance(pushes_[j].path.back(), b));
+          to_start = std::min(to_start, distance(b, pushes_[j].path.front()));
+        }
+        const double added_push = radius + distance(b, end) - distance(start, end);
+        const double travel = pushes_.size() > 1 ? from_end + to_start : 2 * radius;
+        cands.push_back({score, added_push + travel, static_cast<int>(cands.size()), b});
       }
     }
     std::sort(cands.begin(), cands.end(), [](const Candidate& x, const Candidate& y) {
-      return x.score < y.score || (x.score == y.score && x.order < y.order);
+      return std::tie(x.score, x.cost, x.order) < std::tie(y.score, y.cost, y.order);
     });
     std::vector<std::pair<Polyline, Polyline>> out;
     for (const Candidate& c : cands) {
