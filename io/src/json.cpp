@@ -317,11 +317,38 @@ void read_obstacles(const Reader& r, const json& doc, Scene& s) {
   }
 }
 
+// The tip model beside `robot.start`: both speeds or neither, every field in its range.
+void read_tip_model(const Reader& r, const json& robot, TipModel& m) {
+  // Reads robot.<name> when present: >= 0 (> 0 when `positive`), at most `hi`.
+  auto field = [&](const char* name, bool positive, double hi, double& out) {
+    auto it = robot.find(name);
+    if (it == robot.end()) return false;
+    const std::string p = std::string("robot.") + name;
+    out = r.number(*it, p);
+    if (positive ? !(out > 0) : out < 0) r.fail(p, positive ? "must be > 0" : "must be >= 0");
+    if (out > hi) r.fail(p, "must be at most 180 degrees");
+    return true;
+  };
+  const double any = 1e15;  // the reader's own magnitude limit
+  field("tip_radius", false, any, m.tip_radius);
+  const bool push = field("push_speed", true, any, m.push_speed);
+  const bool travel = field("travel_speed", true, any, m.travel_speed);
+  if (push != travel)
+    r.fail(push ? "robot.push_speed" : "robot.travel_speed",
+           "push_speed and travel_speed go together (the time model needs both)");
+  field("land_s", false, any, m.land_s);
+  field("lift_s", false, any, m.lift_s);
+  field("reapproach_deg", false, 180, m.reapproach_deg);
+}
+
 // `robot` and `workspace`.
 void read_robot_and_workspace(const Reader& r, const json& doc, Scene& s) {
   if (auto it = doc.find("robot"); it != doc.end()) {
-    r.expect_object(*it, "robot", {"start"});
+    r.expect_object(*it, "robot",
+                    {"start", "tip_radius", "push_speed", "travel_speed", "land_s", "lift_s",
+                     "reapproach_deg"});
     if (auto st = it->find("start"); st != it->end()) s.robot_start = r.point(*st, "robot.start");
+    read_tip_model(r, *it, s.tip);
   }
   if (auto it = doc.find("workspace"); it != doc.end()) {
     r.expect_object(*it, "workspace", {"min", "max"});
@@ -516,7 +543,16 @@ std::string write_scene(const Scene& s) {
     obs.push_back({{"id", o.id}, {"clearance", o.clearance}, {"polygon", poly}});
   }
   doc["obstacles"] = obs;
-  if (s.robot_start) doc["robot"] = {{"start", point_json(*s.robot_start)}};
+  json robot = json::object();
+  if (s.robot_start) robot["start"] = point_json(*s.robot_start);
+  const TipModel none;
+  if (s.tip.tip_radius != none.tip_radius) robot["tip_radius"] = s.tip.tip_radius;
+  if (s.tip.timed())
+    robot["push_speed"] = s.tip.push_speed, robot["travel_speed"] = s.tip.travel_speed;
+  if (s.tip.land_s != none.land_s) robot["land_s"] = s.tip.land_s;
+  if (s.tip.lift_s != none.lift_s) robot["lift_s"] = s.tip.lift_s;
+  if (s.tip.reapproach_deg != none.reapproach_deg) robot["reapproach_deg"] = s.tip.reapproach_deg;
+  if (!robot.empty()) doc["robot"] = robot;
   if (s.workspace)
     doc["workspace"] = {{"min", point_json(s.workspace->min)},
                         {"max", point_json(s.workspace->max)}};

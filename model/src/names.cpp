@@ -75,7 +75,8 @@ const TimeStat kTimes[] = {
 const std::pair<const char*, std::optional<double> PlanStats::*> kOptional[] = {
     {"extra_push_length", &PlanStats::extra_push_length},
     {"travel_lower_bound", &PlanStats::travel_lower_bound},
-    {"travel_gap", &PlanStats::travel_gap}};
+    {"travel_gap", &PlanStats::travel_gap},
+    {"execution_s", &PlanStats::execution_s}};
 
 }  // namespace
 

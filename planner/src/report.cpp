@@ -203,6 +203,7 @@ Plan report(const Context& ctx, const Findings& found, Clock::time_point start) 
   if (!plan.unreachable.empty()) plan.message = message(s, by_reason, found.sequence);
   if (!plan.unreachable.empty() && !plan.stuck.empty()) plan.message += stuck_clause(plan.stuck);
   plan.stats = stats_of(ctx, plan, found);
+  if (s.tip.timed()) plan.stats.execution_s = execution_time(s, plan.steps).total_s;
   plan.stats.planning_ms = ms_since(start);
   return plan;
 }

@@ -31,16 +31,22 @@ std::vector<int> ranks(const Scene& s, const std::vector<Push>& pushes) {
 }
 
 // The ordered pushes as a travel problem: node k is push order[k], with the arcs among them.
+// Its sites are the pushes' ends, or with `tip_sites` where the tip lands and lifts.
 sequencing::TravelProblem travel_problem(const Scene& s, const std::vector<Push>& pushes,
                                          const std::vector<int>& order,
-                                         const sequencing::PrecedenceGraph& pg) {
+                                         const sequencing::PrecedenceGraph& pg, bool tip_sites) {
   auto site = [](const Point& p) { return matching::Site{p.x, p.y}; };
   sequencing::TravelProblem tp;
   std::vector<int> local(pushes.size(), -1);
   for (size_t k = 0; k < order.size(); ++k) {
+    const Push& p = pushes[order[k]];
     local[order[k]] = static_cast<int>(k);
-    tp.starts.push_back(site(pushes[order[k]].path.front()));
-    tp.ends.push_back(site(pushes[order[k]].path.back()));
+    auto [land, lift] = std::make_pair(p.path.front(), p.path.back());
+    if (tip_sites)
+      std::tie(land, lift) =
+          tip_landing_and_lift(p.path, type_radius(s, s.objects[p.object].type) + s.tip.tip_radius);
+    tp.starts.push_back(site(land));
+    tp.ends.push_back(site(lift));
   }
   if (s.robot_start) tp.robot_start = site(*s.robot_start);
   tp.precedence.nodes = static_cast<int>(order.size());
@@ -50,13 +56,18 @@ sequencing::TravelProblem travel_problem(const Scene& s, const std::vector<Push>
 }
 
 // Improves `order` (a topological order of the pushes it holds) when the options ask, and
-// bounds the travel of any order of those pushes.
+// bounds the travel of any order of those pushes. With a time model the improver minimises the
+// tip's lifted travel between landing and lift points: push time and landings do not depend on
+// the order, so that is the execution time. The bound stays on the pushes' ends (cost.travel).
 std::vector<int> improved(Context& ctx, const std::vector<Push>& pushes, std::vector<int> order,
                           const sequencing::PrecedenceGraph& pg, SequenceResult& res) {
   const auto t = Clock::now();
   const PlannerOptions& o = ctx.options();
-  const sequencing::TravelProblem tp = travel_problem(ctx.scene(), pushes, order, pg);
+  const Scene& s = ctx.scene();
+  const sequencing::TravelProblem tp = travel_problem(s, pushes, order, pg, false);
   if (o.order == OrderKind::Improved && o.order_work > 0) {
+    const sequencing::TravelProblem timed =
+        s.tip.timed() ? travel_problem(s, pushes, order, pg, true) : sequencing::TravelProblem{};
     if (ctx.progress().wanted()) ctx.progress().tick("improving the order");
     sequencing::ImproveOptions io;
     io.work_per_push = o.order_work;
@@ -64,7 +75,8 @@ std::vector<int> improved(Context& ctx, const std::vector<Push>& pushes, std::ve
     std::vector<int> identity(order.size());
     for (size_t k = 0; k < order.size(); ++k) identity[k] = static_cast<int>(k);
     std::vector<int> better;
-    for (int k : sequencing::improve_order(tp, identity, io).order) better.push_back(order[k]);
+    for (int k : sequencing::improve_order(s.tip.timed() ? timed : tp, identity, io).order)
+      better.push_back(order[k]);
     order.swap(better);
   }
   res.order_ms = ms_since(t);

@@ -137,3 +137,32 @@ TEST(Json, DestinationsExactlyTheLimitApartAreAccepted) {
   EXPECT_EQ(error_of(R"({"objects":[],"destinations":[],"options":{"max_arc_angle_deg":0.05}})"),
             "s.json: options.max_arc_angle_deg: max_arc_angle_deg must be in [0.1, 180]");
 }
+
+TEST(Json, TheRobotsTimeModelIsReadCheckedAndWrittenBack) {
+  Scene s = io::parse_scene(scene_with(
+      "[]",
+      R"(,"robot":{"start":[1,2],"tip_radius":3,"push_speed":200,"travel_speed":2000,"land_s":2,"lift_s":0.5,"reapproach_deg":45})"));
+  EXPECT_EQ(s.robot_start, (Point{1, 2}));
+  EXPECT_TRUE(s.tip.timed());
+  EXPECT_EQ(s.tip.tip_radius, 3);
+  EXPECT_EQ(s.tip.push_speed, 200);
+  EXPECT_EQ(s.tip.travel_speed, 2000);
+  EXPECT_EQ(s.tip.land_s, 2);
+  EXPECT_EQ(s.tip.lift_s, 0.5);
+  EXPECT_EQ(s.tip.reapproach_deg, 45);
+  const Scene back = io::parse_scene(io::write_scene(s));
+  EXPECT_EQ(io::write_scene(back), io::write_scene(s));
+  EXPECT_EQ(back.tip.reapproach_deg, 45);
+  EXPECT_FALSE(io::parse_scene(scene_with("[]", R"(,"robot":{"tip_radius":1})")).tip.timed());
+  EXPECT_EQ(error_of(scene_with("[]", R"(,"robot":{"push_speed":1})")),
+            "s.json: robot.push_speed: push_speed and travel_speed go together (the time model "
+            "needs both)");
+  EXPECT_EQ(error_of(scene_with("[]", R"(,"robot":{"push_speed":0,"travel_speed":1})")),
+            "s.json: robot.push_speed: must be > 0");
+  EXPECT_EQ(error_of(scene_with("[]", R"(,"robot":{"land_s":-1})")),
+            "s.json: robot.land_s: must be >= 0");
+  EXPECT_EQ(error_of(scene_with("[]", R"(,"robot":{"reapproach_deg":181})")),
+            "s.json: robot.reapproach_deg: must be at most 180 degrees");
+  EXPECT_EQ(error_of(scene_with("[]", R"(,"robot":{"speed":1})")),
+            "s.json: robot.speed: unknown field \"speed\"");
+}

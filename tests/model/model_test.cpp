@@ -133,18 +133,21 @@ TEST(Model, TheStatsTableCoversEveryFieldOnce) {
     EXPECT_TRUE(seen.insert(name).second) << name;
     ++k;
   });
-  EXPECT_EQ(k, 23);  // extra_push_length, travel_lower_bound and travel_gap are absent until set
+  EXPECT_EQ(k, 23);  // the optional stats are absent until set
   double v = 1;
   for (const auto& name : seen) EXPECT_TRUE(set_stat(s, name, v++)) << name;
   EXPECT_TRUE(set_stat(s, "extra_push_length", 0.5));
   EXPECT_TRUE(set_stat(s, "travel_lower_bound", 0.25));
   EXPECT_TRUE(set_stat(s, "travel_gap", 0.125));
+  EXPECT_TRUE(set_stat(s, "execution_s", 0.0625));
   EXPECT_FALSE(set_stat(s, "a_stat_of_a_newer_version", 1));
   EXPECT_FALSE(set_stat(s, "objects", 1e300));  // no count that size
   double expect = 1;
   std::set<std::string> again;
-  const std::map<std::string, double> optional{
-      {"extra_push_length", 0.5}, {"travel_lower_bound", 0.25}, {"travel_gap", 0.125}};
+  const std::map<std::string, double> optional{{"extra_push_length", 0.5},
+                                               {"travel_lower_bound", 0.25},
+                                               {"travel_gap", 0.125},
+                                               {"execution_s", 0.0625}};
   int optional_seen = 0;
   for_each_stat(s, [&](const char* name, double value, bool) {
     if (!optional.count(name)) {
@@ -154,7 +157,7 @@ TEST(Model, TheStatsTableCoversEveryFieldOnce) {
     EXPECT_EQ(value, optional.at(name)) << name;
     ++optional_seen;
   });
-  EXPECT_EQ(optional_seen, 3);
+  EXPECT_EQ(optional_seen, 4);
   for (const auto& name : again) {
     double got = -1;
     for_each_stat(s, [&](const char* n, double value, bool) {
@@ -209,4 +212,32 @@ TEST(Model, WarningsCatchDuplicatesUnitMixUpsAndOversizedRadii) {
   const auto m = scene_warnings(mixed);
   ASSERT_FALSE(m.empty());
   EXPECT_NE(m.back().find("mixed units"), std::string::npos) << m.back();
+}
+
+TEST(Model, ExecutionTimeAddsPushingTravelLandingsAndReapproaches) {
+  Scene s;
+  s.object_radius = 2;
+  s.objects = {{"a", {0, 0}}, {"b", {100, 0}}};
+  s.robot_start = Point{-10, 0};
+  s.tip = TipModel{1, 2, 10, 3, 1, 30};  // behind = 2 + 1; push 2/s, travel 10/s, 3 s + 1 s
+  // a: straight 20 to the right. b: 10 up, then a right angle left (10), re-approached.
+  const std::vector<Step> steps{{"a", "d", StepKind::Direct, {{0, 0}, {20, 0}}},
+                                {"b", "e", StepKind::Detour, {{100, 0}, {100, 10}, {90, 10}}}};
+  const auto [land_a, lift_a] = tip_landing_and_lift(steps[0].path, 3);
+  EXPECT_EQ(land_a, (Point{-3, 0}));
+  EXPECT_EQ(lift_a, (Point{17, 0}));
+  const auto [land_b, lift_b] = tip_landing_and_lift(steps[1].path, 3);
+  EXPECT_EQ(land_b, (Point{100, -3}));
+  EXPECT_EQ(lift_b, (Point{93, 10}));
+  const ExecutionTime t = execution_time(s, steps);
+  EXPECT_DOUBLE_EQ(t.push_s, (20 + 20) / 2.0);
+  // start -> land a (7), lift a -> land b (hypot(83, 3)), and the chord around b's corner.
+  EXPECT_DOUBLE_EQ(t.travel_s, (7 + std::hypot(83.0, 3.0) + 2 * 3 * std::sin(kPi / 4)) / 10);
+  EXPECT_EQ(t.reapproaches, 1);
+  EXPECT_DOUBLE_EQ(t.landings_s, 3 * 4.0);
+  EXPECT_DOUBLE_EQ(t.total_s, t.push_s + t.travel_s + t.landings_s);
+  s.tip.reapproach_deg = 90;  // a right angle is not more than 90 degrees
+  EXPECT_EQ(execution_time(s, steps).reapproaches, 0);
+  s.tip.push_speed = 0;
+  EXPECT_THROW(execution_time(s, steps), std::invalid_argument);
 }

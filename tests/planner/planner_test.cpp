@@ -554,3 +554,24 @@ TEST(Planner, TheImprovedOrderReordersTheSameStepsWithNoMoreTravel) {
   }
   EXPECT_GE(improved_some, 3);
 }
+
+// With a time model the improver orders for execution time (the tip's travel between landing
+// and lift points), never slower than the paper's order, and the plan reports its estimate.
+TEST(Planner, WithATimeModelTheOrderIsForExecutionTime) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    Scene s = generated("uniform", 200, 20, seed);
+    s.robot_start = Point{0, 0};
+    s.tip = TipModel{2, 200, 2000, 2, 0.5, 30};
+    PlannerOptions paper = s.options;
+    paper.order = OrderKind::NearestNext;
+    const Plan a = plan_scene(s, paper), b = plan_scene(s, s.options);
+    expect_valid(s, b, "timed uniform");
+    ASSERT_TRUE(a.stats.execution_s && b.stats.execution_s);
+    EXPECT_DOUBLE_EQ(*b.stats.execution_s, execution_time(s, b.steps).total_s);
+    EXPECT_LT(*b.stats.execution_s, *a.stats.execution_s) << seed;
+    // Only the travel depends on the order: pushing and landings are the same.
+    EXPECT_NEAR(execution_time(s, a.steps).push_s, execution_time(s, b.steps).push_s, 1e-6);
+    EXPECT_EQ(execution_time(s, a.steps).reapproaches, execution_time(s, b.steps).reapproaches);
+  }
+  EXPECT_FALSE(plan_scene(generated("uniform", 20, 2, 1)).stats.execution_s);
+}

@@ -104,6 +104,19 @@ struct Obstacle {
   std::vector<Point> polygon;  ///< 1 = point, 2 = segment, 3+ = simple polygon (CCW)
 };
 
+/// How the tip moves, for the execution-time estimate (the scene's `robot` fields beside
+/// `start`; docs/FORMATS.md, Execution time). Without both speeds there is no time model.
+struct TipModel {
+  double tip_radius = 0;       ///< the tip sits object radius + tip_radius behind the centre
+  double push_speed = 0;       ///< length per second while pushing (0: no time model)
+  double travel_speed = 0;     ///< length per second while lifted (0: no time model)
+  double land_s = 0;           ///< seconds to land the tip
+  double lift_s = 0;           ///< seconds to lift it
+  double reapproach_deg = 30;  ///< a corner turning more than this is re-approached, [0, 180]
+  /// True when both speeds are given: plans report `execution_s` and order for time.
+  bool timed() const { return push_speed > 0 && travel_speed > 0; }
+};
+
 /// The closed rectangle every path point must stay inside.
 using Workspace = Box;
 
@@ -119,6 +132,7 @@ struct Scene {
   std::vector<Destination> destinations;               ///< target centres
   std::vector<Obstacle> obstacles;                     ///< immovable obstacles
   std::optional<Point> robot_start;                    ///< where the tip starts
+  TipModel tip;                                        ///< the `robot` fields beside `start`
   std::optional<Workspace> workspace;                  ///< bounds of every path
   PlannerOptions options = default_planner_options();  ///< options from the scene's `options`
   std::string extra_json;  ///< the top-level `extra` object, verbatim, or empty
@@ -196,6 +210,7 @@ struct PlanStats {
   std::optional<double> extra_push_length;   ///< push length cycle resolution added (ok plans)
   std::optional<double> travel_lower_bound;  ///< no order of the plan's pushes travels less
   std::optional<double> travel_gap;          ///< cost.travel / travel_lower_bound - 1 (bound > 0)
+  std::optional<double> execution_s;         ///< execution-time estimate (scenes with a time model)
 };
 
 /// A whole plan (`nanoplan-plan/1`).
@@ -209,6 +224,23 @@ struct Plan {
   Cost cost;                                            ///< costs
   PlanStats stats;                                      ///< counts and per-stage milliseconds
 };
+
+/// Where the tip lands to push along `path` (`behind` before its first non-zero segment) and
+/// where it lifts at the end (`behind` after its last); the path's own ends if it has no length.
+std::pair<Point, Point> tip_landing_and_lift(const Polyline& path, double behind);
+
+/// The execution-time estimate of a plan's steps (docs/FORMATS.md, Execution time).
+struct ExecutionTime {
+  double push_s = 0;      ///< pushing, at push_speed
+  double travel_s = 0;    ///< lifted moves between pushes and around re-approached corners
+  double landings_s = 0;  ///< landing and lifting, once per push and per re-approached corner
+  long reapproaches = 0;  ///< corners re-approached
+  double total_s = 0;     ///< the sum
+};
+
+/// The execution time of `steps` under the scene's tip model. \pre scene.tip.timed(); every
+/// step's object is in the scene.
+ExecutionTime execution_time(const Scene& scene, const std::vector<Step>& steps);
 
 /// The plan's travel and push costs from its steps and the scene's robot start, in doubles
 /// (the planner's own bookkeeping; the verifier recomputes them with certified bounds).
