@@ -224,10 +224,9 @@ class LocalSearch {
 }  // namespace
 
 std::optional<std::vector<int>> exact_order(const TravelProblem& p) {
+  check_travel_problem(p);
   const int n = p.precedence.nodes;
   if (n > 16) throw std::invalid_argument("exact_order: more than 16 pushes");
-  if (static_cast<int>(p.starts.size()) != n || static_cast<int>(p.ends.size()) != n)
-    throw std::invalid_argument("exact_order: one start and one end per node");
   if (n == 0) return std::vector<int>{};
   std::vector<std::uint32_t> pred_mask(n, 0);
   for (auto [a, b] : p.precedence.arcs)
@@ -267,10 +266,9 @@ std::optional<std::vector<int>> exact_order(const TravelProblem& p) {
 
 ImproveResult improve_order(const TravelProblem& p, std::vector<int> order,
                             const ImproveOptions& o) {
+  check_travel_problem(p);
   if (!keeps_precedence(p.precedence, order))
     throw std::invalid_argument("improve_order: the order is not a topological order");
-  if (p.starts.size() != order.size() || p.ends.size() != order.size())
-    throw std::invalid_argument("improve_order: one start and one end per push");
   const double given = travel_of(p, order);
   ImproveResult r;
   const int n = static_cast<int>(order.size());

@@ -17,15 +17,23 @@ double distance(const Site& a, const Site& b) {
   return std::sqrt(dx * dx + dy * dy);
 }
 
-void check(const TravelProblem& p) {
-  if (p.starts.size() != p.ends.size())
-    throw std::invalid_argument("TravelProblem: starts and ends differ in size");
+}  // namespace
+
+void check_travel_problem(const TravelProblem& p) {
+  const auto n = static_cast<std::size_t>(std::max(0, p.precedence.nodes));
+  if (p.starts.size() != p.ends.size() || p.starts.size() != n)
+    throw std::invalid_argument("TravelProblem: one start and one end per precedence node");
+  for (auto [a, b] : p.precedence.arcs)
+    if (a < 0 || b < 0 || a >= p.precedence.nodes || b >= p.precedence.nodes)
+      throw std::invalid_argument("TravelProblem: a precedence arc names no node");
   auto finite = [](const Site& s) { return std::isfinite(s.x) && std::isfinite(s.y); };
   if (!std::all_of(p.starts.begin(), p.starts.end(), finite) ||
       !std::all_of(p.ends.begin(), p.ends.end(), finite) ||
       (p.robot_start && !finite(*p.robot_start)))
     throw std::invalid_argument("TravelProblem: a site is not finite");
 }
+
+namespace {
 
 // The least-cost assignment of distinct predecessors (row 0: the tip's start `from`, row i + 1:
 // the end of push i) to the starts of the pushes, a push never its own predecessor. `free_first`
@@ -68,6 +76,8 @@ double travel_of(const TravelProblem& p, const std::vector<int>& order) {
 
 bool keeps_precedence(const PrecedenceGraph& g, const std::vector<int>& order) {
   if (static_cast<int>(order.size()) != g.nodes) return false;
+  for (auto [a, b] : g.arcs)
+    if (a < 0 || b < 0 || a >= g.nodes || b >= g.nodes) return false;
   std::vector<int> pos(g.nodes, -1);
   for (int k = 0; k < g.nodes; ++k) {
     const int i = order[k];
@@ -80,7 +90,7 @@ bool keeps_precedence(const PrecedenceGraph& g, const std::vector<int>& order) {
 }
 
 double travel_lower_bound(const TravelProblem& p, const TravelBoundOptions& options) {
-  check(p);
+  check_travel_problem(p);
   const int n = static_cast<int>(p.starts.size());
   if (n == 0 || (n == 1 && !p.robot_start)) return 0;
   if (n <= options.dense_up_to)

@@ -195,4 +195,9 @@ TEST(TravelBound, PreconditionsAreChecked) {
   EXPECT_THROW(improve_order(p, {0, 1}), std::invalid_argument);
   p.precedence.arcs = {{1, 0}};
   EXPECT_THROW(improve_order(p, {0, 1, 2}), std::invalid_argument);
+  p.precedence.arcs = {{0, 3}};  // names no node
+  EXPECT_FALSE(keeps_precedence(p.precedence, {0, 1, 2}));
+  EXPECT_THROW(improve_order(p, {0, 1, 2}), std::invalid_argument);
+  EXPECT_THROW(exact_order(p), std::invalid_argument);
+  EXPECT_THROW(exact_order(random_problem(17, 0, false, 1)), std::invalid_argument);
 }

@@ -36,12 +36,14 @@ struct ImproveResult {
 /// Improves `order` (a topological order of problem.precedence) by Or-opt moves, each carrying
 /// a chain of up to max_chain consecutive pushes to where its ends meet their nearest pushes,
 /// kept when it lowers the travel and keeps every arc; or solves exactly up to exact_up_to.
-/// \pre keeps_precedence(problem.precedence, order); the sites are finite.
+/// \pre check_travel_problem(problem) passes and keeps_precedence(problem.precedence, order)
+/// (std::invalid_argument otherwise).
 ImproveResult improve_order(const TravelProblem& problem, std::vector<int> order,
                             const ImproveOptions& options = {});
 
 /// A least-travel order keeping every arc, by dynamic programming over subsets (2^n n^2 steps);
-/// nullopt when the arcs have a cycle. \pre problem.precedence.nodes <= 16.
+/// nullopt when the arcs have a cycle. \pre check_travel_problem(problem) passes and
+/// problem.precedence.nodes <= 16 (std::invalid_argument otherwise).
 std::optional<std::vector<int>> exact_order(const TravelProblem& problem);
 
 }  // namespace nanoplan::sequencing

@@ -19,13 +19,18 @@ struct TravelProblem {
   PrecedenceGraph precedence;                 ///< arcs every order keeps (nodes = pushes)
 };
 
+/// Throws std::invalid_argument unless there are as many starts and ends as precedence nodes,
+/// every site is finite and every arc joins two of the nodes.
+void check_travel_problem(const TravelProblem& problem);
+
 /// Straight travel from the end of push `from` (-1: the robot start) to the start of push `to`.
 double travel_between(const TravelProblem& problem, int from, int to);
 
 /// Total travel of `order` (from the robot start when there is one).
 double travel_of(const TravelProblem& problem, const std::vector<int>& order);
 
-/// True when `order` holds every node of `graph` exactly once and keeps every arc.
+/// True when `order` holds every node of `graph` exactly once and keeps every arc (false when
+/// an arc names no node).
 bool keeps_precedence(const PrecedenceGraph& graph, const std::vector<int>& order);
 
 /// How travel_lower_bound solves its assignment.
@@ -39,7 +44,7 @@ struct TravelBoundOptions {
 /// that assignment, a free first move when there is no robot start. Sparse (certified over
 /// every pair): without a robot start, the tip is placed at the centre of the starts' box and
 /// the farthest start from there is subtracted, which keeps the bound valid.
-/// \pre the sites are finite; starts.size() == ends.size().
+/// \pre check_travel_problem(problem) passes.
 double travel_lower_bound(const TravelProblem& problem, const TravelBoundOptions& options = {});
 
 }  // namespace nanoplan::sequencing
