@@ -1,6 +1,9 @@
 // Or-opt over a precedence-constrained order, and the exact order of a few pushes.
 #include <nanoplan/sequencing/improve.hpp>
 
+// Debian's Boost 1.74 R-tree includes one of Boost's own deprecated headers, which would print a
+// note in every build.
+#define BOOST_ALLOW_DEPRECATED_HEADERS
 #include <boost/geometry.hpp>
 #include <boost/geometry/index/rtree.hpp>
 
