@@ -73,23 +73,27 @@ lines += ["", "## Geometry stage (Google Benchmark)", "", "| benchmark | time (m
 for b in load("geometry.json"):
     extra = ", ".join(f"{k}={v:.0f}" for k, v in b.items() if k in ("nodes", "edges", "fallbacks", "items_per_second"))
     lines.append(f"| {b['name']} | {b['real_time']:.1f} | {extra} |")
-lines += ["", "## Assignment: nanoplan against scipy.optimize.linear_sum_assignment", "",
-          "Same instances (bench/instances.cpp), median of three solves each, the solver call alone; "
-          "ratio = nanoplan / scipy (below 1: nanoplan faster).", ""]
-with open(os.path.join(raw, "assignment.md")) as f:
-    lines.append(f.read())
-lines += ["", "## Geometric assignment: the planner against scipy", "",
-          "bench/compare_geometric.py: the planner's whole assignment stage (`stats.assignment_ms`: "
-          "candidates, certification, re-solves) on uniform scenes, and the whole process on the "
-          "reference scene, against scipy's `linear_sum_assignment` call alone on the same "
-          "Euclidean matrix; medians of three in one run.", ""]
-with open(os.path.join(raw, "geometric.md")) as f:
-    lines.append(f.read())
-lines += ["", "## Order: the improver against the paper's nearest-next order", "",
-          "bench/compare_order.py: the same pushes ordered both ways (travel ratio), the gap of "
-          "each to the plan's `travel_lower_bound`, and the improver's time (`stats.order_ms`) "
-          "against the rest of planning.", ""]
-with open(os.path.join(raw, "order.md")) as f:
-    lines.append(f.read())
+
+def table_section(title, about, name):
+    """A heading, what the table measures, and the markdown table a comparison script wrote."""
+    with open(os.path.join(raw, name)) as f:
+        return ["", "## " + title, "", about, "", f.read()]
+
+
+lines += table_section(
+    "Assignment: nanoplan against scipy.optimize.linear_sum_assignment",
+    "Same instances (bench/instances.cpp), median of three solves each, the solver call alone; "
+    "ratio = nanoplan / scipy (below 1: nanoplan faster).", "assignment.md")
+lines += table_section(
+    "Geometric assignment: the planner against scipy",
+    "bench/compare_geometric.py: the planner's whole assignment stage (`stats.assignment_ms`: "
+    "candidates, certification, re-solves) on uniform scenes, and the whole process on the "
+    "reference scene, against scipy's `linear_sum_assignment` call alone on the same "
+    "Euclidean matrix; medians of three in one run.", "geometric.md")
+lines += table_section(
+    "Order: the improver against the paper's nearest-next order",
+    "bench/compare_order.py: the same pushes ordered both ways (travel ratio), the gap of "
+    "each to the plan's `travel_lower_bound`, and the improver's time (`stats.order_ms`) "
+    "against the rest of planning.", "order.md")
 with open(os.path.join(out, "results.md"), "w") as f:
     f.write("\n".join(lines) + "\n")
