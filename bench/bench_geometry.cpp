@@ -3,6 +3,7 @@
 #include <nanoplan/geometry/paths.hpp>
 #include <nanoplan/io/json.hpp>
 #include <nanoplan/planner/planner.hpp>
+#include <nanoplan/scenes/degenerate.hpp>
 #include <nanoplan/scenes/generate.hpp>
 
 #include <benchmark/benchmark.h>
@@ -151,4 +152,16 @@ static void BM_CSpaceOfScene(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CSpaceOfScene)->Arg(0)->Arg(1000)->Unit(benchmark::kMillisecond);
+// Issue 12's slow class: the degenerate scene of seed 994970, combs whose every corner is an arc
+// of 0.1° steps (42,664 C-space edges); its two guided searches turned at 44,000 arc vertices.
+// Planned whole, with the path-finding stage reported on its own.
+static void BM_PlanFineArcs(benchmark::State& state) {
+  const Scene s = degenerate_scene(994970);
+  for (auto _ : state) {
+    const Plan p = plan_scene(s, s.options);
+    state.counters["path_finding_ms"] = p.stats.path_finding_ms;
+  }
+}
+BENCHMARK(BM_PlanFineArcs)->Unit(benchmark::kMillisecond)->Iterations(1);
+
 BENCHMARK_MAIN();

@@ -113,7 +113,7 @@ class Search {
       else if (it.kind == Event::Turn)
         turn(TurnEvent(turns_[it.index]));
       else
-        expand(Cone(cones_[it.index]));
+        expand(cones_[it.index]);
     }
     return std::move(answer_);
   }
@@ -197,25 +197,34 @@ class Search {
     }
   }
 
-  void expand(const Cone& c) {
-    ++answer_.cones;
-    const int f = c.face, i = c.edge, apex = m_.fv[f][i];
-    const Point& r = pos(c.root);
-    const Point& pc = m_.pts[apex];
-    const int sl = orient(pos(c.la), pos(c.lb), pc), sr = orient(pos(c.ra), pos(c.rb), pc);
-    if (sl <= 0 && sr >= 0) reach_vertex(apex, c.root, c.g + dist(r, pc));
-    for_targets_in(f, [&](int t) {
-      if (inside(c, targets_[t])) push_target(t, c.root, c.g + dist(r, targets_[t]));
-    });
-    if (sl < 0) {  // part of the cone leaves by the left far edge (left end, apex)
-      Cone s = c;
-      if (sr > 0) s.ra = c.root, s.rb = apex;
-      push_cone(s, f, (i + 2) % 3);
-    }
-    if (sr > 0) {  // and by the right far edge (apex, right end)
-      Cone s = c;
-      if (sl < 0) s.la = c.root, s.lb = apex;
-      push_cone(s, f, (i + 1) % 3);
+  // A cone that leaves its face by one edge only is followed at once, without a queue entry:
+  // its key could only be larger, and what it reaches (corners, targets) is queued with its own
+  // key, so the order of settling is unchanged (Polyanya's expansion of single successors). Around
+  // finely divided arcs most cones are such slivers, crossing many faces.
+  void expand(Cone c) {
+    for (;;) {
+      ++answer_.cones;
+      const int f = c.face, i = c.edge, apex = m_.fv[f][i];
+      const Point& r = pos(c.root);
+      const Point& pc = m_.pts[apex];
+      const int sl = orient(pos(c.la), pos(c.lb), pc), sr = orient(pos(c.ra), pos(c.rb), pc);
+      if (sl <= 0 && sr >= 0) reach_vertex(apex, c.root, c.g + dist(r, pc));
+      for_targets_in(f, [&](int t) {
+        if (inside(c, targets_[t])) push_target(t, c.root, c.g + dist(r, targets_[t]));
+      });
+      if (sl < 0 && sr > 0) {  // the cone splits at the apex: each part leaves by one far edge
+        Cone s = c;
+        s.ra = c.root, s.rb = apex;
+        push_cone(s, f, (i + 2) % 3);  // by the left far edge (left end, apex)
+        s = c;
+        s.la = c.root, s.lb = apex;
+        push_cone(s, f, (i + 1) % 3);  // by the right far edge (apex, right end)
+        return;
+      }
+      if (sl >= 0 && sr <= 0) return;
+      const int k = sl < 0 ? (i + 2) % 3 : (i + 1) % 3;
+      if (m_.fn[f][k] < 0) return;
+      c.face = m_.fn[f][k], c.edge = m_.fm[f][k];
     }
   }
 
