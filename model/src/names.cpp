@@ -42,6 +42,9 @@ const std::pair<SolverKind, const char*> kSolvers[] = {
 const std::pair<OrderKind, const char*> kOrders[] = {{OrderKind::Improved, "improved"},
                                                      {OrderKind::NearestNext, "nearest_next"}};
 
+const std::pair<FallbackKind, const char*> kFallbacks[] = {{FallbackKind::None, "none"},
+                                                           {FallbackKind::Squared, "squared"}};
+
 struct CountStat {
   const char* name;
   long PlanStats::*field;
@@ -65,7 +68,10 @@ const CountStat kCounts[] = {{"objects", &PlanStats::objects},
                              {"safe_queries", &PlanStats::safe_queries},
                              {"assignment_solves", &PlanStats::assignment_solves},
                              {"repair_rounds", &PlanStats::repair_rounds},
-                             {"reroutes", &PlanStats::reroutes}};
+                             {"reroutes", &PlanStats::reroutes},
+                             {"moved_in_place", &PlanStats::moved_in_place},
+                             {"fallback_runs", &PlanStats::fallback_runs},
+                             {"fallback_kept", &PlanStats::fallback_kept}};
 const TimeStat kTimes[] = {
     {"cspace_ms", &PlanStats::cspace_ms},         {"direct_graph_ms", &PlanStats::direct_graph_ms},
     {"assignment_ms", &PlanStats::assignment_ms}, {"path_finding_ms", &PlanStats::path_finding_ms},
@@ -101,6 +107,9 @@ const char* to_string(PathFinderKind finder) {
 
 const char* to_string(SolverKind solver) {
   return name_of(kSolvers, solver);
+}
+const char* to_string(FallbackKind fallback) {
+  return name_of(kFallbacks, fallback);
 }
 const char* to_string(OrderKind order) {
   return name_of(kOrders, order);

@@ -143,6 +143,13 @@ const OptionRow kOptions[] = {
      [](PlannerOptions& o, const OptionText& t) {
        o.order_work = static_cast<int>(t.integer(0, kMaxOrderWork));
      }},
+    {"fallback",
+     "squared or none: when destinations stay empty on a precedence cycle or a planner limit, "
+     "squared plans again with squared length, objects already in place free to move, and keeps "
+     "that plan if it fills more (default squared)",
+     [](PlannerOptions& o, const OptionText& t) {
+       o.fallback = t.choice({FallbackKind::Squared, FallbackKind::None});
+     }},
 };
 
 }  // namespace
@@ -195,6 +202,7 @@ std::vector<std::pair<std::string, std::string>> changed_planner_options(const P
   if (o.solver != d.solver) out.push_back({"solver", to_string(o.solver)});
   if (o.order != d.order) out.push_back({"order", to_string(o.order)});
   if (o.order_work != d.order_work) out.push_back({"order_work", std::to_string(o.order_work)});
+  if (o.fallback != d.fallback) out.push_back({"fallback", to_string(o.fallback)});
   return out;
 }
 
@@ -219,6 +227,8 @@ void PlannerOptions::validate() const {
   if (order != OrderKind::Improved && order != OrderKind::NearestNext)
     fail("order is not an OrderKind");
   if (order_work < 0 || order_work > kMaxOrderWork) fail("order_work must be in [0, 1000000]");
+  if (fallback != FallbackKind::None && fallback != FallbackKind::Squared)
+    fail("fallback is not a FallbackKind");
 }
 
 }  // namespace nanoplan

@@ -46,6 +46,8 @@ class Progress {
     if (!fn_ || Clock::now() - last_ < std::chrono::milliseconds(250)) return;
     say(stage_ + ": " + counts);
   }
+  /// A line of its own between stages.
+  void note(const std::string& line) { say(line); }
   /// True when somebody listens.
   bool wanted() const { return bool(fn_); }
 
@@ -74,6 +76,8 @@ class Context {
 
   const Scene& scene() const { return scene_; }
   const PlannerOptions& options() const { return options_; }
+  /// Plans from here on minimise `cost` per push (the fallback's second plan).
+  void set_cost(CostKind cost) { options_.cost = cost; }
   const geometry::CSpace& cspace() const { return cspace_; }
   /// The reduced visibility graph of the C-space (built, and timed, on the first call).
   const geometry::VisibilityGraph& graph();
@@ -105,7 +109,7 @@ class Context {
   double cost_of_length(double len, size_t turns) const;
 
   const Scene& scene_;
-  const PlannerOptions& options_;
+  PlannerOptions options_;
   Progress& progress_;
   Counters counters_;
   geometry::CSpace cspace_;

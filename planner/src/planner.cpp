@@ -11,6 +11,8 @@
 
 #include <nanoplan/model/names.hpp>
 
+#include <algorithm>
+
 namespace nanoplan {
 namespace {
 
@@ -39,19 +41,29 @@ std::string assignment_counts(const Context& ctx) {
          std::to_string(ctx.counters().safe_queries) + " safe-segment queries";
 }
 
-PlanStages run(const Scene& scene, const PlannerOptions& options, const ProgressFn& progress) {
-  const auto start = Clock::now();
-  PlanStages out;
-  options.validate();
-  Progress said(progress);
-  std::optional<Context> built;  // the C-space of the obstacles
-  stage(said, "c-space", [&] { built.emplace(scene, options, said); });
-  Context& ctx = *built;
-  said.end(std::to_string(ctx.cspace().regions().size()) + " regions, " +
-           std::to_string(ctx.cspace().edge_count()) + " edges");
-  const Eligibility eligibility = stage(said, "eligibility", [&] { return find_eligibility(ctx); });
-  said.end("");
+// A push of an object already on its destination moves nothing: it leaves the plan, and the
+// destination counts as filled where the object rests. Only the fallback, which frees objects in
+// place, assigns such pushes; a push that would disturb the resting object was in a cycle with
+// it, so none is left in the order.
+void drop_pushes_in_place(const Scene& s, SequenceResult& seq, Eligibility& eligibility) {
+  auto in_place = [&](const Push& p) {
+    if (p.destination < 0 || !(s.objects[p.object].at == s.destinations[p.destination].at))
+      return false;
+    eligibility.placed[p.destination] = p.object;
+    return true;
+  };
+  seq.pushes.erase(std::remove_if(seq.pushes.begin(), seq.pushes.end(), in_place),
+                   seq.pushes.end());
+  seq.unplaced.erase(std::remove_if(seq.unplaced.begin(), seq.unplaced.end(), in_place),
+                     seq.unplaced.end());
+}
 
+// Assignment to report on one eligibility; `in_place` is the first plan's, which names the
+// objects that started on a destination of their type.
+PlanStages plan_with(Context& ctx, Eligibility eligibility, const Eligibility& in_place,
+                     Progress& said, Clock::time_point start) {
+  const Scene& scene = ctx.scene();
+  PlanStages out;
   // BipartiteGraph, Assignment, FindPaths for the uncovered, ExtendBipartiteGraph, Assignment:
   // one problem per object type.
   std::vector<TypeProblem> problems = stage(said, "assignment", [&] {
@@ -77,8 +89,9 @@ PlanStages run(const Scene& scene, const PlannerOptions& options, const Progress
 
   // PrecedenceGraph, its cycles resolved, and the nearest-next topological sort.
   const auto t = Clock::now();
-  const SequenceResult sequence =
+  SequenceResult sequence =
       stage(said, "sequencing", [&] { return sequence_pushes(ctx, std::move(planned)); });
+  drop_pushes_in_place(scene, sequence, eligibility);
   const double sequencing_ms = ms_since(t);
   said.end(std::to_string(sequence.pushes.size()) + " pushes ordered, " +
            std::to_string(sequence.exchanges + sequence.reroutes + sequence.buffer_moves) +
@@ -89,7 +102,52 @@ PlanStages run(const Scene& scene, const PlannerOptions& options, const Progress
                   {eligibility, problems, repaired, sequence, assigned_push_length, sequencing_ms},
                   start);
   });
+  for (const Push& p : sequence.pushes)
+    out.plan.stats.moved_in_place += std::find(in_place.placed.begin(), in_place.placed.end(),
+                                               p.object) != in_place.placed.end();
   said.end(std::string("plan ") + to_string(out.plan.status));
+  return out;
+}
+
+// The fallback runs when destinations stay empty on a cycle or a planner limit, and planning
+// again with squared length and objects in place free to move could change something.
+bool wants_fallback(const PlannerOptions& o, const Eligibility& e, const Plan& plan) {
+  if (o.fallback != FallbackKind::Squared || plan.status == PlanStatus::Ok) return false;
+  const bool blocked = std::any_of(plan.reasons.begin(), plan.reasons.end(), [](const auto& r) {
+    return r.second == Reason::Cycle || r.second == Reason::GaveUp;
+  });
+  const bool any_placed =
+      std::any_of(e.placed.begin(), e.placed.end(), [](int object) { return object >= 0; });
+  return blocked && (o.cost != CostKind::SquaredLength || any_placed);
+}
+
+PlanStages run(const Scene& scene, const PlannerOptions& options, const ProgressFn& progress) {
+  const auto start = Clock::now();
+  options.validate();
+  Progress said(progress);
+  std::optional<Context> built;  // the C-space of the obstacles
+  stage(said, "c-space", [&] { built.emplace(scene, options, said); });
+  Context& ctx = *built;
+  said.end(std::to_string(ctx.cspace().regions().size()) + " regions, " +
+           std::to_string(ctx.cspace().edge_count()) + " edges");
+  const Eligibility eligibility = stage(said, "eligibility", [&] { return find_eligibility(ctx); });
+  said.end("");
+
+  PlanStages out = plan_with(ctx, eligibility, eligibility, said, start);
+  if (wants_fallback(options, eligibility, out.plan)) {
+    said.note("fallback: " + std::to_string(out.plan.unreachable.size()) +
+              " destinations empty; planning again with squared length, objects in place free");
+    ctx.set_cost(CostKind::SquaredLength);
+    Eligibility released = eligibility;
+    released.placed.assign(released.placed.size(), -1);
+    PlanStages second = plan_with(ctx, released, eligibility, said, start);
+    const bool keep = second.plan.unreachable.size() < out.plan.unreachable.size();
+    if (keep) out = std::move(second);
+    out.plan.stats.fallback_runs = 1, out.plan.stats.fallback_kept = keep;
+    said.note(std::string("fallback: ") + (keep ? "kept" : "not kept") + ", " +
+              std::to_string(out.plan.unreachable.size()) + " destinations empty");
+  }
+  out.plan.stats.planning_ms = ms_since(start);
   out.cspace = ctx.cspace().regions();
   return out;
 }

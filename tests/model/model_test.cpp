@@ -24,6 +24,7 @@ TEST(Model, ADefaultConstructedOptionsStructHoldsTheDocumentedDefaults) {
   EXPECT_TRUE(o.resolve_cycles);
   EXPECT_EQ(o.cost, CostKind::Length);
   EXPECT_EQ(o.turn_penalty, 0.0);
+  EXPECT_EQ(o.fallback, FallbackKind::Squared);
   EXPECT_NO_THROW(o.validate());
   Scene s;
   EXPECT_EQ(s.options.max_arc_angle_deg, 22.5);
@@ -71,7 +72,7 @@ TEST(Model, EveryNameRoundTripsAndNamesAreDistinct) {
 
 TEST(Model, TheOptionTableSetsEveryOptionAndRefusesBadValues) {
   const auto& names = planner_option_names();
-  ASSERT_EQ(names.size(), 13u);
+  ASSERT_EQ(names.size(), 14u);
   for (const auto& n : names) EXPECT_FALSE(planner_option_help(n).empty()) << n;
   PlannerOptions o;
   set_planner_option(o, "max_arc_angle_deg", "180", "f", "p");
@@ -87,6 +88,7 @@ TEST(Model, TheOptionTableSetsEveryOptionAndRefusesBadValues) {
   set_planner_option(o, "solver", "sparse", "f", "p");
   set_planner_option(o, "order", "nearest_next", "f", "p");
   set_planner_option(o, "order_work", "0", "f", "p");
+  set_planner_option(o, "fallback", "none", "f", "p");
   EXPECT_EQ(o.max_arc_angle_deg, 180);
   EXPECT_EQ(o.assignment, AssignmentMode::Geodesic);
   EXPECT_EQ(o.path_finder, PathFinderKind::Prm);
@@ -100,6 +102,7 @@ TEST(Model, TheOptionTableSetsEveryOptionAndRefusesBadValues) {
   EXPECT_EQ(o.solver, SolverKind::Sparse);
   EXPECT_EQ(o.order, OrderKind::NearestNext);
   EXPECT_EQ(o.order_work, 0);
+  EXPECT_EQ(o.fallback, FallbackKind::None);
   EXPECT_NO_THROW(o.validate());
   auto error = [](const char* name, const char* value) -> std::string {
     PlannerOptions x;
@@ -118,6 +121,8 @@ TEST(Model, TheOptionTableSetsEveryOptionAndRefusesBadValues) {
       "s.json: options.solver: solver must be \"auto\", \"dense\" or \"sparse\", got \"fast\"");
   EXPECT_EQ(error("order", "best"),
             "s.json: options.order: order must be \"improved\" or \"nearest_next\", got \"best\"");
+  EXPECT_EQ(error("fallback", "maybe"),
+            "s.json: options.fallback: fallback must be \"squared\" or \"none\", got \"maybe\"");
   EXPECT_EQ(error("order_work", "1000001"), "s.json: options.order_work: order_work out of range");
   EXPECT_EQ(error("speed", "1"), "s.json: options.speed: unknown option \"speed\"");
   EXPECT_EQ(error("seed", "-1"), "s.json: options.seed: seed out of range");
@@ -133,7 +138,7 @@ TEST(Model, TheStatsTableCoversEveryFieldOnce) {
     EXPECT_TRUE(seen.insert(name).second) << name;
     ++k;
   });
-  EXPECT_EQ(k, 23);  // the optional stats are absent until set
+  EXPECT_EQ(k, 26);  // the optional stats are absent until set
   double v = 1;
   for (const auto& name : seen) EXPECT_TRUE(set_stat(s, name, v++)) << name;
   EXPECT_TRUE(set_stat(s, "extra_push_length", 0.5));

@@ -494,6 +494,76 @@ TEST(Planner, ArrayLayoutIsTheTrapGridFamilyAndItsPlansVerify) {
     }
 }
 
+// Issue 13's family with the defaults: trap arrays at loads 0.5 and 0.7, interference from half
+// the spacing to the spacing. Placed atoms are kept first; where that leaves sites empty on cycles
+// or limits, the fallback plans again with squared length and placed atoms free to shift. Every
+// plan is ok and verified, no step has zero length, and moved_in_place counts exactly the steps
+// whose atom started on a site. Without the fallback the same family is infeasible somewhere
+// (else this test would not show what the fallback does).
+TEST(Planner, DenseArraysPlanOkWithTheDefaults) {
+  int infeasible_without = 0, cases = 0;
+  for (std::uint64_t seed = 1; seed <= 2; ++seed)
+    for (double load : {0.5, 0.7})
+      for (double spacings : {0.5, 0.75, 1.0}) {
+        GenerateOptions g = default_generate_options();
+        g.layout = "array", g.grid = 14, g.load = load, g.seed = seed;
+        g.interference = spacings * 4 * g.radius;
+        const Scene s = generate_scene(g);
+        const std::string what = "seed " + std::to_string(seed) + " load " + std::to_string(load) +
+                                 " interference " + std::to_string(spacings);
+        const Plan p = plan_scene(s);
+        EXPECT_EQ(p.status, PlanStatus::Ok) << what << ": " << p.message;
+        expect_valid(s, p, what);
+        std::set<std::pair<double, double>> sites;
+        for (const Destination& d : s.destinations) sites.insert({d.at.x, d.at.y});
+        std::map<std::string, Point> start;
+        for (const Object& o : s.objects) start[o.id] = o.at;
+        long moved_in_place = 0;
+        for (const Step& st : p.steps) {
+          EXPECT_GT(path_length(st.path), 0) << what << ": a zero-length step";
+          const Point a = start.at(st.object);
+          moved_in_place += sites.count({a.x, a.y}) > 0;
+        }
+        EXPECT_EQ(p.stats.moved_in_place, moved_in_place) << what;
+        PlannerOptions none = s.options;
+        none.fallback = FallbackKind::None;
+        const Plan q = plan_scene(s, none);
+        expect_valid(s, q, what + " without the fallback");
+        EXPECT_EQ(q.stats.fallback_runs, 0);
+        infeasible_without += q.status == PlanStatus::Infeasible;
+        if (q.status == PlanStatus::Infeasible) {
+          EXPECT_EQ(p.stats.fallback_kept, 1) << what;
+        }
+        ++cases;
+      }
+  EXPECT_EQ(cases, 12);
+  EXPECT_GT(infeasible_without, 0);
+}
+
+// Fewer atoms than sites: infeasible with too_few, and every destination it lists is empty at
+// the end (a site an atom stays on is never listed).
+TEST(Planner, AnArrayShortOfAtomsListsOnlyEmptySites) {
+  GenerateOptions g = default_generate_options();
+  g.layout = "array", g.grid = 12, g.load = 0.5, g.block = 11, g.seed = 4;
+  const Scene s = generate_scene(g);
+  ASSERT_LT(s.objects.size(), s.destinations.size());
+  const Plan p = plan_scene(s);
+  ASSERT_EQ(p.status, PlanStatus::Infeasible);
+  expect_valid(s, p, "short of atoms");
+  std::map<std::string, Point> at;
+  for (const Object& o : s.objects) at[o.id] = o.at;
+  for (const Step& st : p.steps) at[st.object] = st.path.back();
+  std::set<std::pair<double, double>> held;
+  for (const auto& [id, q] : at) held.insert({q.x, q.y});
+  for (const auto& [id, reason] : p.reasons) {
+    const auto d = std::find_if(s.destinations.begin(), s.destinations.end(),
+                                [&](const Destination& x) { return x.id == id; });
+    ASSERT_NE(d, s.destinations.end());
+    EXPECT_EQ(held.count({d->at.x, d->at.y}), 0u) << id << " is listed but holds an atom";
+  }
+  EXPECT_GE(p.reasons.size(), s.destinations.size() - s.objects.size());
+}
+
 // `placement_tolerance`: an object closer than it to a destination of its type stays and fills
 // it (no step, the verifier agrees); without it the same object is pushed; a plan that leaves it
 // there is invalid once the tolerance is gone; the field reads and writes back.

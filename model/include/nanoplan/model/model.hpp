@@ -46,6 +46,8 @@ enum class CostKind { Length, SquaredLength, LengthPlusTurns };
 enum class PathFinderKind { Visibility, Prm };
 /// Which solver assigns objects to destinations (the optimum is the same).
 enum class SolverKind { Auto, Dense, Sparse };
+/// What the planner does when destinations stay empty on a precedence cycle or a planner limit.
+enum class FallbackKind { None, Squared };
 /// How the pushes are ordered once the precedence graph is acyclic.
 enum class OrderKind {
   Improved,    ///< the nearest-next order improved by local search (exact for a few pushes)
@@ -67,6 +69,7 @@ struct PlannerOptions {
   SolverKind solver = SolverKind::Auto;   ///< dense, sparse (certified), or auto (by size)
   OrderKind order = OrderKind::Improved;  ///< improved or the paper's nearest-next
   int order_work = 2000;  ///< order improver's work budget per push, in [0, 1e6] (0: none)
+  FallbackKind fallback = FallbackKind::Squared;  ///< replan a blocked plan with squared length
 
   /// Throws std::invalid_argument naming the first field out of its range.
   void validate() const;
@@ -200,6 +203,9 @@ struct PlanStats {
   long assignment_solves = 0;  ///< (warm) assignment solves
   long repair_rounds = 0;      ///< rounds of the never-moved-object repair loop
   long reroutes = 0;           ///< pushes sent around resting objects (repair and cycles)
+  long moved_in_place = 0;     ///< pushes of objects that started on a destination of their type
+  long fallback_runs = 0;      ///< 1 when the fallback planned the scene again
+  long fallback_kept = 0;      ///< 1 when the plan is the fallback's (it filled more)
   double cspace_ms = 0;        ///< building the C-space
   double direct_graph_ms = 0;  ///< testing straight pushes
   double assignment_ms = 0;    ///< solving assignments

@@ -26,6 +26,8 @@ const char* to_string(PathFinderKind finder);
 const char* to_string(SolverKind solver);
 /// `improved` or `nearest_next`.
 const char* to_string(OrderKind order);
+/// `squared` or `none`.
+const char* to_string(FallbackKind fallback);
 
 /// The step kind of that name, if any.
 std::optional<StepKind> parse_step_kind(const std::string& name);
