@@ -48,3 +48,14 @@ nanoplan_test(degenerate/degenerate_test.cpp ${planner_tools})
 add_executable(degenerate_soak degenerate/degenerate_soak.cpp)
 target_link_libraries(degenerate_soak PRIVATE ${planner_tools})
 nanoplan_warnings(degenerate_soak)
+
+# The Python package against its oracles (tests/python), with Debian's interpreter, numpy,
+# scipy and pytest; the examples under examples/python run as part of it.
+if(NANOPLAN_PYTHON)
+  add_test(NAME python_tests
+           COMMAND ${NANOPLAN_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_tests PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;NANOPLAN_BINARY=$<TARGET_FILE:nanoplan_cli>"
+    TIMEOUT 600)
+endif()
