@@ -95,5 +95,11 @@ lines += table_section(
     "bench/compare_order.py: the same pushes ordered both ways (travel ratio), the gap of "
     "each to the plan's `travel_lower_bound`, and the improver's time (`stats.order_ms`) "
     "against the rest of planning.", "order.md")
+if os.path.exists(os.path.join(raw, "python.md")):
+    lines += table_section(
+        "Python: the package's overhead over the C++ it calls",
+        "bench/compare_python.py: `nanoplan.plan()` of the 400-site trap array against the "
+        "plan's own `planning_ms`, and 100,000 `segments_are_safe` queries in one call "
+        "against the bare C++ loop over the same segments; medians in one run.", "python.md")
 with open(os.path.join(out, "results.md"), "w") as f:
     f.write("\n".join(lines) + "\n")

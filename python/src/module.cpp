@@ -21,6 +21,7 @@
 #include <pybind11/stl.h>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -34,12 +35,18 @@ namespace {
 
 constexpr const char* kArrays = "<arrays>";  // how messages name a scene built from arrays
 
-// The points of an (n, 2) array; `what` names it in the error.
-std::vector<Point> points_of(const Array& a, const char* what) {
-  if (a.ndim() == 1 && a.shape(0) == 0) return {};
+// The rows of an (n, 2) array (an empty array of any shape has none); `what` names it in the
+// error.
+size_t rows_of(const Array& a, const char* what) {
+  if (a.size() == 0) return 0;
   if (a.ndim() != 2 || a.shape(1) != 2)
     throw std::invalid_argument(std::string(what) + " must be an (n, 2) array");
-  std::vector<Point> out(static_cast<size_t>(a.shape(0)));
+  return static_cast<size_t>(a.shape(0));
+}
+
+// The points of an (n, 2) array.
+std::vector<Point> points_of(const Array& a, const char* what) {
+  std::vector<Point> out(rows_of(a, what));
   const double* d = a.data();
   for (size_t k = 0; k < out.size(); ++k) out[k] = Point{d[2 * k], d[2 * k + 1]};
   return out;
@@ -293,22 +300,26 @@ class PyCSpace {
     cs_.emplace(shapes, o);
   }
 
+  // The queries read the arrays in place: no intermediate copy (fresh memory is dear).
   py::array_t<bool> segments_are_safe(const Array& p, const Array& q) const {
-    const auto a = points_of(p, "P"), b = points_of(q, "Q");
-    if (a.size() != b.size()) throw std::invalid_argument("P and Q differ in length");
-    py::array_t<bool> out(static_cast<py::ssize_t>(a.size()));
+    const size_t n = rows_of(p, "P");
+    if (rows_of(q, "Q") != n) throw std::invalid_argument("P and Q differ in length");
+    py::array_t<bool> out(static_cast<py::ssize_t>(n));
     bool* o = out.mutable_data();
+    const double *a = p.data(), *b = q.data();
     py::gil_scoped_release release;
-    for (size_t k = 0; k < a.size(); ++k) o[k] = cs_->segment_is_safe(a[k], b[k]);
+    for (size_t k = 0; k < n; ++k)
+      o[k] = cs_->segment_is_safe({a[2 * k], a[2 * k + 1]}, {b[2 * k], b[2 * k + 1]});
     return out;
   }
 
   py::array_t<bool> points_are_free(const Array& p) const {
-    const auto a = points_of(p, "P");
-    py::array_t<bool> out(static_cast<py::ssize_t>(a.size()));
+    const size_t n = rows_of(p, "P");
+    py::array_t<bool> out(static_cast<py::ssize_t>(n));
     bool* o = out.mutable_data();
+    const double* a = p.data();
     py::gil_scoped_release release;
-    for (size_t k = 0; k < a.size(); ++k) o[k] = cs_->point_is_free(a[k]);
+    for (size_t k = 0; k < n; ++k) o[k] = cs_->point_is_free({a[2 * k], a[2 * k + 1]});
     return out;
   }
 
@@ -357,6 +368,18 @@ class PyCSpace {
   }
 
   std::size_t edge_count() const { return cs_->edge_count(); }
+
+  // For the overhead bench: seconds the bare C++ loop over the same segments takes, as a C++
+  // caller holding vectors of points would run it, so that the call's overhead shows.
+  double segments_loop_seconds(const Array& p, const Array& q) const {
+    const auto a = points_of(p, "P"), b = points_of(q, "Q");
+    if (a.size() != b.size()) throw std::invalid_argument("P and Q differ in length");
+    std::vector<char> out(a.size());
+    py::gil_scoped_release release;
+    const auto t = std::chrono::steady_clock::now();
+    for (size_t k = 0; k < a.size(); ++k) out[k] = cs_->segment_is_safe(a[k], b[k]);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  }
 
  private:
   std::optional<geometry::CSpace> cs_;
@@ -545,7 +568,8 @@ PYBIND11_MODULE(_nanoplan, m) {
       .def("shortest_paths", &PyCSpace::shortest_paths,
            "The shortest safe path from source to each target (None where there is none)",
            py::arg("source"), py::arg("targets"))
-      .def_property_readonly("edge_count", &PyCSpace::edge_count);
+      .def_property_readonly("edge_count", &PyCSpace::edge_count)
+      .def("_segments_loop_seconds", &PyCSpace::segments_loop_seconds, py::arg("P"), py::arg("Q"));
   m.def(
       "disturbs",
       [](const Array& point, const Array& path, double limit) {

@@ -50,9 +50,12 @@ def test_a_scene_from_arrays_plans_and_verifies():
     assert arrays["object_ids"] == ["a", "b", "c"]
 
 
+SCENES = sorted(p.relative_to(DATA) for p in list(DATA.glob("*.json")) +
+                list((DATA / "reference").glob("*.json")))
+
+
 @pytest.mark.skipif(not BINARY, reason="NANOPLAN_BINARY names the command line to compare with")
-@pytest.mark.parametrize("name", ["two-cycle.json", "three-cycle.json", "destination-on-path.json",
-                                  "enclosed-infeasible.json", "repair.json"])
+@pytest.mark.parametrize("name", [str(p) for p in SCENES])
 def test_plans_are_the_command_lines(name, tmp_path):
     path = DATA / name
     mine = nanoplan.plan(nanoplan.load_scene(str(path)))
