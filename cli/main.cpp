@@ -1,5 +1,6 @@
-// The `nanoplan` command: plan, verify, render, generate, assign (docs/FORMATS.md). Every error of
-// the user's making is one line on stderr and exit 1, with nothing written.
+// The `nanoplan` command: plan, verify, render, generate, assign, scene, moves, apply, replan
+// (docs/FORMATS.md). Every error of the user's making is one line on stderr and exit 1, with
+// nothing written.
 #include "commands.hpp"
 
 #include <nanoplan/io/json.hpp>
@@ -178,6 +179,48 @@ int main(int argc, char** argv) {
   table->add_option("--units", to.units, "The scene's unit name (default nm)");
   table->add_option("-o,--output", scene_out, "Scene JSON to write (default: standard output)");
 
+  std::string moves_csv;
+  auto* moves = app.add_subcommand(
+      "moves",
+      "The tip's trajectory of a plan, with its execution time (needs the robot's speeds)");
+  moves->add_option("scene", scene, "Scene JSON with robot.push_speed and robot.travel_speed")
+      ->required();
+  moves->add_option("plan", plan_file, "Plan JSON")->required();
+  moves->add_option("-o,--output", out, "Moves JSON to write (default: standard output)");
+  moves->add_option("--csv", moves_csv, "Also write the moves as CSV");
+
+  long apply_steps = -1;
+  auto* apply = app.add_subcommand("apply", "The scene after the first K steps of a plan");
+  apply->add_option("scene", scene, "Scene JSON")->required();
+  apply->add_option("plan", plan_file, "Plan JSON")->required();
+  apply->add_option("--steps", apply_steps, "Steps carried out (default: all)")
+      ->check(CLI::NonNegativeNumber);
+  apply->add_option("-o,--output", out, "Scene JSON to write (default: standard output)");
+
+  nanoplan::cli::ReplanArgs ra;
+  double replan_tolerance = 0;
+  auto* replan = app.add_subcommand(
+      "replan", "Plan again after K steps, from re-imaged positions (exit 0 ok, 2 infeasible)");
+  replan->add_option("scene", ra.scene, "Scene JSON")->required();
+  replan->add_option("plan", ra.plan, "Plan JSON being carried out")->required();
+  replan->add_option("--done", ra.done, "Steps carried out before re-imaging")
+      ->required()
+      ->check(CLI::NonNegativeNumber);
+  replan->add_option("--observed", ra.observed,
+                     "Re-imaged positions: {\"objects\": [...]} JSON or a CSV as for `scene`");
+  replan
+      ->add_option("--tolerance", replan_tolerance,
+                   "placement_tolerance of the new scene: objects this close stay")
+      ->check(CLI::NonNegativeNumber);
+  replan->add_option("--x", ra.table.x_column, "CSV: header of the x column (default x)");
+  replan->add_option("--y", ra.table.y_column, "CSV: header of the y column (default y)");
+  replan->add_option("--id", ra.table.id_column, "CSV: header of the id column (default id)");
+  replan->add_option("--scale", ra.table.scale, "CSV: multiply every coordinate by this");
+  replan->add_option("--image-height", image_height, "CSV: image coordinates, y down");
+  replan->add_option("-o,--output", ra.out, "Plan JSON to write (default: standard output)");
+  replan->add_option("--scene-out", ra.scene_out, "The re-imaged scene it planned, to write")
+      ->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -203,6 +246,13 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*assign) return nanoplan::cli::run_assign(matrix);
+    if (*moves) return nanoplan::cli::run_moves(scene, plan_file, out, moves_csv);
+    if (*apply) return nanoplan::cli::run_apply(scene, plan_file, apply_steps, out);
+    if (*replan) {
+      if (replan->count("--tolerance")) ra.tolerance = replan_tolerance;
+      if (replan->count("--image-height")) ra.table.image_height = image_height;
+      return nanoplan::cli::run_replan(ra);
+    }
     if (*table) {
       if (table->count("--image-height")) to.image_height = image_height;
       if (table->count("--interference")) to.interference = interference;

@@ -3,6 +3,7 @@
 nanoplan_library(io SOURCES
   src/json.cpp
   src/matrix.cpp
-  src/tables.cpp)
+  src/tables.cpp
+  src/moves.cpp)
 target_link_libraries(nanoplan_io PUBLIC nanoplan_model nanoplan_matching
                                   PRIVATE nlohmann_json::nlohmann_json)

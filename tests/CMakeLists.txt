@@ -36,6 +36,8 @@ nanoplan_test(planner/stages_test.cpp ${planner_tools})
 target_include_directories(stages_test PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)  # its stages
 nanoplan_test(cli/cli_test.cpp nanoplan::io)
 add_dependencies(cli_test nanoplan_cli)
+nanoplan_test(cli/loop_test.cpp nanoplan::io nlohmann_json::nlohmann_json)
+add_dependencies(loop_test nanoplan_cli)
 
 # The installed package works for a stand-alone consumer (find_package(nanoplan)).
 add_test(NAME cmake_export_consumer

@@ -204,3 +204,66 @@ Scene scene_from_tables(const std::string& objects, const std::string& objects_n
 }
 
 }  // namespace nanoplan::io
+
+namespace nanoplan::io {
+namespace {
+
+Observed observed_json(const std::string& text, const std::string& name) {
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::exception& e) {
+    throw InputError(name, "", std::string("malformed JSON: ") + e.what());
+  }
+  if (!doc.is_object() || !doc.contains("objects") || !doc["objects"].is_array())
+    throw InputError(name, "", "expected {\"objects\": [...]}");
+  Observed out;
+  out.named = true;
+  const json& list = doc["objects"];
+  for (size_t i = 0; i < list.size(); ++i) {
+    const json& o = list[i];
+    const std::string at = "objects[" + std::to_string(i) + "]";
+    if (!o.is_object() || !o.contains("at") || !o["at"].is_array() || o["at"].size() != 2 ||
+        !o["at"][0].is_number() || !o["at"][1].is_number())
+      throw InputError(name, at + ".at", "expected [x, y]");
+    Object ob;
+    ob.at = Point{o["at"][0].get<double>(), o["at"][1].get<double>()};
+    if (!std::isfinite(ob.at.x) || !std::isfinite(ob.at.y))
+      throw InputError(name, at + ".at", "coordinates must be finite");
+    if (o.contains("id") && o["id"].is_string())
+      ob.id = o["id"].get<std::string>();
+    else
+      out.named = false;
+    if (o.contains("type") && o["type"].is_string()) ob.type = o["type"].get<std::string>();
+    out.objects.push_back(std::move(ob));
+  }
+  if (!out.named)
+    for (auto& ob : out.objects) ob.id.clear();
+  return out;
+}
+
+}  // namespace
+
+Observed read_observed(const std::string& text, const std::string& name,
+                       const TableOptions& options) {
+  const size_t first = text.find_first_not_of(" \t\r\n");
+  if (first != std::string::npos && text[first] == '{') return observed_json(text, name);
+  const Table t = read_table(text, name);
+  const int cx = column(t, options.x_column, name, true),
+            cy = column(t, options.y_column, name, true);
+  const int cid = column(t, options.id_column, name, false),
+            ctype = column(t, options.type_column, name, false);
+  const Mapping map{options};
+  Observed out;
+  out.named = cid >= 0;
+  for (size_t r = 0; r < t.rows.size(); ++r) {
+    Object ob;
+    ob.at = Point{map.x(number(t, r, cx, name)), map.y(number(t, r, cy, name))};
+    if (cid >= 0) ob.id = cell(t, r, cid, name);
+    if (ctype >= 0 && !cell(t, r, ctype, name).empty()) ob.type = cell(t, r, ctype, name);
+    out.objects.push_back(std::move(ob));
+  }
+  return out;
+}
+
+}  // namespace nanoplan::io

@@ -6,6 +6,7 @@
 #include <nanoplan/io/json.hpp>
 #include <nanoplan/matching/hungarian.hpp>
 #include <nanoplan/model/names.hpp>
+#include <nanoplan/planner/moves.hpp>
 #include <nanoplan/planner/planner.hpp>
 #include <nanoplan/scenes/generate.hpp>
 #include <nanoplan/verify/verify.hpp>
@@ -644,4 +645,39 @@ TEST(Planner, WithATimeModelTheOrderIsForExecutionTime) {
     EXPECT_EQ(execution_time(s, a.steps).reapproaches, execution_time(s, b.steps).reapproaches);
   }
   EXPECT_FALSE(plan_scene(generated("uniform", 20, 2, 1)).stats.execution_s);
+}
+
+// Re-imaged positions without ids: the least-squared-distance matching keeps each particle's
+// id whether it moved a little or was knocked far, drops the expected ones nobody matches and
+// adds the observed ones left over; with ids, an unknown id is a new particle.
+TEST(Planner, ReimagedScenesMatchParticlesByPositionOrId) {
+  Scene s;
+  s.objects = {{"a", {0, 0}, "default"}, {"b", {10, 0}, "default"}, {"c", {20, 0}, "default"}};
+  std::vector<Object> seen = {{"", {10.2, 0.1}, "default"},
+                              {"", {0.1, 30}, "default"},  // a, knocked far
+                              {"", {50, 50}, "default"}};  // far, but c's by the sum
+  const Scene r = reimaged(s, seen, false);
+  ASSERT_EQ(r.objects.size(), 3u);
+  EXPECT_EQ(r.objects[0].id, "b");
+  EXPECT_EQ(r.objects[0].at, (Point{10.2, 0.1}));
+  // Of a and c, matching the particle at (0.1, 30) to a and (50, 50) to c costs 900.01 + 3400,
+  // the other way 1296.01 + 5000: the first is less, so the knocked one keeps a's id.
+  EXPECT_EQ(r.objects[1].id, "a");
+  EXPECT_EQ(r.objects[2].id, "c");
+  const Scene fewer = reimaged(s, {{"", {20.5, 0}, "default"}}, false);
+  ASSERT_EQ(fewer.objects.size(), 1u);
+  EXPECT_EQ(fewer.objects[0].id, "c");
+  const Scene named = reimaged(s, {{"b", {11, 0}, "default"}, {"zz", {5, 5}, "default"}}, true);
+  ASSERT_EQ(named.objects.size(), 2u);
+  EXPECT_EQ(named.objects[0].id, "b");
+  EXPECT_EQ(named.objects[1].id, "zz");
+  const Scene clash = reimaged(s,
+                               {{"", {0, 0}, "default"},
+                                {"", {0, 1}, "default"},
+                                {"", {10, 0}, "default"},
+                                {"", {20, 0}, "default"}},
+                               false);
+  std::set<std::string> ids;
+  for (const Object& o : clash.objects) ids.insert(o.id);
+  EXPECT_EQ(ids, (std::set<std::string>{"a", "b", "c", "new1"}));
 }

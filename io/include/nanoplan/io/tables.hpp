@@ -42,4 +42,17 @@ Scene scene_from_tables(const std::string& objects, const std::string& objects_n
                         const std::string& obstacles, const std::string& obstacles_name,
                         const TableOptions& options);
 
+/// Particles observed after re-imaging: where they are, and whether the source named them.
+struct Observed {
+  std::vector<Object> objects;  ///< positions (and types) as seen; ids empty unless `named`
+  bool named = false;           ///< every particle came with an id
+};
+
+/// Reads re-imaged positions: a scene-like JSON object `{"objects": [{"id", "at", "type"}]}`
+/// (ids and types optional, coordinates as in a scene) or a CSV table as for objects (columns,
+/// scale and image height of `options`). Ids count only when every particle has one. Bad input
+/// throws InputError naming the file and the field or line.
+Observed read_observed(const std::string& text, const std::string& name,
+                       const TableOptions& options);
+
 }  // namespace nanoplan::io

@@ -244,9 +244,37 @@ struct ExecutionTime {
   double total_s = 0;     ///< the sum
 };
 
-/// The execution time of `steps` under the scene's tip model. \pre scene.tip.timed(); every
-/// step's object is in the scene.
+/// What the tip does in one move of its trajectory.
+enum class TipMoveKind {
+  Travel,  ///< lifted, straight, at travel_speed
+  Land,    ///< lands where it is (land_s)
+  Push,    ///< pushes along one segment of a path, at push_speed
+  Turn,    ///< swings behind the particle for the next segment at a corner it need not lift at
+  Lift     ///< lifts where it is (lift_s)
+};
+
+/// One straight move of the tip (docs/FORMATS.md, Tip moves).
+struct TipMove {
+  TipMoveKind kind = TipMoveKind::Travel;  ///< what it does
+  int step = 0;                            ///< index of the plan step it belongs to
+  Point from, to;                          ///< where the tip is before and after
+  double seconds = 0;                      ///< how long it takes under the tip model
+};
+
+/// The tip's trajectory for `steps`: for each step a travel to its landing point (from the
+/// previous lift, or robot.start), a landing, pushes along each segment with turns or
+/// re-approaches (lift, travel, land) at its corners, and a lift; the time model of
+/// docs/FORMATS.md. \pre scene.tip.timed(); every step's object is in the scene (both checked:
+/// std::invalid_argument).
+std::vector<TipMove> tip_moves(const Scene& scene, const std::vector<Step>& steps);
+
+/// The execution time of `steps` under the scene's tip model: the sums of tip_moves by kind.
+/// \pre as tip_moves.
 ExecutionTime execution_time(const Scene& scene, const std::vector<Step>& steps);
+
+/// The scene after the first `count` steps: every object moved where they leave it.
+/// \pre count <= steps.size(); every step's object is in the scene (std::invalid_argument).
+Scene scene_after(const Scene& scene, const std::vector<Step>& steps, std::size_t count);
 
 /// The plan's travel and push costs from its steps and the scene's robot start, in doubles
 /// (the planner's own bookkeeping; the verifier recomputes them with certified bounds).
