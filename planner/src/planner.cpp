@@ -110,15 +110,17 @@ PlanStages plan_with(Context& ctx, Eligibility eligibility, const Eligibility& i
 }
 
 // The fallback runs when destinations stay empty on a cycle or a planner limit, and planning
-// again with squared length and objects in place free to move could change something.
-bool wants_fallback(const PlannerOptions& o, const Eligibility& e, const Plan& plan) {
+// again with squared length (and objects in place free to move, without a placement tolerance)
+// could change something.
+bool wants_fallback(const PlannerOptions& o, const Eligibility& e, const Plan& plan,
+                    double tolerance) {
   if (o.fallback != FallbackKind::Squared || plan.status == PlanStatus::Ok) return false;
   const bool blocked = std::any_of(plan.reasons.begin(), plan.reasons.end(), [](const auto& r) {
     return r.second == Reason::Cycle || r.second == Reason::GaveUp;
   });
   const bool any_placed =
       std::any_of(e.placed.begin(), e.placed.end(), [](int object) { return object >= 0; });
-  return blocked && (o.cost != CostKind::SquaredLength || any_placed);
+  return blocked && (o.cost != CostKind::SquaredLength || (any_placed && !(tolerance > 0)));
 }
 
 PlanStages run(const Scene& scene, const PlannerOptions& options, const ProgressFn& progress) {
@@ -134,12 +136,14 @@ PlanStages run(const Scene& scene, const PlannerOptions& options, const Progress
   said.end("");
 
   PlanStages out = plan_with(ctx, eligibility, eligibility, said, start);
-  if (wants_fallback(options, eligibility, out.plan)) {
+  if (wants_fallback(options, eligibility, out.plan, scene.placement_tolerance)) {
     said.note("fallback: " + std::to_string(out.plan.unreachable.size()) +
-              " destinations empty; planning again with squared length, objects in place free");
+              " destinations empty; planning again with squared length" +
+              (scene.placement_tolerance > 0 ? "" : ", objects in place free"));
     ctx.set_cost(CostKind::SquaredLength);
+    // A placement tolerance declares the objects within it done (a re-imaged scene): they stay.
     Eligibility released = eligibility;
-    released.placed.assign(released.placed.size(), -1);
+    if (!(scene.placement_tolerance > 0)) released.placed.assign(released.placed.size(), -1);
     PlanStages second = plan_with(ctx, released, eligibility, said, start);
     const bool keep = second.plan.unreachable.size() < out.plan.unreachable.size();
     if (keep) out = std::move(second);
