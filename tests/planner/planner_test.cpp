@@ -541,6 +541,22 @@ TEST(Planner, DenseArraysPlanOkWithTheDefaults) {
   EXPECT_GT(infeasible_without, 0);
 }
 
+// With a placement tolerance the placed objects are declared done: the fallback may still run
+// (squared length) but never moves them, even where that leaves sites empty.
+TEST(Planner, TheFallbackKeepsObjectsPlacedWithinATolerance) {
+  GenerateOptions g = default_generate_options();
+  g.layout = "array", g.grid = 14, g.load = 0.5, g.seed = 1;
+  Scene s = generate_scene(g);
+  s.placement_tolerance = 0.01;
+  const Plan p = plan_scene(s);
+  expect_valid(s, p, "tolerant array");
+  EXPECT_EQ(p.stats.fallback_runs, 1);
+  EXPECT_EQ(p.stats.moved_in_place, 0);
+  std::set<std::pair<double, double>> sites;
+  for (const Destination& d : s.destinations) sites.insert({d.at.x, d.at.y});
+  for (const Step& st : p.steps) EXPECT_EQ(sites.count({st.path[0].x, st.path[0].y}), 0u);
+}
+
 // Fewer atoms than sites: infeasible with too_few, and every destination it lists is empty at
 // the end (a site an atom stays on is never listed).
 TEST(Planner, AnArrayShortOfAtomsListsOnlyEmptySites) {
