@@ -177,6 +177,14 @@ int main(int argc, char** argv) {
   table->add_option("--radius", to.radius, "The scene's object radius");
   table->add_option("--interference", interference, "A fixed interference distance");
   table->add_option("--units", to.units, "The scene's unit name (default nm)");
+  table->add_option("--push-speed", to.tip.push_speed, "robot: push speed, length per second");
+  table->add_option("--travel-speed", to.tip.travel_speed,
+                    "robot: lifted speed, length per second");
+  table->add_option("--tip-radius", to.tip.tip_radius, "robot: tip radius");
+  table->add_option("--land-s", to.tip.land_s, "robot: seconds to land the tip");
+  table->add_option("--lift-s", to.tip.lift_s, "robot: seconds to lift it");
+  table->add_option("--reapproach-deg", to.tip.reapproach_deg,
+                    "robot: corners turning more than this are re-approached (30)");
   table->add_option("-o,--output", scene_out, "Scene JSON to write (default: standard output)");
 
   std::string moves_csv;

@@ -61,3 +61,8 @@ if(NANOPLAN_PYTHON)
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;NANOPLAN_BINARY=$<TARGET_FILE:nanoplan_cli>"
     TIMEOUT 600)
 endif()
+
+# The README's lab walk-through (examples/lab/run) runs end to end and verifies its plans.
+add_test(NAME lab_walkthrough
+         COMMAND bash ${PROJECT_SOURCE_DIR}/examples/lab/run ${CMAKE_CURRENT_BINARY_DIR}/lab)
+set_tests_properties(lab_walkthrough PROPERTIES ENVIRONMENT "NANOPLAN=$<TARGET_FILE:nanoplan_cli>")

@@ -199,6 +199,19 @@ Scene scene_from_tables(const std::string& objects, const std::string& objects_n
     doc["obstacles"] = is_json ? obstacle_json(obstacles, obstacles_name, o)
                                : obstacle_rows(obstacles, obstacles_name, o);
   }
+  const TipModel none;
+  const TipModel& t = o.tip;
+  if (t.push_speed != none.push_speed || t.travel_speed != none.travel_speed ||
+      t.tip_radius != none.tip_radius || t.land_s != none.land_s || t.lift_s != none.lift_s ||
+      t.reapproach_deg != none.reapproach_deg) {
+    json robot = {{"tip_radius", t.tip_radius},
+                  {"land_s", t.land_s},
+                  {"lift_s", t.lift_s},
+                  {"reapproach_deg", t.reapproach_deg}};
+    if (t.push_speed != 0) robot["push_speed"] = t.push_speed;  // one speed alone is refused
+    if (t.travel_speed != 0) robot["travel_speed"] = t.travel_speed;
+    doc["robot"] = robot;
+  }
   // The contract's own reader checks the result (simple polygons, unique ids, magnitudes).
   return parse_scene(doc.dump(), "<scene from " + objects_name + ">");
 }

@@ -23,6 +23,7 @@ struct TableOptions {
   double radius = 1;     ///< the scene's object_radius (> 0)
   std::optional<double> interference;  ///< the scene's interference distance, if fixed
   std::string units = "nm";            ///< the scene's informational unit
+  TipModel tip;  ///< the scene's `robot` time model (unchanged defaults: none is written)
 };
 
 /// The documented defaults.
