@@ -17,9 +17,11 @@ from ._nanoplan import (  # noqa: F401
     linear_sum_assignment,
     load_plan,
     load_scene,
+    moves,
     option_names,
     plan_from_json,
     render,
+    scene_after,
     scene_from_json,
     verify,
 )
@@ -29,8 +31,8 @@ import numpy as _np
 
 __all__ = [
     "CSpace", "Plan", "Scene", "Step", "disturbs", "generate", "linear_sum_assignment",
-    "load_plan", "load_scene", "option_names", "plan", "plan_from_json", "render", "scene",
-    "scene_from_json", "scene_from_tables", "verify",
+    "load_plan", "load_scene", "moves", "option_names", "plan", "plan_from_json", "render", "scene",
+    "scene_after", "scene_from_json", "scene_from_tables", "verify",
 ]
 
 

@@ -6,10 +6,12 @@
 #include <nanoplan/geometry/cspace.hpp>
 #include <nanoplan/geometry/paths.hpp>
 #include <nanoplan/io/json.hpp>
+#include <nanoplan/io/moves.hpp>
 #include <nanoplan/io/tables.hpp>
 #include <nanoplan/matching/hungarian.hpp>
 #include <nanoplan/model/names.hpp>
 #include <nanoplan/model/options.hpp>
+#include <nanoplan/planner/moves.hpp>
 #include <nanoplan/planner/planner.hpp>
 #include <nanoplan/render/svg.hpp>
 #include <nanoplan/scenes/generate.hpp>
@@ -579,4 +581,27 @@ PYBIND11_MODULE(_nanoplan, m) {
       "The exact interference test: does pushing along path come closer to point than limit",
       py::arg("point"), py::arg("path"), py::arg("limit"));
   m.def("option_names", &planner_option_names, "The planner options' names");
+  m.def(
+      "moves",
+      [](const Scene& scene, const Plan& plan) {
+        const std::vector<TipMove> moves = tip_moves(scene, plan.steps);
+        const std::vector<std::string> problems = landing_problems(scene, plan.steps, moves);
+        py::list out;
+        for (const TipMove& mv : moves) {
+          py::dict d;
+          d["step"] = mv.step, d["object"] = plan.steps[static_cast<size_t>(mv.step)].object;
+          d["kind"] = io::to_string(mv.kind), d["seconds"] = mv.seconds;
+          d["from"] = py::make_tuple(mv.from.x, mv.from.y);
+          d["to"] = py::make_tuple(mv.to.x, mv.to.y);
+          out.append(d);
+        }
+        return py::make_tuple(out, execution_time(scene, plan.steps).total_s, problems);
+      },
+      "The tip's trajectory under the scene's time model: (moves, execution_s, landing problems)",
+      py::arg("scene"), py::arg("plan"));
+  m.def(
+      "scene_after",
+      [](const Scene& s, const Plan& p, std::size_t k) { return scene_after(s, p.steps, k); },
+      "The scene after the first k steps of the plan", py::arg("scene"), py::arg("plan"),
+      py::arg("k"));
 }

@@ -278,3 +278,23 @@ def test_ctrl_c_interrupts_planning():
     assert proc.returncode != 0
     assert "KeyboardInterrupt" in err
     assert time.monotonic() - sent < 30
+
+
+def test_moves_follow_the_time_model_and_scene_after_moves_the_objects():
+    s = nanoplan.scene([[0, 0], [30, 0]], [[0, 20], [30, 40]], radius=1,
+                       robot={"push_speed": 10, "travel_speed": 100, "land_s": 1, "lift_s": 0.5},
+                       robot_start=(0, -10))
+    p = nanoplan.plan(s)
+    moves, total, problems = nanoplan.moves(s, p)
+    assert problems == []
+    assert total == pytest.approx(sum(m["seconds"] for m in moves))
+    assert total == pytest.approx(p.stats["execution_s"])
+    for a, b in zip(moves, moves[1:]):
+        assert a["to"] == pytest.approx(b["from"])
+    assert [m["kind"] for m in moves].count("land") == 2
+    after = nanoplan.scene_after(s, p, 1).arrays()
+    moved = p.steps[0]
+    k = after["object_ids"].index(moved.object)
+    np.testing.assert_array_equal(after["objects"][k], moved.path[-1])
+    with pytest.raises(ValueError):
+        nanoplan.moves(nanoplan.scene([[0, 0]], [[5, 5]]), nanoplan.plan(nanoplan.scene([[0, 0]], [[5, 5]])))
