@@ -1,5 +1,7 @@
 // The nanoplan command as users and scripts see it: exit codes, one-line messages naming the
 // field, nothing written on bad input, and the bad-input catalogue in tests/data/bad/.
+#include "run_command.hpp"
+
 #include <gtest/gtest.h>
 
 #include <nanoplan/io/json.hpp>
@@ -15,34 +17,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Outcome {
-  int code;
-  std::string out, err;
-};
-
-fs::path scratch() {
-  static fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("nanoplan-cli-test-" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-Outcome run(const std::string& args, const std::string& input = "/dev/null") {
-  fs::path out = scratch() / "stdout", err = scratch() / "stderr";
-  std::string cmd = std::string("'") + NANOPLAN_BINARY + "' " + args + " >'" + out.string() +
-                    "' 2>'" + err.string() + "' <'" + input + "'";
-  int status = std::system(cmd.c_str());
-  return Outcome{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-}
+using nanoplan::testing::Outcome;
+using nanoplan::testing::run;
+using nanoplan::testing::scratch;
+using nanoplan::testing::slurp;
 
 std::string data(const std::string& name) {
   return std::string(NANOPLAN_TEST_DATA) + "/" + name;

@@ -1,6 +1,8 @@
 // The closed loop as an AFM user runs it: `moves` (tip trajectory and execution time), `apply`
 // (the scene after K steps) and `replan` (from re-imaged positions, keeping what is in place);
 // every plan they produce or read is checked with `verify`.
+#include "run_command.hpp"
+
 #include <gtest/gtest.h>
 
 #include <nanoplan/io/json.hpp>
@@ -21,34 +23,10 @@ using nlohmann::json;
 
 namespace {
 
-struct Outcome {
-  int code;
-  std::string out, err;
-};
-
-fs::path scratch() {
-  static fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("nanoplan-loop-test-" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-Outcome run(const std::string& args) {
-  const fs::path out = scratch() / "stdout", err = scratch() / "stderr";
-  const std::string cmd = std::string("'") + NANOPLAN_BINARY + "' " + args + " >'" + out.string() +
-                          "' 2>'" + err.string() + "' </dev/null";
-  const int status = std::system(cmd.c_str());
-  return Outcome{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-}
+using nanoplan::testing::Outcome;
+using nanoplan::testing::run;
+using nanoplan::testing::scratch;
+using nanoplan::testing::slurp;
 
 std::string q(const fs::path& p) {
   return "'" + p.string() + "'";
