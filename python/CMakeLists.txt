@@ -5,9 +5,17 @@
 if(EXISTS /usr/bin/python3 AND NOT DEFINED Python_EXECUTABLE)
   set(Python_EXECUTABLE /usr/bin/python3)
 endif()
-find_package(Python 3.9 COMPONENTS Interpreter Development.Module REQUIRED)
+find_package(Python 3.9 COMPONENTS Interpreter Development.Module)
 set(PYBIND11_FINDPYTHON ON)
-find_package(pybind11 2.6 CONFIG REQUIRED)
+if(Python_FOUND)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+if(NOT Python_FOUND OR NOT pybind11_FOUND)
+  # Built when pybind11 is found: tools/setup installs pybind11-dev and python3-dev.
+  message(STATUS "nanoplan: Python package skipped (needs python3-dev and pybind11-dev)")
+  set(NANOPLAN_PYTHON OFF PARENT_SCOPE)
+  return()
+endif()
 
 set(package_dir ${CMAKE_BINARY_DIR}/python/nanoplan)
 pybind11_add_module(nanoplan_python NO_EXTRAS src/module.cpp)  # no LTO: a quick link
