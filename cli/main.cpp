@@ -83,6 +83,7 @@ int run_render(const std::string& scene_path, const std::string& plan_path, cons
     const auto co = cspace_options(scene, scene.options);
     std::optional<Plan> plan;
     if (!plan_path.empty()) plan = io::read_plan_file(plan_path);
+    if (plan) render::check_plan_of_scene(scene, *plan, io::input_name(plan_path));
     picture = render::render_svg(scene, geometry::CSpace(obstacle_shapes(scene), co).regions(),
                                  plan ? &*plan : nullptr);
   }

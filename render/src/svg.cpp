@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -298,6 +299,30 @@ std::string render_stages_svg(const Scene& scene, Stage stage) {
     return document(
         {one(Stage::Initial), one(Stage::Direct), one(Stage::Extended), one(Stage::Final)}, f);
   return document({one(stage)}, f);
+}
+
+void check_plan_of_scene(const Scene& scene, const Plan& plan, const std::string& plan_name) {
+  std::map<std::string, Point> at;
+  std::set<std::string> destinations;
+  for (const auto& o : scene.objects) at[o.id] = o.at;
+  for (const auto& d : scene.destinations) destinations.insert(d.id);
+  for (size_t k = 0; k < plan.steps.size(); ++k) {
+    const Step& st = plan.steps[k];
+    const std::string where = "steps[" + std::to_string(k) + "]";
+    const auto it = at.find(st.object);
+    if (it == at.end())
+      throw InputError(plan_name, where + ".object",
+                       "no object \"" + st.object + "\" in the scene: a plan of another scene?");
+    if (st.destination && !destinations.count(*st.destination))
+      throw InputError(
+          plan_name, where + ".destination",
+          "no destination \"" + *st.destination + "\" in the scene: a plan of another scene?");
+    if (st.path.empty() || !(st.path.front() == it->second))
+      throw InputError(
+          plan_name, where + ".path",
+          "does not start where object \"" + st.object + "\" is: a plan of another scene?");
+    it->second = st.path.back();
+  }
 }
 
 }  // namespace nanoplan::render

@@ -303,3 +303,20 @@ TEST(Cli, ProgressNamesEveryStageAsItStartsAndEnds) {
       run("plan '" + data("reference/corridor-40.json") + "' -o '" + plan.string() + "'");
   EXPECT_EQ(quiet.err, "");
 }
+
+TEST(Cli, RenderRefusesAPlanOfAnotherScene) {
+  const fs::path a = scratch() / "render-a.json", b = scratch() / "render-b.json",
+                 plan = scratch() / "render-b.plan.json", svg = scratch() / "render.svg";
+  ASSERT_EQ(run("generate --objects 6 --seed 1 -o '" + a.string() + "'").code, 0);
+  ASSERT_EQ(run("generate --objects 6 --seed 2 -o '" + b.string() + "'").code, 0);
+  ASSERT_EQ(run("plan '" + b.string() + "' -o '" + plan.string() + "'").code, 0);
+  // Same ids, other positions: the first step does not start where its object is.
+  Outcome r = run("render '" + a.string() + "' '" + plan.string() + "' -o '" + svg.string() + "'");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("steps[0].path: does not start where object"), std::string::npos) << r.err;
+  EXPECT_EQ(lines(r.err), 1);
+  EXPECT_FALSE(fs::exists(svg));
+  EXPECT_EQ(
+      run("render '" + b.string() + "' '" + plan.string() + "' -o '" + svg.string() + "'").code, 0);
+  EXPECT_TRUE(fs::exists(svg));
+}

@@ -20,6 +20,11 @@ Stage parse_stage(const std::string& name);
 std::string render_svg(const Scene& scene, const std::vector<geometry::Region>& cspace,
                        const Plan* plan);
 
+/// Throws InputError (naming `plan_name` and the first step that disagrees) unless the plan's
+/// steps name objects and destinations of `scene` and each starts where its object then is:
+/// a plan of another scene is refused before anything is drawn.
+void check_plan_of_scene(const Scene& scene, const Plan& plan, const std::string& plan_name);
+
 /// Draws one stage of the pipeline or all four side by side, running the planner's stages.
 std::string render_stages_svg(const Scene& scene, Stage stage);
 
