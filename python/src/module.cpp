@@ -525,6 +525,7 @@ PYBIND11_MODULE(_nanoplan, m) {
   m.def(
       "render",
       [](const Scene& scene, const Plan* plan) {
+        if (plan) render::check_plan_of_scene(scene, *plan, "<plan>");
         const geometry::CSpace cs(obstacle_shapes(scene), cspace_options(scene, scene.options));
         return render::render_svg(scene, cs.regions(), plan);
       },

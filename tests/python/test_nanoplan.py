@@ -233,6 +233,9 @@ def test_tables_render_and_files(tmp_path):
     assert nanoplan.verify(nanoplan.load_scene(str(tmp_path / "s.json")), again)[0]
     svg = nanoplan.render(s, p)
     assert svg.startswith("<svg") or svg.startswith("<?xml")
+    other = nanoplan.scene([[1, 1], [11, 1]], [[0, 20], [10, 20]], radius=2)
+    with pytest.raises(ValueError, match="a plan of another scene"):
+        nanoplan.render(other, p)
     with pytest.raises(ValueError):
         nanoplan.scene_from_tables(tmp_path / "missing.csv", tmp_path / "d.csv")
 
