@@ -8,7 +8,6 @@
 #include <map>
 #include <set>
 #include <stdexcept>
-#include <unordered_map>
 
 namespace nanoplan {
 namespace {
@@ -29,29 +28,26 @@ class ObjectGrid {
   // Calls f(i) for every object in the cells within one cell of p.
   template <class F>
   void near(const Point& p, F&& f) const {
-    const auto [cx, cy] = cell_of(p);
-    for (long dx = -1; dx <= 1; ++dx)
-      for (long dy = -1; dy <= 1; ++dy) {
-        const auto it = cells_.find(pack(cx + dx, cy + dy));
+    const auto [cx, cy] = key(p);
+    for (long long dx = -1; dx <= 1; ++dx)
+      for (long long dy = -1; dy <= 1; ++dy) {
+        const auto it = cells_.find({cx + dx, cy + dy});
         if (it != cells_.end())
           for (int i : it->second) f(i);
       }
   }
 
  private:
-  std::pair<long, long> cell_of(const Point& p) const {
-    return {static_cast<long>(std::floor(p.x / cell_)), static_cast<long>(std::floor(p.y / cell_))};
+  using Cell = std::pair<long long, long long>;
+  // Cell indices clamped far beyond any scene (coordinates reach 1e15, cells may be 1e-6 wide):
+  // a clamped cell only holds more objects, each still tested exactly.
+  static long long index_of(double v) {
+    return static_cast<long long>(std::clamp(std::floor(v), -1e18, 1e18));
   }
-  static long long pack(long x, long y) {
-    return (static_cast<long long>(x) << 32) ^ static_cast<long long>(y & 0xffffffffL);
-  }
-  long long key(const Point& p) const {
-    const auto [x, y] = cell_of(p);
-    return pack(x, y);
-  }
+  Cell key(const Point& p) const { return {index_of(p.x / cell_), index_of(p.y / cell_)}; }
   std::vector<Point> at_;
   double cell_;
-  std::unordered_map<long long, std::vector<int>> cells_;
+  std::map<Cell, std::vector<int>> cells_;
 };
 
 }  // namespace
