@@ -127,6 +127,15 @@ TEST(Loop, ALandingOnAnotherParticleIsWarnedOf) {
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("warning: step 0 (object o): the tip lands on object p"), std::string::npos)
       << r.err;
+  // The same far from the origin, at negative coordinates (the grid's cells there).
+  std::ofstream(scene) << R"({"object_radius": 1, "objects": [{"id": "o", "at": [-1e14, -3e13]},
+      {"id": "p", "at": [-100000000000002.5, -3e13]}],
+      "destinations": [{"id": "d", "at": [-99999999999990, -3e13]}],
+      "robot": {"push_speed": 1, "travel_speed": 1, "tip_radius": 1}})";
+  ASSERT_EQ(run("plan " + q(scene) + " -o " + q(plan)).code, 0);
+  Outcome far = run("moves " + q(scene) + " " + q(plan));
+  EXPECT_EQ(far.code, 0) << far.err;
+  EXPECT_NE(far.err.find("the tip lands on object p"), std::string::npos) << far.err;
 }
 
 TEST(Loop, ApplyMovesTheObjectsOfTheFirstKSteps) {
