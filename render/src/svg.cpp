@@ -162,7 +162,9 @@ std::string panel(const Scene& s, const std::vector<geometry::Region>& regions,
   o << "<g fill=\"none\" stroke-width=\"" << num(stroke)
     << "\" stroke-linecap=\"round\" stroke-linejoin=\"round\">\n";
   for (const auto& st : steps) {
-    o << "<path stroke=\"" << kind_colour(st.kind) << "\" d=\"";
+    // An arrowhead at the end says which way the push goes (a buffer move and its return).
+    o << "<path stroke=\"" << kind_colour(st.kind) << "\" marker-end=\"url(#arrow-"
+      << static_cast<int>(st.kind) << ")\" d=\"";
     for (size_t i = 0; i < st.path.size(); ++i)
       o << (i ? "L" : "M") << num(f.px(st.path[i].x)) << " " << num(f.py(st.path[i].y));
     o << "\"/>\n";
@@ -198,10 +200,11 @@ std::string panel(const Scene& s, const std::vector<geometry::Region>& regions,
     }
     o << "</g>\n";
   }
-  // Title, legend, scale bar.
+  // Title and legend in the strip right of the drawing, where they hide nothing; scale bar.
+  const double side = f.width() + 10;
   o << "<g font-family=\"sans-serif\" font-size=\"12\" fill=\"#111111\">\n";
-  o << "<text x=\"8\" y=\"16\" font-size=\"14\" font-weight=\"bold\">" << escape(title)
-    << "</text>\n";
+  o << "<text x=\"" << num(side) << "\" y=\"16\" font-size=\"13\" font-weight=\"bold\">"
+    << escape(title) << "</text>\n";
   struct Key {
     const char* label;
     std::string swatch;
@@ -224,11 +227,13 @@ std::string panel(const Scene& s, const std::vector<geometry::Region>& regions,
        "<line x1=\"0\" y1=\"-4\" x2=\"14\" y2=\"-4\" stroke=\"#7f8c8d\" stroke-dasharray=\"3 "
        "3\"/>"},
       {"stuck / unreachable", "<circle cx=\"7\" cy=\"-4\" r=\"4\" fill=\"#e74c3c\"/>"}};
-  o << "<rect x=\"6\" y=\"24\" width=\"150\" height=\"" << 16 * keys.size() + 8
-    << "\" fill=\"#ffffff\" fill-opacity=\"0.85\" stroke=\"#cccccc\"/>\n";
+  o << "<rect x=\"" << num(side - 4) << "\" y=\"24\" width=\"150\" height=\""
+    << 16 * keys.size() + 24 << "\" fill=\"#ffffff\" stroke=\"#cccccc\"/>\n";
   for (size_t i = 0; i < keys.size(); ++i)
-    o << "<g transform=\"translate(12," << 40 + 16 * i << ")\">" << keys[i].swatch
-      << "<text x=\"20\" y=\"0\">" << keys[i].label << "</text></g>\n";
+    o << "<g transform=\"translate(" << num(side + 2) << "," << 40 + 16 * i << ")\">"
+      << keys[i].swatch << "<text x=\"20\" y=\"0\">" << keys[i].label << "</text></g>\n";
+  o << "<text x=\"" << num(side + 2) << "\" y=\"" << 40 + 16 * keys.size()
+    << "\" fill=\"#555555\">y points up</text>\n";
   double target = (f.x1 - f.x0) / 5, unit = std::pow(10.0, std::floor(std::log10(target)));
   double bar = unit;
   for (double m : {2.0, 5.0, 10.0})
@@ -243,17 +248,27 @@ std::string panel(const Scene& s, const std::vector<geometry::Region>& regions,
   return o.str();
 }
 
+// Width of the strip right of each panel that holds its title and legend.
+constexpr double kSide = 200;
+
 std::string document(const std::vector<std::string>& panels, const Frame& f) {
   std::ostringstream o;
-  const double gap = 20;
-  double w = panels.size() * f.width() + (panels.size() - 1) * gap;
+  const double gap = 20, pitch = f.width() + kSide + gap;
+  double w = panels.size() * pitch - gap;
   o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" "
        "width=\""
     << num(w) << "\" height=\"" << num(f.height()) << "\" viewBox=\"0 0 " << num(w) << " "
     << num(f.height()) << "\">\n";
+  // One arrowhead per step kind, in its colour, scaled with the stroke.
+  o << "<defs>\n";
+  for (StepKind k : {StepKind::Direct, StepKind::Detour, StepKind::Buffer})
+    o << "<marker id=\"arrow-" << static_cast<int>(k)
+      << "\" viewBox=\"0 0 10 10\" refX=\"9\" refY=\"5\" markerWidth=\"5\" markerHeight=\"5\" "
+         "orient=\"auto-start-reverse\"><path d=\"M0 0L10 5L0 10z\" fill=\""
+      << kind_colour(k) << "\"/></marker>\n";
+  o << "</defs>\n";
   for (size_t i = 0; i < panels.size(); ++i)
-    o << "<g transform=\"translate(" << num(i * (f.width() + gap)) << ",0)\">\n"
-      << panels[i] << "</g>\n";
+    o << "<g transform=\"translate(" << num(i * pitch) << ",0)\">\n" << panels[i] << "</g>\n";
   o << "</svg>\n";
   return o.str();
 }
