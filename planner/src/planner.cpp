@@ -47,7 +47,10 @@ std::string assignment_counts(const Context& ctx) {
 // it, so none is left in the order.
 void drop_pushes_in_place(const Scene& s, SequenceResult& seq, Eligibility& eligibility) {
   auto in_place = [&](const Push& p) {
-    if (p.destination < 0 || !(s.objects[p.object].at == s.destinations[p.destination].at))
+    // The push's own path, not the object's start: a buffer move's return also ends there.
+    if (p.destination < 0) return false;
+    const Point& d = s.destinations[p.destination].at;
+    if (!std::all_of(p.path.begin(), p.path.end(), [&](const Point& q) { return q == d; }))
       return false;
     eligibility.placed[p.destination] = p.object;
     return true;
