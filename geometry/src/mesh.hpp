@@ -33,7 +33,7 @@ struct Mesh {
   // Free edges between two blocked faces (where regions share a boundary: a corridor of zero
   // width that segments may run along), as adjacency lists of their end vertices.
   std::vector<int> pinch_start, pinch;
-  bool usable = false;  // built, and every face classified with certainty
+  bool usable = false;  // built (every face is classified exactly, at its centroid if need be)
   bool exact = false;   // no vertex was constructed where constraints cross: paths need no check
   bool connectivity_exact =
       false;  // exact, or its crossings are isolated: what it cannot reach is unreachable
@@ -49,8 +49,8 @@ struct Mesh {
   MeshLocation locate(const Point& p) const;
 };
 
-/// Builds the mesh of `cs`; `usable` is false when the construction failed or left a face whose
-/// side could not be decided, and then only the visibility graph answers.
+/// Builds the mesh of `cs`; `usable` is false when the construction failed, and then only the
+/// visibility graph answers.
 Mesh build_mesh(const CSpace& cs);
 
 /// One search's answer: a path per target the mesh reached, and whether the mesh could answer

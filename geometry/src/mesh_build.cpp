@@ -1,12 +1,14 @@
 // The navigation mesh: a CGAL constrained Delaunay triangulation of every region boundary (and
 // the workspace), inside a box far beyond them. Faces are classified free or blocked per
 // connected set of faces (no region boundary runs between faces joined by an unconstrained edge),
-// with one exact point_is_free test each.
+// with one exact point_is_free test each (at the exact centroid, in rationals, where no double
+// lies strictly inside the face: slivers a few ulps wide, where tiny clearances collapse arcs).
 #include "cspace_impl.hpp"
 #include "mesh.hpp"
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Exact_rational.h>
 #include <CGAL/Spatial_sort_traits_adapter_2.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
@@ -27,6 +29,7 @@ using Fbb = CGAL::Triangulation_face_base_with_info_2<int, K>;
 using Fb = CGAL::Constrained_triangulation_face_base_2<K, Fbb>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>;
+using Rational = CGAL::Exact_rational;
 using Vh = Cdt::Vertex_handle;
 using Fh = Cdt::Face_handle;
 
@@ -181,15 +184,62 @@ std::optional<Point> interior_point(const Mesh& m, int f) {
   return std::nullopt;
 }
 
-// Free or blocked for every face, one exact test per set of faces joined by unconstrained edges;
-// false when some set had no face with a representable interior point.
-bool classify(const Cdt& cdt, const CSpace& cs, Mesh& m) {
+// An exact point given as (x, y) / 3: the centroid of a triangle with double vertices.
+struct Centroid {
+  Rational x, y;
+  Box hull;  // the triangle's bounding box, for cheap rejections
+};
+
+Centroid centroid(const Mesh& m, int f) {
+  const Point &a = m.pts[m.fv[f][0]], &b = m.pts[m.fv[f][1]], &c = m.pts[m.fv[f][2]];
+  Centroid g{(Rational(a.x) + b.x + c.x) / 3, (Rational(a.y) + b.y + c.y) / 3, {a, a}};
+  for (const Point& p : {b, c}) {
+    g.hull.min.x = std::min(g.hull.min.x, p.x), g.hull.min.y = std::min(g.hull.min.y, p.y);
+    g.hull.max.x = std::max(g.hull.max.x, p.x), g.hull.max.y = std::max(g.hull.max.y, p.y);
+  }
+  return g;
+}
+
+// Strictly inside the ring, by exact ray crossings to the right; a point on the ring is not.
+// Edges that cannot reach the triangle's box are rejected in doubles, the rest decided exactly.
+bool strictly_inside(const std::vector<Point>& ring, const Centroid& p) {
+  bool inside = false;
+  for (size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
+    const Point &u = ring[j], &v = ring[i];
+    if (std::max(u.y, v.y) < p.hull.min.y || std::min(u.y, v.y) > p.hull.max.y ||
+        std::max(u.x, v.x) < p.hull.min.x)
+      continue;
+    const Rational cross =
+        (Rational(v.x) - u.x) * (p.y - u.y) - (Rational(v.y) - u.y) * (p.x - u.x);
+    const bool in_y = std::min(u.y, v.y) <= p.y && p.y <= std::max(u.y, v.y);
+    const bool in_x = std::min(u.x, v.x) <= p.x && p.x <= std::max(u.x, v.x);
+    if (cross == 0 && in_x && in_y) return false;
+    if ((u.y > p.y) != (v.y > p.y) && ((v.y > u.y) ? cross > 0 : cross < 0)) inside = !inside;
+  }
+  return inside;
+}
+
+// point_is_free at the exact centroid of face f.
+bool centroid_is_free(const Mesh& m, int f, const CSpace& cs) {
+  const Centroid p = centroid(m, f);
+  if (const auto& w = cs.workspace())
+    if (p.x < w->min.x || p.x > w->max.x || p.y < w->min.y || p.y > w->max.y) return false;
+  for (const Region& r : cs.regions()) {
+    if (!strictly_inside(r.outer, p)) continue;
+    bool in_hole = false;
+    for (const auto& h : r.holes) in_hole = in_hole || strictly_inside(h, p);
+    if (!in_hole) return false;
+  }
+  return true;
+}
+
+// Free or blocked for every face, one exact test per set of faces joined by unconstrained edges.
+void classify(const Cdt& cdt, const CSpace& cs, Mesh& m) {
   const int nf = static_cast<int>(m.fv.size());
   std::vector<int> component(nf, -1), stack;
   std::vector<std::array<char, 3>> constrained(nf);
   for (auto h = cdt.finite_faces_begin(); h != cdt.finite_faces_end(); ++h)
     for (int k = 0; k < 3; ++k) constrained[h->info()][k] = h->is_constrained(k);
-  bool certain = true;
   for (int seed = 0; seed < nf; ++seed) {
     if (component[seed] >= 0) continue;
     std::vector<int> members;
@@ -207,11 +257,9 @@ bool classify(const Cdt& cdt, const CSpace& cs, Mesh& m) {
     std::optional<Point> probe;
     for (int f : members)
       if ((probe = interior_point(m, f))) break;
-    if (!probe) certain = false;
-    const char is_free = probe && cs.point_is_free(*probe);
+    const char is_free = probe ? cs.point_is_free(*probe) : centroid_is_free(m, members[0], cs);
     for (int f : members) m.free[f] = is_free;
   }
-  return certain;
 }
 
 // Corners: every vertex a blocked face touches (Polyanya's corners), the graph's nodes among them.
@@ -298,14 +346,14 @@ Mesh build_mesh(const CSpace& cs) {
     inserted.erase(std::unique(inserted.begin(), inserted.end()), inserted.end());
     const std::size_t distinct = 4 + inserted.size();  // the box corners and every input vertex
     flatten(cdt, m);
-    const bool certain = classify(cdt, cs, m);
+    classify(cdt, cs, m);
     for (auto& row : m.fn)
       for (int& g : row)
         if (g >= 0 && !m.free[g]) g = -1;
     mark_corners(cdt, m);
     find_pinches(cdt, cs, m);
     build_fans(cdt, m);
-    m.usable = certain;
+    m.usable = true;
     // Exact when every boundary edge lies on the triangulation and crossings added no vertex.
     handles.push_back(workspace);
     const bool crossings = cdt.number_of_vertices() != distinct;

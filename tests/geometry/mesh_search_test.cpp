@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
@@ -145,4 +146,73 @@ TEST(MeshSearch, AgreesWithTheGraphOnDegenerateScenes) {
   EXPECT_GT(tally.reached, tally.compared / 3);
   EXPECT_LT(tally.fallbacks, tally.meshes * 3);  // not every search falls back
   EXPECT_LT(tally.better, tally.reached / 100);  // shorter only in rare degenerate corners
+}
+
+// Degenerate seed 81647: two of its obstacles share a vertex and are offset by a subnormal
+// clearance at 0.1 degree arcs. Near that vertex the triangulation gets faces no double lies
+// strictly inside; they are classified at their exact centroid, so the mesh still answers. It
+// used to be given up, leaving every search to the quadratic graph (27 s for this scene).
+TEST(MeshSearch, ClassifiesFacesWithoutARepresentableInteriorPoint) {
+  const std::vector<ObstacleShape> shapes{
+      {{{77.5415604907382, -44.30562633950786},
+        {69.73492743144547, -41.59204272154891},
+        {69.56653833324457, -33.3289500265766},
+        {64.57338466670217, -39.91495581433536},
+        {56.66268142138634, -37.52166729461047},
+        {61.383375803704716, -44.30562633950786},
+        {56.66268142138633, -51.08958538440526},
+        {64.57338466670217, -48.69629686468036},
+        {69.56653833324457, -55.28230265243913},
+        {69.65073288244562, -51.15075630495503},
+        {69.73492743144547, -47.01920995746682}},
+       1e-310},
+      {{{116.16435579667046, -46.613938437655506},
+        {117.93702220832193, -54.30091092380194},
+        {112.16624196295282, -48.922250535803144},
+        {106.39546171758371, -54.300910923801936},
+        {108.16812812923519, -46.613938437655506},
+        {100.62468147221462, -44.30562633950786},
+        {108.16812812923519, -41.99731424136022},
+        {106.39546171758371, -34.310341755213784},
+        {112.16624196295282, -39.689002143212576},
+        {117.93702220832193, -34.310341755213784},
+        {117.05068399728665, -38.15382684405276},
+        {116.16435579667046, -41.99731424136022},
+        {123.70780245369103, -44.30562633950786}},
+       0.0},
+      {{{162.670691616106, -45.88460480880553},    {167.1738322047572, -51.72439841940208},
+        {160.64079602405326, -48.30374017322549},  {160.33665487255496, -55.67184459264623},
+        {157.53081554724594, -48.85211364076321},  {155.04625961613712, -51.57651228433074},
+        {152.56170368053654, -54.300910923801936}, {154.79594461436503, -47.27313517146555},
+        {147.48696470040477, -48.25307251275202},  {153.71585972961037, -44.30562633950786},
+        {150.60141221490025, -42.331903253055124}, {147.48696470040477, -40.35818016626371},
+        {154.79594461436503, -41.33811750755018},  {152.56170368053654, -34.310341755213784},
+        {157.53081554724594, -39.75913903825251},  {158.9337352099779, -36.34927356234287},
+        {160.33665487255496, -32.9394080863695},   {160.6407960240533, -40.30751250579023},
+        {163.90731411440535, -38.597183382702134}, {167.1738322047572, -36.88685425961365},
+        {162.670691616106, -42.7266478702102},     {169.87404441664387, -44.30562633950786}},
+       7.694373660492138e-12},
+      {{{69.56653833324457, -33.3289500265766},
+        {69.73492743144547, -41.59204272154891},
+        {68.49681640854278, -37.484011413963124}},
+       1e-310}};
+  CSpaceOptions co;
+  co.max_arc_angle_deg = 0.1;
+  const CSpace cs(shapes, co);
+  const VisibilityGraph g(cs);
+  ASSERT_TRUE(g.has_mesh());
+  // From the scene's first object to its destinations and past the shared vertex.
+  const Point from{81.97451444778551, 6.976591780247539};
+  const std::vector<Point> targets{{186.81503083615652, -81.76795398214749},
+                                   {215.0428447871981, -70.08019875448267},
+                                   {69.6, -30},
+                                   {60, -60}};
+  const auto fast = g.shortest_paths(from, targets);
+  EXPECT_EQ(g.graph_fallbacks(), 0u);
+  // The graph's answer takes 26 s here; the searches above compare the two on many scenes.
+  for (size_t t = 0; t < targets.size(); ++t) {
+    ASSERT_TRUE(fast[t]) << t;
+    EXPECT_TRUE(cs.path_is_safe(fast[t]->path)) << t;
+    EXPECT_GE(fast[t]->length, std::hypot(targets[t].x - from.x, targets[t].y - from.y)) << t;
+  }
 }
