@@ -237,3 +237,44 @@ TEST(Verify, CostsAreCheckedAgainstCertifiedLengthsAtTheRelative1e9Rule) {
   EXPECT_TRUE(reports(with(18, travel), "cost.travel is"));
   EXPECT_TRUE(with(18, travel + 5).valid);
 }
+
+// Every violation carries a mark saying where it lies, in the same order: the segment, the
+// disturbed object where it rests, the destination; whole steps and the plan as such.
+TEST(Verify, MarksSayWhereEachViolationLies) {
+  Scene s = base_scene();
+  Plan p = plan_of(
+      s, {step("a", "d1", {{0, 5}, {30, 5}}), step("c", "d1", {{30, 20}, {31, 5.5}, {1, 6}})});
+  p.cost.total += 1;
+  auto r = verify::verify_plan(s, p);
+  ASSERT_EQ(r.marks.size(), r.violations.size()) << all(r);
+  using verify::ViolationPlace;
+  auto find = [&](const std::string& needle) -> const verify::ViolationMark* {
+    for (size_t i = 0; i < r.violations.size(); ++i)
+      if (r.violations[i].find(needle) != std::string::npos) return &r.marks[i];
+    return nullptr;
+  };
+  const auto* seg = find("step 0 (object a): segment 0 comes within 0 of obstacle box");
+  ASSERT_TRUE(seg) << all(r);
+  EXPECT_EQ(seg->place, ViolationPlace::Segment);
+  EXPECT_EQ(seg->step, 0);
+  EXPECT_EQ(seg->a, (Point{0, 5}));
+  EXPECT_EQ(seg->b, (Point{30, 5}));
+  EXPECT_EQ(seg->id, "box");
+  const auto* end = find("step 1 (object c): path ends at");
+  ASSERT_TRUE(end) << all(r);
+  EXPECT_EQ(end->place, ViolationPlace::Step);
+  EXPECT_EQ(end->step, 1);
+  const auto* hit = find("step 1 (object c): disturbs object a");
+  ASSERT_TRUE(hit) << all(r);
+  EXPECT_EQ(hit->place, ViolationPlace::Disturbed);
+  EXPECT_EQ(hit->a, (Point{30, 5}));  // where a rests after step 0
+  EXPECT_EQ(hit->id, "a");
+  const auto* empty = find("destination d2 is left empty");
+  ASSERT_TRUE(empty) << all(r);
+  EXPECT_EQ(empty->place, ViolationPlace::Destination);
+  EXPECT_EQ(empty->step, -1);
+  EXPECT_EQ(empty->a, (Point{40, 20}));
+  const auto* cost = find("cost.total is");
+  ASSERT_TRUE(cost) << all(r);
+  EXPECT_EQ(cost->place, ViolationPlace::Plan);
+}

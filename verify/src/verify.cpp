@@ -264,6 +264,7 @@ class Replay {
     for (const auto& s : plan_.stuck)
       if (!object_index_.count(s)) violation("stuck: unknown object \"" + s + "\"");
     for (size_t si = 0; si < plan_.steps.size(); ++si) step(si);
+    step_ = -1;
     final_state();
     check_costs(scene_, plan_, [this](const std::string& v) { violation(v); });
     rep_.valid = rep_.violations.empty();
@@ -277,9 +278,18 @@ class Replay {
     Box box;
   };
 
-  void violation(const std::string& s) { rep_.violations.push_back(s); }
+  // A violation of the step being replayed (or of the plan, between steps), marked as `mark`.
+  void violation(const std::string& s) {
+    violation(s, {step_ >= 0 ? ViolationPlace::Step : ViolationPlace::Plan, step_, {}, {}, {}});
+  }
+  void violation(const std::string& s, ViolationMark mark) {
+    mark.step = step_;
+    rep_.violations.push_back(s);
+    rep_.marks.push_back(std::move(mark));
+  }
 
   void step(size_t si) {
+    step_ = static_cast<int>(si);
     const Step& st = plan_.steps[si];
     const std::string head = "step " + std::to_string(si) + " (object " + st.object + ")";
     auto oi = object_index_.find(st.object);
@@ -362,15 +372,17 @@ class Replay {
       if (c == 0) {
         mpq_class depth2 = tol_q_ * tol_q_;
         if (enters_interior(qa, qb, ob.poly, tol_ > 0 ? &depth2 : nullptr))
-          violation(head + ": segment " + std::to_string(k) + " enters obstacle " + ob.o->id);
+          violation(head + ": segment " + std::to_string(k) + " enters obstacle " + ob.o->id,
+                    {ViolationPlace::Segment, 0, a, b, ob.o->id});
         continue;
       }
       const mpq_class d2 = sqdist_to_obstacle(qa, qb, ob.poly);
       const mpq_class limit = c > tol_ ? mpq_class(c) - tol_q_ : mpq_class(0);
       if (d2 < limit * limit)
         violation(head + ": segment " + std::to_string(k) + " comes within " +
-                  fmt(std::sqrt(approx(d2))) + " of obstacle " + ob.o->id + " (clearance " +
-                  fmt(c) + ", short by " + fmt(c - std::sqrt(approx(d2))) + ")");
+                      fmt(std::sqrt(approx(d2))) + " of obstacle " + ob.o->id + " (clearance " +
+                      fmt(c) + ", short by " + fmt(c - std::sqrt(approx(d2))) + ")",
+                  {ViolationPlace::Segment, 0, a, b, ob.o->id});
     }
   }
 
@@ -424,7 +436,8 @@ class Replay {
       }
       if (bad)
         violation(head + ": disturbs object " + scene_.objects[other].id + " (distance " +
-                  fmt(std::sqrt(approx(d2))) + " < " + fmt(std::sqrt(approx(thr2))) + ")");
+                      fmt(std::sqrt(approx(d2))) + " < " + fmt(std::sqrt(approx(thr2))) + ")",
+                  {ViolationPlace::Disturbed, 0, o, o, scene_.objects[other].id});
     }
   }
 
@@ -462,12 +475,13 @@ class Replay {
         for (size_t i : within_placement_tolerance(d.at)) near += scene_.objects[i].type == d.type;
         if (near > 0) continue;
       }
+      const ViolationMark here{ViolationPlace::Destination, -1, d.at, d.at, d.id};
       if (count == 0)
-        violation("destination " + d.id + " is left empty");
+        violation("destination " + d.id + " is left empty", here);
       else if (count > 1)
-        violation("destination " + d.id + " holds " + std::to_string(count) + " objects");
+        violation("destination " + d.id + " holds " + std::to_string(count) + " objects", here);
       else if (typed == 0)
-        violation("destination " + d.id + " holds an object of the wrong type");
+        violation("destination " + d.id + " holds an object of the wrong type", here);
     }
   }
 
@@ -497,6 +511,7 @@ class Replay {
   const double tol_;
   const mpq_class tol_q_;
   Report rep_;
+  int step_ = -1;  // the step being replayed, -1 before and after
   std::unordered_map<std::string, size_t> object_index_, dest_index_;
   std::vector<Point> where_;
   std::vector<Obs> obstacles_;

@@ -19,10 +19,28 @@ inline VerifyOptions default_verify_options() {
   return VerifyOptions{};
 }
 
+/// What a violation is about, which says how a picture marks it.
+enum class ViolationPlace {
+  Plan,         ///< the plan as a whole (costs, status, unknown ids in lists)
+  Step,         ///< one step as a whole (its ends, kind or ids)
+  Segment,      ///< one segment of a step's path, from `a` to `b`
+  Disturbed,    ///< a resting object at `a`, disturbed by a step
+  Destination,  ///< a destination at `a`, left empty, filled twice or with the wrong type
+};
+
+/// Where one violation lies in the scene, so that pictures can mark it.
+struct ViolationMark {
+  ViolationPlace place = ViolationPlace::Plan;  ///< what the fields below describe
+  int step = -1;                                ///< the step, or -1 for the final state
+  Point a{}, b{};                               ///< the segment, or the point at `a`
+  std::string id;                               ///< the disturbed object or the destination
+};
+
 /// The verdict: valid when no rule is broken; one line per violation otherwise.
 struct Report {
   bool valid = true;                    ///< no violation
   std::vector<std::string> violations;  ///< one line each: step, object, what, by how much
+  std::vector<ViolationMark> marks;     ///< one per violation, in the same order
 };
 
 /// Replays `plan` on `scene` and checks rules 1-6 of the contract (infeasible plans included).
