@@ -1,4 +1,4 @@
-add_executable(nanoplan_cli main.cpp assign_command.cpp loop_commands.cpp)
+add_executable(nanoplan_cli main.cpp assign_command.cpp loop_commands.cpp picture_commands.cpp)
 set_target_properties(nanoplan_cli PROPERTIES OUTPUT_NAME nanoplan RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(nanoplan_cli PRIVATE nanoplan::nanoplan CLI11::CLI11 nlohmann_json::nlohmann_json)
 nanoplan_warnings(nanoplan_cli)

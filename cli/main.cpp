@@ -1,4 +1,4 @@
-// The `nanoplan` command: plan, verify, render, generate, assign, scene, moves, apply, replan
+// The `nanoplan` command: plan, verify, render, view, generate, assign, scene, moves, apply, replan
 // (docs/FORMATS.md). Every error of the user's making is one line on stderr and exit 1, with
 // nothing written.
 #include "commands.hpp"
@@ -30,7 +30,8 @@ std::string one_line(std::string text) {
 }
 
 int run_plan(const std::string& scene_path, const std::string& out, const std::string& svg,
-             const std::map<std::string, std::string>& overrides, bool progress) {
+             const render::ViewOptions& view, const std::map<std::string, std::string>& overrides,
+             bool progress) {
   Scene scene = io::read_scene_file(scene_path);
   for (const std::string& w : scene_warnings(scene))
     std::cerr << "nanoplan: warning: " << w << "\n";
@@ -43,12 +44,10 @@ int run_plan(const std::string& scene_path, const std::string& out, const std::s
   Plan plan = plan_scene(scene, options, say);
   std::string text = io::write_plan(plan);
   std::string picture;
-  if (!svg.empty()) {
-    std::vector<geometry::Region> regions;
+  if (!svg.empty())
     picture = render::render_svg(
         scene, geometry::CSpace(obstacle_shapes(scene), cspace_options(scene, options)).regions(),
-        &plan);
-  }
+        &plan, {view, nullptr});
   // Written only once everything succeeded.
   if (!svg.empty()) io::write_text_file_atomically(svg, picture);
   if (out.empty())
@@ -73,24 +72,6 @@ int run_verify(const std::string& scene_path, const std::string& plan_path, doub
   return r.valid ? 0 : 3;
 }
 
-int run_render(const std::string& scene_path, const std::string& plan_path, const std::string& out,
-               const std::string& stage) {
-  Scene scene = io::read_scene_file(scene_path);
-  std::string picture;
-  if (!stage.empty()) {
-    picture = render::render_stages_svg(scene, render::parse_stage(stage));
-  } else {
-    const auto co = cspace_options(scene, scene.options);
-    std::optional<Plan> plan;
-    if (!plan_path.empty()) plan = io::read_plan_file(plan_path);
-    if (plan) render::check_plan_of_scene(scene, *plan, io::input_name(plan_path));
-    picture = render::render_svg(scene, geometry::CSpace(obstacle_shapes(scene), co).regions(),
-                                 plan ? &*plan : nullptr);
-  }
-  io::write_text_file_atomically(out, picture);
-  return 0;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -106,6 +87,15 @@ int main(int argc, char** argv) {
   plan->add_option("scene", scene, "Scene JSON (nanoplan-scene/1)")->required();
   plan->add_option("-o,--output", out, "Plan JSON to write (default: standard output)");
   plan->add_option("--svg", svg, "Also draw the plan as SVG");
+  nanoplan::cli::PictureArgs pictures;
+  auto add_view_options = [&pictures](CLI::App* cmd) {
+    auto* vp = cmd->add_option("--viewport", pictures.viewport,
+                               "Show only x0,y0,x1,y1 (scene coordinates)");
+    cmd->add_option("--zoom", pictures.zoom,
+                    "Frame everything (all) or the destinations' pattern (destinations)")
+        ->excludes(vp);
+  };
+  add_view_options(plan);
   plan->add_flag("--progress", progress, "Report stages on standard error");
   for (const std::string& n : planner_option_names())
     plan->add_option_function<std::string>(
@@ -126,6 +116,13 @@ int main(int argc, char** argv) {
   render->add_option("-o,--output", out, "SVG file to write")->required();
   render->add_option("--stage", stage,
                      "Run the planner and draw a stage: initial, direct, extended, final or all");
+  add_view_options(render);
+
+  auto* view = app.add_subcommand(
+      "view", "Write a self-contained HTML page that plays a plan step by step (open #step=K)");
+  view->add_option("scene", scene, "Scene JSON")->required();
+  view->add_option("plan", plan_file, "Plan JSON")->required();
+  view->add_option("-o,--output", out, "HTML file to write")->required();
 
   GenerateOptions go = default_generate_options();
   auto* generate = app.add_subcommand("generate", "Make a reproducible random scene");
@@ -243,9 +240,14 @@ int main(int argc, char** argv) {
     return 1;
   }
   try {
-    if (*plan) return run_plan(scene, out, svg, overrides, progress);
+    if (*plan)
+      return run_plan(scene, out, svg,
+                      nanoplan::cli::view_options(pictures.viewport, pictures.zoom), overrides,
+                      progress);
     if (*verify) return run_verify(scene, plan_file, tolerance);
-    if (*render) return run_render(scene, plan_file, out, stage);
+    pictures.scene = scene, pictures.plan = plan_file, pictures.out = out, pictures.stage = stage;
+    if (*render) return nanoplan::cli::run_render(pictures);
+    if (*view) return nanoplan::cli::run_view(pictures);
     if (*generate) {
       std::string text = io::write_scene(generate_scene(go));
       if (layout_out.empty())

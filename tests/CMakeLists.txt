@@ -34,6 +34,7 @@ nanoplan_test(planner/planner_test.cpp ${planner_tools})
 nanoplan_test(planner/plan_digest_test.cpp ${planner_tools})
 nanoplan_test(planner/stages_test.cpp ${planner_tools})
 target_include_directories(stages_test PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)  # its stages
+nanoplan_test(render/render_test.cpp nanoplan::render ${planner_tools} nlohmann_json::nlohmann_json)
 nanoplan_test(cli/cli_test.cpp nanoplan::io)
 add_dependencies(cli_test nanoplan_cli)
 nanoplan_test(cli/loop_test.cpp nanoplan::io nlohmann_json::nlohmann_json)
@@ -66,3 +67,10 @@ endif()
 add_test(NAME lab_walkthrough
          COMMAND bash ${PROJECT_SOURCE_DIR}/examples/lab/run ${CMAKE_CURRENT_BINARY_DIR}/lab)
 set_tests_properties(lab_walkthrough PROPERTIES ENVIRONMENT "NANOPLAN=$<TARGET_FILE:nanoplan_cli>")
+
+# The HTML viewer in Debian's headless chromium: the state it reports at #step=K against the
+# scene `nanoplan apply` replays; skipped, loudly, only where chromium is not installed.
+add_test(NAME viewer_in_chromium
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer_test.py
+                 $<TARGET_FILE:nanoplan_cli> ${CMAKE_CURRENT_BINARY_DIR}/viewer)
+set_tests_properties(viewer_in_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)

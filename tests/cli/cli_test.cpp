@@ -320,3 +320,66 @@ TEST(Cli, RenderRefusesAPlanOfAnotherScene) {
       run("render '" + b.string() + "' '" + plan.string() + "' -o '" + svg.string() + "'").code, 0);
   EXPECT_TRUE(fs::exists(svg));
 }
+
+TEST(Cli, ViewWritesOneSelfContainedPageAndRefusesAnotherScenesPlan) {
+  const fs::path a = scratch() / "view-a.json", b = scratch() / "view-b.json",
+                 plan = scratch() / "view-b.plan.json", page = scratch() / "view.html";
+  ASSERT_EQ(run("generate --objects 6 --seed 1 -o '" + a.string() + "'").code, 0);
+  ASSERT_EQ(run("generate --objects 6 --seed 2 -o '" + b.string() + "'").code, 0);
+  ASSERT_EQ(run("plan '" + b.string() + "' -o '" + plan.string() + "'").code, 0);
+  Outcome other =
+      run("view '" + a.string() + "' '" + plan.string() + "' -o '" + page.string() + "'");
+  EXPECT_EQ(other.code, 1);
+  EXPECT_EQ(lines(other.err), 1);
+  EXPECT_FALSE(fs::exists(page));
+  Outcome r = run("view '" + b.string() + "' '" + plan.string() + "' -o '" + page.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const std::string html = slurp(page);
+  EXPECT_NE(html.find("<canvas"), std::string::npos);
+  EXPECT_EQ(html.find("<script src"), std::string::npos);  // nothing fetched
+  EXPECT_EQ(html.find("<link"), std::string::npos);
+}
+
+TEST(Cli, PicturesOfAnInvalidPlanSayItAndMarkTheViolations) {
+  const fs::path scene = scratch() / "bad-pic.json", plan = scratch() / "bad-pic.plan.json",
+                 svg = scratch() / "bad-pic.svg", page = scratch() / "bad-pic.html";
+  ASSERT_EQ(run("generate --objects 8 --seed 3 -o '" + scene.string() + "'").code, 0);
+  ASSERT_EQ(run("plan '" + scene.string() + "' -o '" + plan.string() + "'").code, 0);
+  // Claim a lower cost than the paths add up to: a violation of the plan as a whole.
+  std::string text = slurp(plan);
+  const size_t at = text.find("\"total\": ");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 9, "\"total\": 1e-3, \"was\": ");
+  std::ofstream(plan) << text;
+  Outcome r =
+      run("render '" + scene.string() + "' '" + plan.string() + "' -o '" + svg.string() + "'");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("is not a valid plan of"), std::string::npos) << r.err;
+  EXPECT_NE(slurp(svg).find("violations marked"), std::string::npos);
+  Outcome v =
+      run("view '" + scene.string() + "' '" + plan.string() + "' -o '" + page.string() + "'");
+  EXPECT_EQ(v.code, 0) << v.err;
+  EXPECT_NE(slurp(page).find("cost.total is"), std::string::npos);
+}
+
+TEST(Cli, ViewportAndZoomOptions) {
+  const fs::path scene = scratch() / "zoom.json", plan = scratch() / "zoom.plan.json",
+                 svg = scratch() / "zoom.svg";
+  ASSERT_EQ(run("generate --objects 10 --seed 4 -o '" + scene.string() + "'").code, 0);
+  Outcome p = run("plan '" + scene.string() + "' -o '" + plan.string() + "' --svg '" +
+                  svg.string() + "' --zoom destinations");
+  EXPECT_EQ(p.code, 0) << p.err;
+  EXPECT_NE(slurp(svg).find("class=\"tick-x\""), std::string::npos);
+  for (const char* bad : {"--viewport 1,2,3", "--viewport 0,0,0,1", "--zoom pattern",
+                          "--viewport 0,0,1,1 --zoom destinations"}) {
+    Outcome r = run("render '" + scene.string() + "' '" + plan.string() + "' -o '" +
+                    (scratch() / "never.svg").string() + "' " + bad);
+    EXPECT_EQ(r.code, 1) << bad;
+    EXPECT_EQ(lines(r.err), 1) << bad << ": " << r.err;
+    EXPECT_FALSE(fs::exists(scratch() / "never.svg")) << bad;
+  }
+  EXPECT_EQ(
+      run("render '" + scene.string() + "' -o '" + svg.string() + "' --viewport 0,0,50,50").code,
+      0);
+}
