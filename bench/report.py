@@ -101,5 +101,11 @@ if os.path.exists(os.path.join(raw, "python.md")):
         "bench/compare_python.py: `nanoplan.plan()` of the 400-site trap array against the "
         "plan's own `planning_ms`, and 100,000 `segments_are_safe` queries in one call "
         "against the bare C++ loop over the same segments; medians in one run.", "python.md")
+if os.path.exists(os.path.join(raw, "viewer.md")):
+    lines += table_section(
+        "Viewer: a step change in the browser",
+        "bench/viewer_draw.py: the page `nanoplan view` writes, in headless chromium, timing "
+        "200 jumps to random steps itself (apply the steps between, draw once); three page "
+        "loads per size.", "viewer.md")
 with open(os.path.join(out, "results.md"), "w") as f:
     f.write("\n".join(lines) + "\n")
