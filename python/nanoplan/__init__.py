@@ -5,7 +5,8 @@ Scenes come from numpy arrays (:func:`scene`), the JSON contract (:func:`load_sc
 returns a :class:`Plan` (an infeasible plan is a result, not an exception). Bad input raises
 ``ValueError`` with the command line's one-line message; an internal failure raises
 ``RuntimeError``. The geometry kernel is :class:`CSpace` and :func:`disturbs`;
-:func:`linear_sum_assignment` has scipy's signature. The contract is docs/FORMATS.md.
+:func:`linear_sum_assignment` has scipy's signature. :func:`render` draws SVG and :func:`view`
+writes the step-through HTML viewer. The contract is docs/FORMATS.md.
 """
 
 from ._nanoplan import (  # noqa: F401
@@ -24,6 +25,7 @@ from ._nanoplan import (  # noqa: F401
     scene_after,
     scene_from_json,
     verify,
+    view,
 )
 from . import _nanoplan
 
@@ -32,7 +34,7 @@ import numpy as _np
 __all__ = [
     "CSpace", "Plan", "Scene", "Step", "disturbs", "generate", "linear_sum_assignment",
     "load_plan", "load_scene", "moves", "option_names", "plan", "plan_from_json", "render", "scene",
-    "scene_after", "scene_from_json", "scene_from_tables", "verify",
+    "scene_after", "scene_from_json", "scene_from_tables", "verify", "view",
 ]
 
 

@@ -14,6 +14,7 @@
 #include <nanoplan/planner/moves.hpp>
 #include <nanoplan/planner/planner.hpp>
 #include <nanoplan/render/svg.hpp>
+#include <nanoplan/render/viewer.hpp>
 #include <nanoplan/scenes/generate.hpp>
 #include <nanoplan/verify/verify.hpp>
 
@@ -23,6 +24,7 @@
 #include <pybind11/stl.h>
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -524,12 +526,38 @@ PYBIND11_MODULE(_nanoplan, m) {
       py::arg("tolerance") = py::none());
   m.def(
       "render",
-      [](const Scene& scene, const Plan* plan) {
-        if (plan) render::check_plan_of_scene(scene, *plan, "<plan>");
+      [](const Scene& scene, const Plan* plan, const std::optional<std::array<double, 4>>& viewport,
+         const std::string& zoom) {
+        render::SvgOptions o;
+        o.view.zoom = render::parse_zoom(zoom);
+        if (viewport)
+          o.view.viewport = render::checked_viewport(
+              Box{{(*viewport)[0], (*viewport)[1]}, {(*viewport)[2], (*viewport)[3]}}, "viewport");
+        verify::Report report;
+        if (plan) {
+          render::check_plan_of_scene(scene, *plan, "<plan>");
+          report = verify::verify_plan(scene, *plan);
+          if (!report.valid) o.violations = &report;
+        }
         const geometry::CSpace cs(obstacle_shapes(scene), cspace_options(scene, scene.options));
-        return render::render_svg(scene, cs.regions(), plan);
+        return render::render_svg(scene, cs.regions(), plan, o);
       },
-      "The scene (and plan) as SVG text", py::arg("scene"), py::arg("plan") = nullptr);
+      "The scene (and plan, violations marked) as SVG text; viewport (x0, y0, x1, y1) or zoom "
+      "'all' | 'destinations' frame it",
+      py::arg("scene"), py::arg("plan") = nullptr, py::arg("viewport") = py::none(),
+      py::arg("zoom") = "all");
+  m.def(
+      "view",
+      [](const Scene& scene, const Plan& plan) {
+        render::check_plan_of_scene(scene, plan, "<plan>");
+        const verify::Report report = verify::verify_plan(scene, plan);
+        render::ViewerOptions o;
+        o.violations = report.valid ? nullptr : &report;
+        const geometry::CSpace cs(obstacle_shapes(scene), cspace_options(scene, scene.options));
+        return render::render_viewer_html(scene, cs.regions(), plan, o);
+      },
+      "The self-contained HTML page that plays the plan (as nanoplan view writes it)",
+      py::arg("scene"), py::arg("plan"));
   m.def(
       "_generate", [](const GenerateOptions& o) { return generate_scene(o); }, py::arg("options"));
   py::class_<GenerateOptions>(m, "_GenerateOptions")

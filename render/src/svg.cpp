@@ -599,9 +599,15 @@ Box parse_viewport(const std::string& text, const std::string& flag) {
   }
   if (v.size() != 4)
     throw InputError("", flag, "expected x0,y0,x1,y1 (four numbers), got \"" + text + "\"");
-  if (!(v[0] < v[2] && v[1] < v[3]))
-    throw InputError("", flag, "expected x0 < x1 and y0 < y1, got \"" + text + "\"");
-  return Box{{v[0], v[1]}, {v[2], v[3]}};
+  return checked_viewport(Box{{v[0], v[1]}, {v[2], v[3]}}, flag);
+}
+
+Box checked_viewport(const Box& b, const std::string& flag) {
+  for (double v : {b.min.x, b.min.y, b.max.x, b.max.y})
+    if (!std::isfinite(v)) throw InputError("", flag, "corners must be finite numbers");
+  if (!(b.min.x < b.max.x && b.min.y < b.max.y))
+    throw InputError("", flag, "expected x0 < x1 and y0 < y1");
+  return b;
 }
 
 std::string render_svg(const Scene& scene, const std::vector<geometry::Region>& cspace,

@@ -240,6 +240,28 @@ def test_tables_render_and_files(tmp_path):
         nanoplan.scene_from_tables(tmp_path / "missing.csv", tmp_path / "d.csv")
 
 
+def test_pictures_frame_mark_and_play(tmp_path):
+    s = nanoplan.generate("uniform", objects=12, obstacles=3, seed=2)
+    p = nanoplan.plan(s)
+    # A viewport of a hair's width still frames: corners are passed as doubles, not as text.
+    svg = nanoplan.render(s, p, viewport=(0, 0, 1e-9, 1e-9))
+    assert 'class="tick-x"' in svg
+    assert 'class="tick-x"' in nanoplan.render(s, p, zoom="destinations")
+    with pytest.raises(ValueError, match="x0 < x1"):
+        nanoplan.render(s, p, viewport=(1, 0, 0, 1))
+    with pytest.raises(ValueError, match="all or destinations"):
+        nanoplan.render(s, p, zoom="pattern")
+    page = nanoplan.view(s, p)
+    assert page.startswith("<!doctype html>") and "<canvas" in page
+    assert page.count("</script>") == 2
+    # A plan that breaks the contract is drawn with its violations marked.
+    bad = json.loads(p.to_json())
+    bad["cost"]["total"] = 1e-3
+    bad = nanoplan.plan_from_json(json.dumps(bad))
+    assert "violations marked" in nanoplan.render(s, bad)
+    assert "cost.total is" in nanoplan.view(s, bad)
+
+
 def test_generate_is_the_command_lines_and_refuses_unknown_options():
     a = nanoplan.generate("array", grid=10, load=0.6, seed=4)
     b = nanoplan.generate("array", grid=10, load=0.6, seed=4)

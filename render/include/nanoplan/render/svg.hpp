@@ -24,7 +24,11 @@ enum class Zoom {
 /// Parses `all|destinations`; throws InputError otherwise.
 Zoom parse_zoom(const std::string& name);
 
-/// Parses `x0,y0,x1,y1` (finite, x0 < x1, y0 < y1); throws InputError naming `flag` otherwise.
+/// Returns `box` when its corners are finite with x0 < x1 and y0 < y1; throws InputError naming
+/// `flag` otherwise.
+Box checked_viewport(const Box& box, const std::string& flag = "--viewport");
+
+/// Parses `x0,y0,x1,y1` into a checked viewport; throws InputError naming `flag` otherwise.
 Box parse_viewport(const std::string& text, const std::string& flag = "--viewport");
 
 /// The part of the scene a picture shows, at its defaults (everything).
