@@ -3,6 +3,7 @@
 // its right with the title, the legend and the scale bar, so that nothing hides the scene.
 #include "labels.hpp"
 
+#include <nanoplan/model/measure.hpp>
 #include <nanoplan/model/names.hpp>
 #include <nanoplan/render/svg.hpp>
 
@@ -60,58 +61,51 @@ std::string escape(const std::string& s) {
   return o;
 }
 
-struct Bounds {
-  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
-  void grow(const Point& p) {
-    x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
-  }
-  bool empty() const { return !(x0 <= x1); }
-};
-
 double largest_radius(const Scene& s) {
   double r = s.object_radius;
   for (const auto& t : s.types) r = std::max(r, t.radius);
   return r;
 }
 
+// Widens `b` by `pad` on every side.
+void pad_box(Box& b, double pad) {
+  b.min.x -= pad, b.min.y -= pad, b.max.x += pad, b.max.y += pad;
+}
+
 // The scene box a picture shows: the viewport, the pattern plus a margin, or everything.
-Bounds view_bounds(const Scene& s, const std::vector<geometry::Region>& regions,
-                   const ViewOptions& view) {
-  Bounds b;
-  if (view.viewport) {
-    b.grow(view.viewport->min), b.grow(view.viewport->max);
-    return b;
-  }
+Box view_box(const Scene& s, const std::vector<geometry::Region>& regions,
+             const ViewOptions& view) {
+  if (view.viewport) return *view.viewport;
+  Box b = empty_box();
   if (view.zoom == Zoom::Destinations && !s.destinations.empty()) {
-    for (const auto& d : s.destinations) b.grow(d.at);
-    const double size = std::max(b.x1 - b.x0, b.y1 - b.y0);
-    const double pad = std::max(0.1 * size, 3 * largest_radius(s));
-    b.x0 -= pad, b.y0 -= pad, b.x1 += pad, b.y1 += pad;
+    for (const auto& d : s.destinations) grow(b, d.at);
+    const double size = std::max(b.max.x - b.min.x, b.max.y - b.min.y);
+    pad_box(b, std::max(0.1 * size, 3 * largest_radius(s)));
     return b;
   }
-  for (const auto& o : s.objects) b.grow(o.at);
-  for (const auto& d : s.destinations) b.grow(d.at);
+  for (const auto& o : s.objects) grow(b, o.at);
+  for (const auto& d : s.destinations) grow(b, d.at);
   for (const auto& r : regions)
-    for (const auto& p : r.outer) b.grow(p);
+    for (const auto& p : r.outer) grow(b, p);
   for (const auto& o : s.obstacles)
-    for (const auto& p : o.polygon) b.grow(p);
-  if (s.workspace) b.grow(s.workspace->min), b.grow(s.workspace->max);
-  if (s.robot_start) b.grow(*s.robot_start);
-  if (b.empty()) b.x0 = b.y0 = 0, b.x1 = b.y1 = 1;
-  const double pad = 0.04 * std::max({b.x1 - b.x0, b.y1 - b.y0, 1e-12});
-  b.x0 -= pad, b.y0 -= pad, b.x1 += pad, b.y1 += pad;
+    for (const auto& p : o.polygon) grow(b, p);
+  if (s.workspace) grow(b, s.workspace->min), grow(b, s.workspace->max);
+  if (s.robot_start) grow(b, *s.robot_start);
+  if (!(b.min.x <= b.max.x)) b = Box{{0, 0}, {1, 1}};
+  pad_box(b, 0.04 * std::max({b.max.x - b.min.x, b.max.y - b.min.y, 1e-12}));
   return b;
 }
 
 Frame frame_for(const Scene& s, const std::vector<geometry::Region>& regions,
                 const ViewOptions& view) {
-  Bounds b = view_bounds(s, regions, view);
+  Box b = view_box(s, regions, view);
   // A degenerate box (one point, a line) gets a width so that the picture has an area.
-  const double size = std::max({b.x1 - b.x0, b.y1 - b.y0, 1e-12 * std::fabs(b.x0), 1e-12});
-  if (b.x1 - b.x0 < size * 1e-3) b.x0 -= size / 2, b.x1 += size / 2;
-  if (b.y1 - b.y0 < size * 1e-3) b.y0 -= size / 2, b.y1 += size / 2;
-  const double k = std::min(kPanelWidth / (b.x1 - b.x0), kPanelHeight / (b.y1 - b.y0));
-  return Frame{b.x0, b.y0, b.x1, b.y1, k};
+  const double w = b.max.x - b.min.x, h = b.max.y - b.min.y;
+  const double size = std::max({w, h, 1e-12 * std::fabs(b.min.x), 1e-12});
+  if (w < size * 1e-3) b.min.x -= size / 2, b.max.x += size / 2;
+  if (h < size * 1e-3) b.min.y -= size / 2, b.max.y += size / 2;
+  const double k = std::min(kPanelWidth / (b.max.x - b.min.x), kPanelHeight / (b.max.y - b.min.y));
+  return Frame{b.min.x, b.min.y, b.max.x, b.max.y, k};
 }
 
 // Typical spacing between neighbouring markers in view: markers are sized from it so that a

@@ -25,22 +25,6 @@ json xy(const Point& p) {
   return json::array({p.x, p.y});
 }
 
-const char* place_name(verify::ViolationPlace p) {
-  switch (p) {
-    case verify::ViolationPlace::Step:
-      return "step";
-    case verify::ViolationPlace::Segment:
-      return "segment";
-    case verify::ViolationPlace::Disturbed:
-      return "disturbed";
-    case verify::ViolationPlace::Destination:
-      return "destination";
-    case verify::ViolationPlace::Plan:
-      break;
-  }
-  return "plan";
-}
-
 json scene_json(const Scene& s, const std::vector<geometry::Region>& cspace) {
   json objects{{"x", json::array()},
                {"y", json::array()},
@@ -134,7 +118,7 @@ std::string render_viewer_html(const Scene& scene, const std::vector<geometry::R
   if (options.violations)
     for (size_t i = 0; i < options.violations->marks.size(); ++i) {
       const auto& m = options.violations->marks[i];
-      data["violations"].push_back({{"place", place_name(m.place)},
+      data["violations"].push_back({{"place", verify::to_string(m.place)},
                                     {"step", m.step},
                                     {"a", xy(m.a)},
                                     {"b", xy(m.b)},

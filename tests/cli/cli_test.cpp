@@ -304,12 +304,27 @@ TEST(Cli, ProgressNamesEveryStageAsItStartsAndEnds) {
   EXPECT_EQ(quiet.err, "");
 }
 
+namespace {
+
+// Two generated scenes with the same ids at other positions, and a plan of the second.
+struct TwoScenes {
+  fs::path a, b, plan_of_b;
+};
+
+TwoScenes two_scenes(const std::string& prefix) {
+  TwoScenes t{scratch() / (prefix + "-a.json"), scratch() / (prefix + "-b.json"),
+              scratch() / (prefix + "-b.plan.json")};
+  EXPECT_EQ(run("generate --objects 6 --seed 1 -o '" + t.a.string() + "'").code, 0);
+  EXPECT_EQ(run("generate --objects 6 --seed 2 -o '" + t.b.string() + "'").code, 0);
+  EXPECT_EQ(run("plan '" + t.b.string() + "' -o '" + t.plan_of_b.string() + "'").code, 0);
+  return t;
+}
+
+}  // namespace
+
 TEST(Cli, RenderRefusesAPlanOfAnotherScene) {
-  const fs::path a = scratch() / "render-a.json", b = scratch() / "render-b.json",
-                 plan = scratch() / "render-b.plan.json", svg = scratch() / "render.svg";
-  ASSERT_EQ(run("generate --objects 6 --seed 1 -o '" + a.string() + "'").code, 0);
-  ASSERT_EQ(run("generate --objects 6 --seed 2 -o '" + b.string() + "'").code, 0);
-  ASSERT_EQ(run("plan '" + b.string() + "' -o '" + plan.string() + "'").code, 0);
+  const auto [a, b, plan] = two_scenes("render");
+  const fs::path svg = scratch() / "render.svg";
   // Same ids, other positions: the first step does not start where its object is.
   Outcome r = run("render '" + a.string() + "' '" + plan.string() + "' -o '" + svg.string() + "'");
   EXPECT_EQ(r.code, 1);
@@ -322,11 +337,8 @@ TEST(Cli, RenderRefusesAPlanOfAnotherScene) {
 }
 
 TEST(Cli, ViewWritesOneSelfContainedPageAndRefusesAnotherScenesPlan) {
-  const fs::path a = scratch() / "view-a.json", b = scratch() / "view-b.json",
-                 plan = scratch() / "view-b.plan.json", page = scratch() / "view.html";
-  ASSERT_EQ(run("generate --objects 6 --seed 1 -o '" + a.string() + "'").code, 0);
-  ASSERT_EQ(run("generate --objects 6 --seed 2 -o '" + b.string() + "'").code, 0);
-  ASSERT_EQ(run("plan '" + b.string() + "' -o '" + plan.string() + "'").code, 0);
+  const auto [a, b, plan] = two_scenes("view");
+  const fs::path page = scratch() / "view.html";
   Outcome other =
       run("view '" + a.string() + "' '" + plan.string() + "' -o '" + page.string() + "'");
   EXPECT_EQ(other.code, 1);

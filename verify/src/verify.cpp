@@ -521,6 +521,22 @@ class Replay {
 
 }  // namespace
 
+const char* to_string(ViolationPlace place) {
+  switch (place) {
+    case ViolationPlace::Step:
+      return "step";
+    case ViolationPlace::Segment:
+      return "segment";
+    case ViolationPlace::Disturbed:
+      return "disturbed";
+    case ViolationPlace::Destination:
+      return "destination";
+    case ViolationPlace::Plan:
+      break;
+  }
+  return "plan";
+}
+
 Report verify_plan(const Scene& scene, const Plan& plan, const VerifyOptions& options) {
   return Replay(scene, plan, options).run();
 }

@@ -28,6 +28,9 @@ enum class ViolationPlace {
   Destination,  ///< a destination at `a`, left empty, filled twice or with the wrong type
 };
 
+/// The place's name: `plan`, `step`, `segment`, `disturbed` or `destination`.
+const char* to_string(ViolationPlace place);
+
 /// Where one violation lies in the scene, so that pictures can mark it.
 struct ViolationMark {
   ViolationPlace place = ViolationPlace::Plan;  ///< what the fields below describe
