@@ -467,7 +467,8 @@ std::vector<Key> legend_keys(const PanelInput& in, const Style& st) {
 }
 
 // Title, legend and notes in the strip right of the drawing, where they hide nothing.
-void draw_side(std::ostringstream& o, const PanelInput& in, const Style& st, size_t left_out) {
+// Returns the height below which the strip is free.
+double draw_side(std::ostringstream& o, const PanelInput& in, const Style& st, size_t left_out) {
   const double side = in.f.width() + 10;
   o << "<g font-family=\"sans-serif\" font-size=\"12\" fill=\"#111111\">\n";
   o << "<text x=\"" << num(side) << "\" y=\"16\" font-size=\"13\" font-weight=\"bold\">"
@@ -489,14 +490,16 @@ void draw_side(std::ostringstream& o, const PanelInput& in, const Style& st, siz
     y += 16;
   }
   o << "</g>\n";
+  return 24 + 16.0 * static_cast<double>(keys.size() + notes.size()) + 8;
 }
 
-void draw_scale_bar(std::ostringstream& o, const Frame& f, const std::string& units) {
+// The scale bar in the strip beside the drawing, below the legend (at height `top`).
+void draw_scale_bar(std::ostringstream& o, const Frame& f, const std::string& units, double top) {
   double target = (f.x1 - f.x0) / 5, unit = std::pow(10.0, std::floor(std::log10(target)));
   double bar = unit;
   for (double m : {2.0, 5.0, 10.0})
     if (unit * m <= target) bar = unit * m;
-  double bx = f.width() - bar * f.k - 20, by = f.height() - 16;
+  double bx = f.width() + 12, by = top + 22;
   o << "<g font-family=\"sans-serif\" font-size=\"12\" fill=\"#111111\">\n<line x1=\"" << num(bx)
     << "\" y1=\"" << num(by) << "\" x2=\"" << num(bx + bar * f.k) << "\" y2=\"" << num(by)
     << "\" stroke=\"#111111\" stroke-width=\"3\"/>\n";
@@ -525,9 +528,8 @@ std::string panel(const PanelInput& in) {
   o << labels.str();
   draw_violations(o, in, st);
   o << "</g>\n";
-  draw_scale_bar(o, f, in.s.units);
   draw_axes(o, f, in.s.units);
-  draw_side(o, in, st, left_out);
+  draw_scale_bar(o, f, in.s.units, draw_side(o, in, st, left_out));
   return o.str();
 }
 
