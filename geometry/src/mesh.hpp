@@ -33,6 +33,9 @@ struct Mesh {
   // Free edges between two blocked faces (where regions share a boundary: a corridor of zero
   // width that segments may run along), as adjacency lists of their end vertices.
   std::vector<int> pinch_start, pinch;
+  // The connected piece of the free space each face (then each vertex, after the faces) lies in,
+  // joined as the search moves: across free edges, around corners, along corridors.
+  std::vector<int> piece;
   bool usable = false;  // built (every face is classified exactly, at its centroid if need be)
   bool exact = false;   // no vertex was constructed where constraints cross: paths need no check
   bool connectivity_exact =
@@ -47,6 +50,8 @@ struct Mesh {
   }
 
   MeshLocation locate(const Point& p) const;
+  int piece_of_face(int f) const { return piece[f]; }
+  int piece_of_vertex(int v) const { return piece[fv.size() + v]; }
 };
 
 /// Builds the mesh of `cs`; `usable` is false when the construction failed, and then only the

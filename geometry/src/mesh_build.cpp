@@ -312,6 +312,31 @@ void build_fans(const Cdt& cdt, Mesh& m) {
   m.fan_start[m.pts.size()] = static_cast<int>(m.fan.size());
 }
 
+// Union-find over faces and vertices: the pieces of free space no path leaves. Each step the
+// search can take joins its two ends: a free edge, a corner to the free faces of its fan, a
+// corridor between two vertices.
+void find_pieces(Mesh& m) {
+  const int nf = static_cast<int>(m.fv.size()), nv = static_cast<int>(m.pts.size());
+  std::vector<int> up(nf + nv);
+  std::iota(up.begin(), up.end(), 0);
+  auto find = [&](int x) {
+    while (up[x] != x) x = up[x] = up[up[x]];
+    return x;
+  };
+  auto join = [&](int a, int b) { up[find(a)] = find(b); };
+  for (int f = 0; f < nf; ++f)
+    if (m.free[f])
+      for (int g : m.fn[f])
+        if (g >= 0) join(f, g);
+  for (int v = 0; v < nv; ++v) {
+    for (int k = m.fan_start[v]; k < m.fan_start[v + 1]; ++k)
+      if (m.fan[k] >= 0) join(nf + v, m.fan[k]);
+    for (int k = m.pinch_start[v]; k < m.pinch_start[v + 1]; ++k) join(nf + v, nf + m.pinch[k]);
+  }
+  m.piece.resize(nf + nv);
+  for (int x = 0; x < nf + nv; ++x) m.piece[x] = find(x);
+}
+
 }  // namespace
 
 Mesh build_mesh(const CSpace& cs) {
@@ -353,6 +378,7 @@ Mesh build_mesh(const CSpace& cs) {
     mark_corners(cdt, m);
     find_pinches(cdt, cs, m);
     build_fans(cdt, m);
+    find_pieces(m);
     m.usable = true;
     // Exact when every boundary edge lies on the triangulation and crossings added no vertex.
     handles.push_back(workspace);

@@ -102,7 +102,9 @@ class Search {
     if (at.vertex >= 0)  // a source on a corridor's end may run along it
       for (int k = m_.pinch_start[at.vertex]; k < m_.pinch_start[at.vertex + 1]; ++k)
         reach_vertex(m_.pinch[k], nv_, dist(source_, m_.pts[m_.pinch[k]]));
-    const std::size_t wanted = std::min(max_targets, targets_.size());
+    // Targets in another piece of the free space are never reached: counting only the others
+    // lets a search stop once it has them instead of exhausting its piece first.
+    const std::size_t wanted = std::min(max_targets, reachable_targets(at));
     std::size_t found = 0;
     while (!queue_.empty() && found < wanted) {
       const Item it = queue_.top();
@@ -128,6 +130,21 @@ class Search {
   MeshAnswer incomplete() {
     answer_.complete = false;
     return std::move(answer_);
+  }
+
+  // How many targets lie in a piece of the free space that the source touches.
+  std::size_t reachable_targets(const MeshLocation& at) const {
+    std::vector<int> pieces;
+    for (int f : at.faces) pieces.push_back(m_.piece_of_face(f));
+    if (at.vertex >= 0) pieces.push_back(m_.piece_of_vertex(at.vertex));
+    auto touched = [&](int piece) {
+      return std::find(pieces.begin(), pieces.end(), piece) != pieces.end();
+    };
+    std::vector<char> reachable(targets_.size(), 0);
+    for (size_t t = 0; t < targets_.size(); ++t) reachable[t] = targets_[t] == source_;
+    for (const auto& [f, t] : face_targets_) reachable[t] |= touched(m_.piece_of_face(f));
+    for (const auto& [v, t] : vertex_targets_) reachable[t] |= touched(m_.piece_of_vertex(v));
+    return static_cast<std::size_t>(std::count(reachable.begin(), reachable.end(), 1));
   }
 
   // Each target in every free face that holds it; false when one lies beyond the mesh or where
