@@ -35,15 +35,24 @@ std::optional<Polyline> reroute(Context& ctx, const MatchedPush& p, const Restin
   return found[0]->path;
 }
 
+// The C-spaces around the resting objects, per pushed type, and which objects moved when they
+// were built: a round whose moved objects are the same reuses them (often every round after the
+// first, when re-assignment only trades destinations among the objects already moving).
+struct AroundCache {
+  std::vector<char> moved;
+  std::map<std::string, std::unique_ptr<Around>> by_type;
+};
+
 // One round: pushes that disturb a never-moved object are rerouted around it or banned.
-bool repair_round(Context& ctx, std::vector<TypeProblem>& problems, int round) {
+bool repair_round(Context& ctx, std::vector<TypeProblem>& problems, int round, AroundCache& cache) {
   const Scene& s = ctx.scene();
   const std::vector<MatchedPush> pushes = matched_pushes(ctx, problems);
   const std::vector<char> moved = moved_objects(s, pushes);
   const RestingObjects resting(ctx, moved);
   const bool may_reroute = round < ctx.options().repair_rounds &&
                            ctx.options().path_finder == PathFinderKind::Visibility;
-  std::map<std::string, std::unique_ptr<Around>> around;  // per pushed type
+  if (cache.moved != moved) cache.by_type.clear(), cache.moved = moved;
+  auto& around = cache.by_type;
   bool changed = false;
   for (const MatchedPush& p : pushes) {
     if (!resting.disturbed_by(p.object, p.path)) continue;
@@ -79,9 +88,10 @@ bool repair_round(Context& ctx, std::vector<TypeProblem>& problems, int round) {
 
 Repaired repair(Context& ctx, std::vector<TypeProblem>& problems) {
   Repaired out;
+  AroundCache cache;
   for (; out.rounds <= ctx.options().repair_rounds; ++out.rounds) {
     ctx.progress().tick("round " + std::to_string(out.rounds + 1));
-    if (!repair_round(ctx, problems, static_cast<int>(out.rounds))) break;
+    if (!repair_round(ctx, problems, static_cast<int>(out.rounds), cache)) break;
     for (auto& tp : problems) assign_type(ctx, tp, nullptr);
   }
   // Dropping a push leaves its object resting, which may disturb another: repeat to a fixed point.
