@@ -4,6 +4,7 @@
 #include "cspace_impl.hpp"
 
 #include <nanoplan/geometry/polygon.hpp>
+#include <nanoplan/model/measure.hpp>
 
 #include <CGAL/Boolean_set_operations_2.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
@@ -218,6 +219,21 @@ std::vector<Region> union_region(const std::vector<Point>& poly, double c, doubl
   return out;
 }
 
+// A filter before the exact distance: true when the closed segments ab and pq (either may be a
+// point) certainly lie at least `c` apart. That they do not meet is decided exactly; then their
+// distance is the least of the four endpoint-to-segment distances, and in doubles it must clear
+// `c` by a millionfold more than its rounding error (a few ulps of the magnitudes involved).
+bool clearly_apart(const Point& a, const Point& b, const Point& p, const Point& q, double c) {
+  if (orient(a, b, p) * orient(a, b, q) <= 0 && orient(p, q, a) * orient(p, q, b) <= 0)
+    return false;  // they may meet (or are collinear): the exact test decides
+  const double d = std::min({distance_to_segment(a, p, q), distance_to_segment(b, p, q),
+                             distance_to_segment(p, a, b), distance_to_segment(q, a, b)});
+  const double magnitude =
+      std::max({std::fabs(a.x), std::fabs(a.y), std::fabs(b.x), std::fabs(b.y), std::fabs(p.x),
+                std::fabs(p.y), std::fabs(q.x), std::fabs(q.y), c});
+  return d > c + 1e-9 * magnitude;
+}
+
 // Exact certificate: every boundary edge of the region keeps at least the clearance from the
 // obstacle, so (the obstacle being inside) the region contains the whole open offset.
 bool certified(const std::vector<Region>& regions, const std::vector<Point>& poly, double c) {
@@ -243,6 +259,9 @@ bool certified(const std::vector<Region>& regions, const std::vector<Point>& pol
         if (std::min(a.x, b.x) - bx.max.x > 2 * c || bx.min.x - std::max(a.x, b.x) > 2 * c ||
             std::min(a.y, b.y) - bx.max.y > 2 * c || bx.min.y - std::max(a.y, b.y) > 2 * c)
           continue;  // farther than 2c apart even after rounding of these subtractions
+        const Point& p = m == 1 ? poly[0] : poly[e];
+        const Point& q = m == 1 ? poly[0] : poly[(e + 1) % m];
+        if (clearly_apart(a, b, p, q, c)) continue;
         EK::FT d2 = m == 1   ? CGAL::squared_distance(ESegment(ep(a), ep(b)), ep(poly[0]))
                     : a == b ? CGAL::squared_distance(ep(a), obstacle_edges[e])
                              : CGAL::squared_distance(ESegment(ep(a), ep(b)), obstacle_edges[e]);
