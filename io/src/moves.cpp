@@ -1,26 +1,11 @@
 #include <nanoplan/io/moves.hpp>
+#include <nanoplan/model/names.hpp>
 
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
 
 namespace nanoplan::io {
-
-const char* to_string(TipMoveKind kind) {
-  switch (kind) {
-    case TipMoveKind::Travel:
-      return "travel";
-    case TipMoveKind::Land:
-      return "land";
-    case TipMoveKind::Push:
-      return "push";
-    case TipMoveKind::Turn:
-      return "turn";
-    case TipMoveKind::Lift:
-      break;
-  }
-  return "lift";
-}
 
 std::string write_moves_json(const Scene& scene, const std::vector<Step>& steps,
                              const std::vector<TipMove>& moves) {

@@ -44,6 +44,11 @@ const std::pair<OrderKind, const char*> kOrders[] = {{OrderKind::Improved, "impr
 
 const std::pair<FallbackKind, const char*> kFallbacks[] = {{FallbackKind::None, "none"},
                                                            {FallbackKind::Squared, "squared"}};
+const std::pair<TipMoveKind, const char*> kTipMoves[] = {{TipMoveKind::Travel, "travel"},
+                                                         {TipMoveKind::Land, "land"},
+                                                         {TipMoveKind::Push, "push"},
+                                                         {TipMoveKind::Turn, "turn"},
+                                                         {TipMoveKind::Lift, "lift"}};
 
 struct CountStat {
   const char* name;
@@ -110,6 +115,9 @@ const char* to_string(SolverKind solver) {
 }
 const char* to_string(FallbackKind fallback) {
   return name_of(kFallbacks, fallback);
+}
+const char* to_string(TipMoveKind kind) {
+  return name_of(kTipMoves, kind);
 }
 const char* to_string(OrderKind order) {
   return name_of(kOrders, order);

@@ -619,7 +619,7 @@ PYBIND11_MODULE(_nanoplan, m) {
         for (const TipMove& mv : moves) {
           py::dict d;
           d["step"] = mv.step, d["object"] = plan.steps[static_cast<size_t>(mv.step)].object;
-          d["kind"] = io::to_string(mv.kind), d["seconds"] = mv.seconds;
+          d["kind"] = to_string(mv.kind), d["seconds"] = mv.seconds;
           d["from"] = py::make_tuple(mv.from.x, mv.from.y);
           d["to"] = py::make_tuple(mv.to.x, mv.to.y);
           out.append(d);

@@ -3,6 +3,7 @@
 /// (docs/FORMATS.md, Tip moves).
 
 #include <nanoplan/model/model.hpp>
+#include <nanoplan/model/names.hpp>
 
 #include <string>
 #include <vector>
@@ -17,7 +18,7 @@ std::string write_moves_json(const Scene& scene, const std::vector<Step>& steps,
 /// The same moves as CSV with the header `step,object,kind,x0,y0,x1,y1,seconds,start_s`.
 std::string write_moves_csv(const std::vector<Step>& steps, const std::vector<TipMove>& moves);
 
-/// `travel`, `land`, `push`, `turn` or `lift`.
-const char* to_string(TipMoveKind kind);
+/// The kind's name (`travel`, `land`, `push`, `turn`, `lift`), kept here for callers of 0.7.
+using nanoplan::to_string;
 
 }  // namespace nanoplan::io

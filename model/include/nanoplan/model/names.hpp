@@ -28,6 +28,8 @@ const char* to_string(SolverKind solver);
 const char* to_string(OrderKind order);
 /// `squared` or `none`.
 const char* to_string(FallbackKind fallback);
+/// `travel`, `land`, `push`, `turn` or `lift`.
+const char* to_string(TipMoveKind kind);
 
 /// The step kind of that name, if any.
 std::optional<StepKind> parse_step_kind(const std::string& name);
