@@ -95,17 +95,19 @@ lines += table_section(
     "bench/compare_order.py: the same pushes ordered both ways (travel ratio), the gap of "
     "each to the plan's `travel_lower_bound`, and the improver's time (`stats.order_ms`) "
     "against the rest of planning.", "order.md")
-if os.path.exists(os.path.join(raw, "python.md")):
-    lines += table_section(
-        "Python: the package's overhead over the C++ it calls",
-        "bench/compare_python.py: `nanoplan.plan()` of the 400-site trap array against the "
-        "plan's own `planning_ms`, and 100,000 `segments_are_safe` queries in one call "
-        "against the bare C++ loop over the same segments; medians in one run.", "python.md")
-if os.path.exists(os.path.join(raw, "viewer.md")):
-    lines += table_section(
-        "Viewer: a step change in the browser",
-        "bench/viewer_draw.py: the page `nanoplan view` writes, in headless chromium, timing "
-        "200 jumps to random steps itself (apply the steps between, draw once); three page "
-        "loads per size.", "viewer.md")
+# Sections whose script may not have run (no Python package, no chromium).
+optional_sections = [
+    ("Python: the package's overhead over the C++ it calls",
+     "bench/compare_python.py: `nanoplan.plan()` of the 400-site trap array against the "
+     "plan's own `planning_ms`, and 100,000 `segments_are_safe` queries in one call "
+     "against the bare C++ loop over the same segments; medians in one run.", "python.md"),
+    ("Viewer: a step change in the browser",
+     "bench/viewer_draw.py: the page `nanoplan view` writes, in headless chromium, timing "
+     "200 jumps to random steps itself (apply the steps between, draw once); three page "
+     "loads per size.", "viewer.md"),
+]
+for title, about, name in optional_sections:
+    if os.path.exists(os.path.join(raw, name)):
+        lines += table_section(title, about, name)
 with open(os.path.join(out, "results.md"), "w") as f:
     f.write("\n".join(lines) + "\n")
