@@ -25,8 +25,12 @@ int main(int argc, char** argv) {
   double total_ms = 0, worst_ms = 0;
   for (unsigned long long k = 0; k < count; ++k) {
     const unsigned long long seed = first + k;
+    // Counts on stderr (unbuffered), so a run stopped early still says how far it got clean.
     if (k % 10000 == 0)
-      std::fprintf(stderr, "degenerate_soak: seeds %llu.. (%llu failed so far)\n", seed, failed);
+      std::fprintf(stderr,
+                   "degenerate_soak: seeds %llu.. (%llu failed, %llu over 10 s, slowest %.0f ms "
+                   "so far)\n",
+                   seed, failed, slow, worst_ms);
     const auto o = nanoplan::soak::run_seed(seed, mask);
     rejected += o.rejected;
     total_ms += o.ms;
@@ -34,11 +38,13 @@ int main(int argc, char** argv) {
     if (o.ms > 10000) {
       ++slow;
       std::printf("seed %llu: %.0f ms (over 10 s)\n", seed, o.ms);
+      std::fflush(stdout);
     }
     if (!o.problem.empty()) {
       ++failed;
       std::printf("seed %llu: %s (nanoplan generate --layout degenerate --seed %llu)\n", seed,
                   o.problem.c_str(), seed);
+      std::fflush(stdout);
     }
   }
   std::printf(
