@@ -143,16 +143,26 @@ void polyline_path(std::ostringstream& o, const Frame& f, const std::vector<Poin
     o << (i ? "L" : "M") << num(f.px(path[i].x)) << " " << num(f.py(path[i].y));
 }
 
+// How each kind of push is drawn: its colour, its dashes where colour tells the order instead,
+// and its name in the legend.
+struct KindStyle {
+  StepKind kind;
+  const char *colour, *dashes, *label;
+};
+const KindStyle kKindStyles[] = {{StepKind::Direct, "#1f6fd1", "", "direct push"},
+                                 {StepKind::Detour, "#e07b00", "6 3", "detour"},
+                                 {StepKind::Buffer, "#8e44ad", "1.5 3", "buffer move"}};
+
+const KindStyle& style_of(StepKind k) {
+  for (const KindStyle& s : kKindStyles)
+    if (s.kind == k) return s;
+  return kKindStyles[0];
+}
 const char* kind_colour(StepKind k) {
-  switch (k) {
-    case StepKind::Direct:
-      return "#1f6fd1";
-    case StepKind::Detour:
-      return "#e07b00";
-    case StepKind::Buffer:
-      return "#8e44ad";
-  }
-  return "#1f6fd1";
+  return style_of(k).colour;
+}
+const char* kind_dashes(StepKind k) {
+  return style_of(k).dashes;
 }
 
 // Where step numbers are left out, the order is a colour: dark blue first, amber last.
@@ -169,19 +179,6 @@ std::string order_colour(size_t i, size_t n) {
         static_cast<int>(std::lround(kOrderStops[seg][c] * (1 - u) + kOrderStops[seg + 1][c] * u));
   std::snprintf(buf, sizeof buf, "#%02x%02x%02x", rgb[0], rgb[1], rgb[2]);
   return buf;
-}
-
-// Kinds by dash pattern, where the colour tells the order instead.
-const char* kind_dashes(StepKind k) {
-  switch (k) {
-    case StepKind::Direct:
-      return "";
-    case StepKind::Detour:
-      return "6 3";
-    case StepKind::Buffer:
-      return "1.5 3";
-  }
-  return "";
 }
 
 // A tick spacing of 1, 2 or 5 times a power of ten giving about `count` ticks over the range.
@@ -449,17 +446,11 @@ std::vector<Key> legend_keys(const PanelInput& in, const Style& st) {
       {"destination",
        "<circle cx=\"7\" cy=\"-4\" r=\"4\" fill=\"none\" stroke=\"#27ae60\" "
        "stroke-width=\"1.5\"/>"}};
-  if (st.by_order) {
+  if (st.by_order)
     keys.push_back({"step 1 to " + std::to_string(in.steps.size()),
                     "<rect x=\"0\" y=\"-8\" width=\"14\" height=\"9\" fill=\"url(#order)\"/>"});
-    keys.push_back({"direct push", line("#555555", kind_dashes(StepKind::Direct))});
-    keys.push_back({"detour", line("#555555", kind_dashes(StepKind::Detour))});
-    keys.push_back({"buffer move", line("#555555", kind_dashes(StepKind::Buffer))});
-  } else {
-    keys.push_back({"direct push", line(kind_colour(StepKind::Direct), "")});
-    keys.push_back({"detour", line(kind_colour(StepKind::Detour), "")});
-    keys.push_back({"buffer move", line(kind_colour(StepKind::Buffer), "")});
-  }
+  for (const KindStyle& k : kKindStyles)
+    keys.push_back({k.label, st.by_order ? line("#555555", k.dashes) : line(k.colour, "")});
   keys.push_back({"travel", line("#7f8c8d", "3 3")});
   keys.push_back({"stuck / unreachable", "<circle cx=\"7\" cy=\"-4\" r=\"4\" fill=\"#e74c3c\"/>"});
   if (in.violations && !in.violations->valid) keys.push_back({"violation", line(kViolation, "")});
