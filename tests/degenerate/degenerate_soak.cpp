@@ -1,8 +1,8 @@
 // The long degenerate soak run: `degenerate_soak COUNT [FIRST_SEED [CLASS_MASK]]` plans and
-// verifies COUNT
-// structured degenerate scenes in process, prints progress every 10,000 seeds and every failure
-// (with the command that reproduces it), and exits 1 when any seed failed. A crash stops the run
-// with the last progress line naming the range it was in.
+// verifies COUNT structured degenerate scenes in process, prints progress every 10,000 seeds and
+// every failure (with the command that reproduces it), and exits 1 when any seed failed or took
+// over 10 s of processor time. A crash stops the run with the last progress line naming the
+// range it was in.
 #include "soak.hpp"
 
 #include <cstdio>
@@ -29,15 +29,15 @@ int main(int argc, char** argv) {
     if (k % 10000 == 0)
       std::fprintf(stderr,
                    "degenerate_soak: seeds %llu.. (%llu failed, %llu over 10 s, slowest %.0f ms "
-                   "so far)\n",
+                   "processor so far)\n",
                    seed, failed, slow, worst_ms);
     const auto o = nanoplan::soak::run_seed(seed, mask);
     rejected += o.rejected;
     total_ms += o.ms;
-    worst_ms = std::max(worst_ms, o.ms);
-    if (o.ms > 10000) {
+    worst_ms = std::max(worst_ms, o.cpu_ms);
+    if (o.cpu_ms > 10000) {
       ++slow;
-      std::printf("seed %llu: %.0f ms (over 10 s)\n", seed, o.ms);
+      std::printf("seed %llu: %.0f ms processor, %.0f ms wall (over 10 s)\n", seed, o.cpu_ms, o.ms);
       std::fflush(stdout);
     }
     if (!o.problem.empty()) {
@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
   }
   std::printf(
       "%llu seeds from %llu: %llu failed, %llu rejected by the reader, %llu over 10 s; "
-      "planning %.1f s in all, slowest %.0f ms\n",
+      "planning %.1f s wall in all, slowest %.0f ms processor\n",
       count, first, failed, rejected, slow, total_ms / 1000, worst_ms);
   return failed || slow ? 1 : 0;
 }

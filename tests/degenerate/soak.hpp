@@ -8,6 +8,7 @@
 #include <nanoplan/verify/verify.hpp>
 
 #include <chrono>
+#include <ctime>
 #include <string>
 
 namespace nanoplan::soak {
@@ -16,7 +17,8 @@ namespace nanoplan::soak {
 struct Outcome {
   bool rejected = false;  ///< the reader refused the generated scene (not a failure)
   std::string problem;    ///< empty unless the planner threw or the verifier rejected its plan
-  double ms = 0;          ///< planning time
+  double ms = 0;          ///< planning time, wall clock
+  double cpu_ms = 0;      ///< planning time, processor (what "over 10 s" is judged on)
 };
 
 /// The classes of a bit mask (bit k: Degeneracy k), as degenerate_fuzzer reads its input.
@@ -49,6 +51,7 @@ inline Outcome run_seed(std::uint64_t seed, std::uint32_t mask = 0, bool bounded
   if (bounded)
     scene.options.max_arc_angle_deg = std::max(scene.options.max_arc_angle_deg, kBoundedArcAngle);
   const auto t = std::chrono::steady_clock::now();
+  const std::clock_t cpu = std::clock();
   Plan plan;
   try {
     plan = plan_scene(scene, scene.options);
@@ -57,6 +60,8 @@ inline Outcome run_seed(std::uint64_t seed, std::uint32_t mask = 0, bool bounded
     return out;
   }
   out.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+  // The soak shares the machine with other work; processor time does not grow with that load.
+  out.cpu_ms = 1000.0 * static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC;
   const verify::Report report = verify::verify_plan(scene, plan);
   if (!report.valid) out.problem = "invalid plan: " + report.violations.front();
   return out;
