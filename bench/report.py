@@ -103,8 +103,9 @@ optional_sections = [
      "against the bare C++ loop over the same segments; medians in one run.", "python.md"),
     ("Viewer: a step change in the browser",
      "bench/viewer_draw.py: the page `nanoplan view` writes, in headless chromium, timing "
-     "200 jumps to random steps itself (apply the steps between, draw once); three page "
-     "loads per size.", "viewer.md"),
+     "200 jumps to random steps itself (apply the steps between, draw once, pixels "
+     "included), then 200 identical draws of one step for the browser's own noise; five "
+     "page loads per size.", "viewer.md"),
 ]
 for title, about, name in optional_sections:
     if os.path.exists(os.path.join(raw, name)):

@@ -2,10 +2,13 @@
 """The viewer in a real browser: Debian's chromium, headless, opens the page `nanoplan view`
 wrote at #step=K for several K and the positions the page reports (<pre id="state">, with
 &dump=1) must equal the scene `nanoplan apply` replays to step K, exactly; a screenshot must not
-be blank. Exits 77 (ctest's skip) with a loud message when chromium is not installed.
+be blank, must show every object at its replayed position, and must not change when the trails
+are stroked directly instead of from the page's cached images of them. Exits 77 (ctest's skip)
+with a loud message when chromium is not installed.
 
     viewer_test.py NANOPLAN_BINARY SCRATCH_DIR
 """
+import base64
 import html
 import json
 import os
@@ -39,12 +42,16 @@ def page_state(page, query):
     attrs = dict(re.findall(r'data-([a-z-]+)="([^"]*)"', body.group(1)))
     pre = re.search(r'<pre id="state"[^>]*>(.*?)</pre>', dom, re.S)
     state = json.loads(html.unescape(pre.group(1))) if pre and pre.group(1) else None
+    png = re.search(r'<pre id="pixels"[^>]*>data:image/png;base64,([^<]*)</pre>', dom)
+    if state is not None and png:  # the canvas as the page drew it, in rows of (r, g, b)
+        state["pixels"] = png_pixels(base64.b64decode(png.group(1)))
     return attrs, state
 
 
-def png_pixels(path):
-    """Decodes an 8-bit RGB or RGBA, non-interlaced PNG (what chromium writes) into rows."""
-    data = open(path, "rb").read()
+def png_pixels(source):
+    """Decodes an 8-bit RGB or RGBA, non-interlaced PNG (what chromium writes), a file or its
+    bytes, into rows."""
+    data = source if isinstance(source, bytes) else open(source, "rb").read()
     assert data[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
     pos, idat, width = 8, b"", 0
     while pos < len(data):
@@ -113,9 +120,50 @@ def check_scene(scene, name):
     drawn = sum(1 for p in pixels if p != (255, 255, 255))
     assert len(set(pixels)) > 50, f"{name}: the screenshot has {len(set(pixels))} colours"
     assert drawn > len(pixels) // 50, f"{name}: the screenshot is almost blank ({drawn} drawn)"
+    check_objects_drawn(scene, plan, page, name, steps // 2)
+    check_trail_marks(page, name, steps)
     print(f"{name}: {steps} steps, the states at steps {opened} and after 200 jumps equal "
           f"apply's; screenshot "
           f"{len(rows[0])}x{len(rows)}, {len(set(pixels))} colours")
+
+
+def check_objects_drawn(scene, plan, page, name, k):
+    """Every object that is neither stuck nor the one just pushed is drawn in its own colour
+    (a dark slate, mixed with whatever lies under it) at the canvas pixel where the page's view
+    puts the position `apply` replays: a disc drawn in the wrong place or size fails here."""
+    _, state = page_state(page, f"step={k}&dump=1")
+    rows, v = state["pixels"], state["view"]
+    after = f"{SCRATCH}/{name}.objects{k}.json"
+    run([NANOPLAN, "apply", scene, plan, "--steps", str(k), "-o", after], ok=(0,))
+    steps = json.load(open(plan))["steps"]
+    pushed = steps[k - 1]["object"] if k > 0 else None
+    stuck = set(json.load(open(plan)).get("stuck", []))
+    checked = 0
+    for o in json.load(open(after))["objects"]:
+        if o["id"] == pushed or o["id"] in stuck:
+            continue
+        x = v["dpr"] * (v["width"] / 2 + (o["at"][0] - v["cx"]) * v["scale"])
+        y = v["dpr"] * (v["height"] / 2 - (o["at"][1] - v["cy"]) * v["scale"])
+        p = rows[int(y)][int(x)]
+        assert max(p) <= 160 and p[2] >= p[0], (
+            f"{name}: object {o['id']} at step {k} should be drawn at canvas pixel "
+            f"({int(x)}, {int(y)}), which is {p}")
+        checked += 1
+    assert checked >= 2, f"{name}: only {checked} objects checked"
+
+
+def check_trail_marks(page, name, steps):
+    """With trail blocks of an eighth of the plan the last step starts from a cached image of
+    the earlier trails; stroking every trail directly instead (#marks=0) must give the same
+    pixels."""
+    query = f"step={steps - 1}&block={max(1, steps // 8)}&dump=1"
+    cached, a = page_state(page, query)
+    direct, b = page_state(page, query + "&marks=0")
+    assert int(cached.get("trail-mark", "0")) > 0, f"{name}: no cached trails were used"
+    assert direct.get("trail-mark") == "0", f"{name}: #marks=0 still used cached trails"
+    differ = sum(1 for ra, rb in zip(a["pixels"], b["pixels"]) for pa, pb in zip(ra, rb)
+                 if max(abs(u - w) for u, w in zip(pa, pb)) > 2)
+    assert differ == 0, f"{name}: {differ} pixels differ between cached and direct trails"
 
 
 if __name__ == "__main__":
@@ -132,3 +180,11 @@ if __name__ == "__main__":
     run([NANOPLAN, "generate", "--layout", "cups", "--objects", "40", "--seed", "7", "-o",
          generated], ok=(0,))
     check_scene(generated, "cups")
+    # Three objects that fill the window: discs far wider than the buffer's sprites, drawn as
+    # paths instead.
+    big = f"{SCRATCH}/big-discs.json"
+    json.dump({"format": "nanoplan-scene/1", "units": "nm", "object_radius": 2.0,
+               "objects": [{"id": f"o{i}", "at": [10 * i, 0]} for i in range(3)],
+               "destinations": [{"id": f"d{i}", "at": [10 * i, 9]} for i in range(3)],
+               "obstacles": []}, open(big, "w"))
+    check_scene(big, "big-discs")
