@@ -37,9 +37,18 @@ struct VisibilityGraph::Impl {
   Mesh mesh;
   mutable std::atomic<std::size_t> fallbacks{0};
 
+  // The graph's Dijkstra from `source`; with `settle_limit`, it gives up once that many points
+  // are settled and clears `*exhausted` (set when the search ran out of points to settle, that
+  // is, searched all of the source's free component).
   std::vector<std::optional<FoundPath>> lazy_search(const Point& source,
                                                     const std::vector<Point>& targets,
-                                                    std::size_t max_targets) const;
+                                                    std::size_t max_targets,
+                                                    std::size_t settle_limit = SIZE_MAX,
+                                                    bool* exhausted = nullptr) const;
+  // True when the graph proves that no safe path joins `a` and `b`: the search from one of them,
+  // within kProofSettleLimit settled points, runs out of its free component without reaching
+  // the other.
+  bool proves_apart(const Point& a, const Point& b) const;
 
   // A line through node n toward x is tangent at n when both ring neighbours lie on one side.
   bool tangent(int n, const Point& x) const {
@@ -84,9 +93,14 @@ std::vector<std::optional<FoundPath>> VisibilityGraph::shortest_paths(
         free_unreached += g.cspace->point_is_free(targets[k]);
       }
     }
-    if (!g.mesh.connectivity_exact && free_unreached > 0 &&
+    // A free target the mesh did not reach may lie beyond a rounded crossing that closed a way.
+    // The graph settles that from whichever side lies in a small pocket of the free space: a
+    // search from the other side would comb all of it.
+    if (certified && !g.mesh.connectivity_exact && free_unreached > 0 &&
         reached < std::min(max_targets, targets.size()))
-      certified = false;
+      for (size_t k = 0; certified && k < a.paths.size(); ++k)
+        certified = a.paths[k] || !g.cspace->point_is_free(targets[k]) ||
+                    g.proves_apart(targets[k], source);
     if (certified) return std::move(a.paths);
     ++g.fallbacks;
   }
@@ -106,8 +120,23 @@ std::size_t VisibilityGraph::graph_fallbacks() const {
   return impl_->fallbacks;
 }
 
+// Enough for a pocket of a couple of hundred vertices; each settled point scans every node, so
+// a proof that fails costs 256 such scans.
+constexpr std::size_t kProofSettleLimit = 256;
+
+bool VisibilityGraph::Impl::proves_apart(const Point& a, const Point& b) const {
+  for (const auto& [from, to] : {std::pair{a, b}, std::pair{b, a}}) {
+    bool exhausted = false;
+    const auto found = lazy_search(from, {to}, 1, kProofSettleLimit, &exhausted);
+    if (found[0]) return false;
+    if (exhausted) return true;
+  }
+  return false;
+}
+
 std::vector<std::optional<FoundPath>> VisibilityGraph::Impl::lazy_search(
-    const Point& source, const std::vector<Point>& targets, std::size_t max_targets) const {
+    const Point& source, const std::vector<Point>& targets, std::size_t max_targets,
+    std::size_t settle_limit, bool* exhausted) const {
   const Impl& g = *this;
   const int nv = static_cast<int>(g.nodes.size()), nt = static_cast<int>(targets.size());
   const int src = nv + nt;
@@ -125,12 +154,14 @@ std::vector<std::optional<FoundPath>> VisibilityGraph::Impl::lazy_search(
   // Settled targets never change, so the search ends once every target (or max_targets) is
   // settled: with no targets at all it ends at once.
   const std::size_t wanted = std::min(max_targets, targets.size());
-  std::size_t found = 0;
+  std::size_t found = 0, settled_count = 0;
+  if (exhausted) *exhausted = false;
   while (!queue.empty() && found < wanted) {
     const double dx = queue.top().first;
     const int x = queue.top().second;
     queue.pop();
     if (settled[x]) continue;
+    if (++settled_count > settle_limit) return result;
     settled[x] = 1;
     if (x >= nv && x < src) {  // a target: record, never pass through it
       result[x - nv] = FoundPath{x - nv, trace(parent, pos, x), dx};
@@ -152,6 +183,7 @@ std::vector<std::optional<FoundPath>> VisibilityGraph::Impl::lazy_search(
     for (int v = 0; v < nv; ++v)
       if (v != x) relax(v, true);
   }
+  if (exhausted) *exhausted = queue.empty();
   return result;
 }
 

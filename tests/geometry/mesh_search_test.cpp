@@ -216,3 +216,39 @@ TEST(MeshSearch, ClassifiesFacesWithoutARepresentableInteriorPoint) {
     EXPECT_GE(fast[t]->length, std::hypot(targets[t].x - from.x, targets[t].y - from.y)) << t;
   }
 }
+
+// Degenerate seed 523309, found by the long soak run: the rounded crossings of its C-space lie
+// closer together than the mesh can vouch for, and some destinations sit in pockets no object
+// reaches. The mesh's answer used to be thrown away for the graph's, whose search from an
+// object combs all 20,000 arc vertices of the free space (10 s a search, 51 s for the plan);
+// the graph now proves each pocket apart from the pocket's side, and the mesh's answer stands.
+TEST(MeshSearch, ProvesUnreachedTargetsApartFromTheirSide) {
+  const Scene s = degenerate_scene(523309);
+  std::vector<ObstacleShape> shapes;
+  for (const auto& o : s.obstacles) shapes.push_back({o.polygon, o.clearance});
+  CSpaceOptions co;
+  co.max_arc_angle_deg = s.options.max_arc_angle_deg;
+  co.workspace = s.workspace;
+  const CSpace cs(shapes, co);
+  const VisibilityGraph g(cs);
+  ASSERT_TRUE(g.has_mesh());
+  std::vector<Point> destinations;
+  for (const auto& d : s.destinations) destinations.push_back(d.at);
+  int unreached_free = 0;
+  for (const auto& o : s.objects) {
+    if (!cs.point_is_free(o.at)) continue;
+    const auto found = g.shortest_paths(o.at, destinations);
+    for (size_t k = 0; k < destinations.size(); ++k) {
+      if (found[k]) {
+        EXPECT_TRUE(cs.path_is_safe(found[k]->path));
+      } else if (cs.point_is_free(destinations[k])) {
+        // The graph's whole search from the object, unbounded, agrees (for the first few:
+        // seconds each).
+        if (++unreached_free <= 2)
+          EXPECT_FALSE(g.shortest_paths_by_graph(o.at, {destinations[k]})[0]);
+      }
+    }
+  }
+  EXPECT_GT(unreached_free, 0);  // the case this scene stands for
+  EXPECT_EQ(g.graph_fallbacks(), 0u);
+}
