@@ -23,6 +23,22 @@ double dist(const Point& a, const Point& b) {
 using QueueItem = std::pair<double, int>;
 using MinQueue = std::priority_queue<QueueItem, std::vector<QueueItem>, std::greater<QueueItem>>;
 
+// On an inexact mesh a path can bend at a rounded crossing vertex where the exact free space
+// lets it run straight. Each bend whose neighbours see each other by an exactly safe segment is
+// dropped, in one pass (every vertex is dropped or kept once, so at most two checks a vertex).
+void pull_taut(const CSpace& cs, FoundPath& found) {
+  Polyline taut;
+  for (const Point& v : found.path) {
+    while (taut.size() >= 2 && cs.segment_is_safe(taut[taut.size() - 2], v)) taut.pop_back();
+    taut.push_back(v);
+  }
+  if (taut.size() == found.path.size()) return;
+  found.path = std::move(taut);
+  found.length = 0;
+  for (size_t i = 1; i < found.path.size(); ++i)
+    found.length += dist(found.path[i - 1], found.path[i]);
+}
+
 Polyline trace(const std::vector<int>& parent, const std::vector<Point>& pos, int from) {
   Polyline path;
   for (int x = from; x >= 0; x = parent[x]) path.push_back(pos[x]);
@@ -101,6 +117,9 @@ std::vector<std::optional<FoundPath>> VisibilityGraph::shortest_paths(
       for (size_t k = 0; certified && k < a.paths.size(); ++k)
         certified = a.paths[k] || !g.cspace->point_is_free(targets[k]) ||
                     g.proves_apart(targets[k], source);
+    if (certified && !g.mesh.exact)
+      for (auto& p : a.paths)
+        if (p) pull_taut(*g.cspace, *p);
     if (certified) return std::move(a.paths);
     ++g.fallbacks;
   }

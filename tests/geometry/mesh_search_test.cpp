@@ -252,3 +252,18 @@ TEST(MeshSearch, ProvesUnreachedTargetsApartFromTheirSide) {
   EXPECT_GT(unreached_free, 0);  // the case this scene stands for
   EXPECT_EQ(g.graph_fallbacks(), 0u);
 }
+
+// Degenerate seed 1863 (NANOPLAN_MESH_SEEDS=3000 NANOPLAN_MESH_FIRST=401): on its inexact mesh
+// the path between these two points bent at a rounded crossing vertex, 1e-5 longer than the
+// graph's straight segment. Bends whose neighbours see each other exactly are now dropped.
+TEST(MeshSearch, PullsPathsTautOnAnInexactMesh) {
+  const CSpace cs = cspace_of(degenerate_scene(1863));
+  const VisibilityGraph g(cs);
+  const Point source{-92.815531801196357, -72.902009891033316};
+  const Point target{7.6977622960173333, 9.5705659776944749};
+  const auto mesh = g.shortest_paths(source, {target});
+  const auto graph = g.shortest_paths_by_graph(source, {target});
+  ASSERT_TRUE(mesh[0] && graph[0]);
+  EXPECT_TRUE(cs.path_is_safe(mesh[0]->path));
+  EXPECT_LE(mesh[0]->length, graph[0]->length * (1 + 1e-12));
+}
