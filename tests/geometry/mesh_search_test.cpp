@@ -244,8 +244,9 @@ TEST(MeshSearch, ProvesUnreachedTargetsApartFromTheirSide) {
       } else if (cs.point_is_free(destinations[k])) {
         // The graph's whole search from the object, unbounded, agrees (for the first few:
         // seconds each).
-        if (++unreached_free <= 2)
+        if (++unreached_free <= 2) {
           EXPECT_FALSE(g.shortest_paths_by_graph(o.at, {destinations[k]})[0]);
+        }
       }
     }
   }
