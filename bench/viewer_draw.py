@@ -9,9 +9,9 @@ to 200 pseudo-random steps itself and reports the median and the largest step-ch
 inside the timing, so the rasteriser's work is counted) and its 95th percentile in data-
 attributes, read back with --dump-dom. For scale it also times identical work 200 times (the
 draw of one step, again and again, pixels included): how far those times spread is the
-browser's and the machine's own noise. Five page loads per size; the table gives the median of their medians
-and of their 95th percentiles, the largest of each load, and the identical work's median and
-largest.
+browser's and the machine's own noise. Five page loads per size; the table gives the median of
+their medians and of their 95th percentiles, the largest of each load, and the identical
+work's median and largest.
 
     viewer_draw.py NANOPLAN_BINARY OUT.md
 """

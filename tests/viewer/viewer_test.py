@@ -2,8 +2,8 @@
 """The viewer in a real browser: Debian's chromium, headless, opens the page `nanoplan view`
 wrote at #step=K for several K and the positions the page reports (<pre id="state">, with
 &dump=1) must equal the scene `nanoplan apply` replays to step K, exactly; a screenshot must not
-be blank, must show every object at its replayed position, and must not change when the trails
-are stroked directly instead of from the page's cached images of them. Exits 77 (ctest's skip)
+be blank; the canvas it dumps must show every object at its replayed position, and must not
+change when the trails are stroked directly instead of from the page's cached images of them. Exits 77 (ctest's skip)
 with a loud message when chromium is not installed.
 
     viewer_test.py NANOPLAN_BINARY SCRATCH_DIR
@@ -85,7 +85,7 @@ def png_pixels(source):
     return rows
 
 
-def check_scene(scene, name):
+def check_scene(scene, name, discs_as_paths=False):
     plan, page = f"{SCRATCH}/{name}.plan.json", f"{SCRATCH}/{name}.html"
     run([NANOPLAN, "plan", scene, "-o", plan])
     run([NANOPLAN, "verify", scene, plan], ok=(0,))
@@ -120,19 +120,21 @@ def check_scene(scene, name):
     drawn = sum(1 for p in pixels if p != (255, 255, 255))
     assert len(set(pixels)) > 50, f"{name}: the screenshot has {len(set(pixels))} colours"
     assert drawn > len(pixels) // 50, f"{name}: the screenshot is almost blank ({drawn} drawn)"
-    check_objects_drawn(scene, plan, page, name, steps // 2)
+    check_objects_drawn(scene, plan, page, name, steps // 2, discs_as_paths)
     check_trail_marks(page, name, steps)
     print(f"{name}: {steps} steps, the states at steps {opened} and after 200 jumps equal "
           f"apply's; screenshot "
           f"{len(rows[0])}x{len(rows)}, {len(set(pixels))} colours")
 
 
-def check_objects_drawn(scene, plan, page, name, k):
+def check_objects_drawn(scene, plan, page, name, k, discs_as_paths):
     """Every object that is neither stuck nor the one just pushed is drawn in its own colour
     (a dark slate, mixed with whatever lies under it) at the canvas pixel where the page's view
     puts the position `apply` replays: a disc drawn in the wrong place or size fails here."""
-    _, state = page_state(page, f"step={k}&dump=1")
+    attrs, state = page_state(page, f"step={k}&dump=1")
     rows, v = state["pixels"], state["view"]
+    # Small discs come from the page's pixel buffer, wide ones are drawn as paths.
+    assert (int(attrs["path-discs"]) > 0) == discs_as_paths, f"{name}: {attrs['path-discs']}"
     after = f"{SCRATCH}/{name}.objects{k}.json"
     run([NANOPLAN, "apply", scene, plan, "--steps", str(k), "-o", after], ok=(0,))
     steps = json.load(open(plan))["steps"]
@@ -187,4 +189,4 @@ if __name__ == "__main__":
                "objects": [{"id": f"o{i}", "at": [10 * i, 0]} for i in range(3)],
                "destinations": [{"id": f"d{i}", "at": [10 * i, 9]} for i in range(3)],
                "obstacles": []}, open(big, "w"))
-    check_scene(big, "big-discs")
+    check_scene(big, "big-discs", discs_as_paths=True)
