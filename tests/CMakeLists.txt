@@ -22,6 +22,8 @@ nanoplan_test(model/polygon_test.cpp nanoplan::model PkgConfig::GMPXX)
 nanoplan_test(geometry/cspace_test.cpp nanoplan::geometry)
 nanoplan_test(geometry/mesh_search_test.cpp nanoplan::geometry nanoplan::scenes)
 nanoplan_test(geometry/oracle_test.cpp nanoplan::geometry nanoplan::scenes PkgConfig::GMPXX)
+nanoplan_test(geometry/clearance_test.cpp nanoplan::geometry PkgConfig::GMPXX)
+target_include_directories(clearance_test PRIVATE ${PROJECT_SOURCE_DIR}/geometry/src)  # private predicate
 nanoplan_test(matching/hungarian_test.cpp nanoplan::matching)
 nanoplan_test(matching/sparse_test.cpp nanoplan::matching)
 nanoplan_test(sequencing/precedence_test.cpp nanoplan::sequencing)

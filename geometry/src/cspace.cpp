@@ -8,6 +8,8 @@
 
 #include <CGAL/Boolean_set_operations_2.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Gmpq.h>
+#include <CGAL/Interval_nt.h>
 #include <CGAL/Polygon_2.h>
 #include <CGAL/Polygon_set_2.h>
 #include <CGAL/Polygon_with_holes_2.h>
@@ -234,22 +236,67 @@ bool clearly_apart(const Point& a, const Point& b, const Point& p, const Point& 
   return d > c + 1e-9 * magnitude;
 }
 
+// Do the closed segments ab and pq (either may be a point) share a point? Exact orientations.
+bool segments_meet(const Point& a, const Point& b, const Point& p, const Point& q) {
+  const int o1 = orient(a, b, p), o2 = orient(a, b, q), o3 = orient(p, q, a), o4 = orient(p, q, b);
+  if (o1 * o2 < 0 && o3 * o4 < 0) return true;
+  return (o1 == 0 && in_box(a, b, p)) || (o2 == 0 && in_box(a, b, q)) ||
+         (o3 == 0 && in_box(p, q, a)) || (o4 == 0 && in_box(p, q, b));
+}
+
+// Is the point p at least sqrt(c2) from the closed segment ab (a == b allowed)? Written without
+// a branch on where p projects: the distance is at least c exactly when both endpoints are, and
+// either the line is or p projects outside the open segment. That matters because the offset's
+// vertices project onto the obstacle's vertices by construction, so the projection's side is
+// as uncertain in interval arithmetic as it can be, while every other comparison is clear.
+// NT is an interval type (comparisons are CGAL::Uncertain<bool>) or an exact one (bool).
+template <class NT>
+auto point_keeps(const Point& p, const Point& a, const Point& b, const NT& c2) {
+  const NT dx = NT(b.x) - NT(a.x), dy = NT(b.y) - NT(a.y);
+  const NT ex = NT(p.x) - NT(a.x), ey = NT(p.y) - NT(a.y);
+  const NT fx = NT(p.x) - NT(b.x), fy = NT(p.y) - NT(b.y);
+  const NT along = dx * ex + dy * ey, length2 = dx * dx + dy * dy, cross = dx * ey - dy * ex;
+  return (ex * ex + ey * ey >= c2) & (fx * fx + fy * fy >= c2) &
+         ((cross * cross >= c2 * length2) | (along <= NT(0)) | (along >= length2));
+}
+
+// Are the closed segments ab and pq, which do not meet, at least sqrt(c2) apart? Then their
+// distance is the least of the four endpoint-to-segment distances.
+template <class NT>
+auto segments_keep(const Point& a, const Point& b, const Point& p, const Point& q, const NT& c2) {
+  return point_keeps(a, p, q, c2) & point_keeps(b, p, q, c2) & point_keeps(p, a, b, c2) &
+         point_keeps(q, a, b, c2);
+}
+
+}  // namespace
+
+// Interval arithmetic decides almost always; GMP rationals when it cannot.
+bool keeps_clearance(const Point& a, const Point& b, const Point& p, const Point& q, double c) {
+  if (segments_meet(a, b, p, q)) return false;
+  {
+    using Interval = CGAL::Interval_nt<false>;
+    CGAL::Protect_FPU_rounding<true> upward;
+    const CGAL::Uncertain<bool> keep = segments_keep(a, b, p, q, Interval(c) * Interval(c));
+    if (CGAL::is_certain(keep)) return CGAL::get_certain(keep);
+  }
+  return segments_keep(a, b, p, q, CGAL::Gmpq(c) * CGAL::Gmpq(c));
+}
+
+namespace {
+
 // Exact certificate: every boundary edge of the region keeps at least the clearance from the
 // obstacle, so (the obstacle being inside) the region contains the whole open offset.
 bool certified(const std::vector<Region>& regions, const std::vector<Point>& poly, double c) {
-  // The obstacle as segments; a point obstacle is the degenerate segment handled apart.
-  std::vector<ESegment> obstacle_edges;
+  // The obstacle's edges as boxes; a point obstacle is one degenerate box.
   std::vector<Box> obstacle_boxes;
   const size_t m = poly.size();
   for (size_t i = 0; m >= 2 && i < (m == 2 ? 1 : m); ++i) {
     const Point& a = poly[i];
     const Point& b = poly[(i + 1) % m];
-    obstacle_edges.emplace_back(ep(a), ep(b));
     obstacle_boxes.push_back(
         Box{{std::min(a.x, b.x), std::min(a.y, b.y)}, {std::max(a.x, b.x), std::max(a.y, b.y)}});
   }
   if (m == 1) obstacle_boxes.push_back(Box{poly[0], poly[0]});
-  const EK::FT c2 = EK::FT(c) * EK::FT(c);
   auto check_ring = [&](const std::vector<Point>& ring) {
     for (size_t i = 0; i < ring.size(); ++i) {
       const Point& a = ring[i];
@@ -261,11 +308,7 @@ bool certified(const std::vector<Region>& regions, const std::vector<Point>& pol
           continue;  // farther than 2c apart even after rounding of these subtractions
         const Point& p = m == 1 ? poly[0] : poly[e];
         const Point& q = m == 1 ? poly[0] : poly[(e + 1) % m];
-        if (clearly_apart(a, b, p, q, c)) continue;
-        EK::FT d2 = m == 1   ? CGAL::squared_distance(ESegment(ep(a), ep(b)), ep(poly[0]))
-                    : a == b ? CGAL::squared_distance(ep(a), obstacle_edges[e])
-                             : CGAL::squared_distance(ESegment(ep(a), ep(b)), obstacle_edges[e]);
-        if (d2 < c2) return false;
+        if (!clearly_apart(a, b, p, q, c) && !keeps_clearance(a, b, p, q, c)) return false;
       }
     }
     return true;

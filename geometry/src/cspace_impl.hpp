@@ -5,6 +5,7 @@
 
 #include <nanoplan/geometry/cspace.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -12,6 +13,16 @@ namespace nanoplan::geometry {
 
 /// Exact orientation of (a, b, c): +1 left turn, -1 right turn, 0 collinear.
 int orient(const Point& a, const Point& b, const Point& c);
+
+/// Exactly: are the closed segments ab and pq (either may be a point) at least c > 0 apart?
+bool keeps_clearance(const Point& a, const Point& b, const Point& p, const Point& q, double c);
+
+/// Is c within the closed bounding box of segment ab? With orient(a, b, c) == 0 this means c lies
+/// on the closed segment.
+inline bool in_box(const Point& a, const Point& b, const Point& c) {
+  return std::min(a.x, b.x) <= c.x && c.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= c.y &&
+         c.y <= std::max(a.y, b.y);
+}
 
 struct CSpace::Impl {
   std::vector<Region> regions;

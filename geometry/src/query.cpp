@@ -14,13 +14,6 @@ K::Point_2 cg(const Point& p) {
   return K::Point_2(p.x, p.y);
 }
 
-// Is c within the closed bounding box of segment ab? With orient(a,b,c)==0 this means c lies on
-// the closed segment.
-bool in_box(const Point& a, const Point& b, const Point& c) {
-  return std::min(a.x, b.x) <= c.x && c.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= c.y &&
-         c.y <= std::max(a.y, b.y);
-}
-
 // Direction from vertex v toward t points strictly into the interior wedge at v, where the ring
 // arrives from u and leaves toward w (interior on the left).
 bool enters_wedge(const Point& u, const Point& v, const Point& w, const Point& t) {
