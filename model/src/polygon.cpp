@@ -8,27 +8,55 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace nanoplan {
 namespace {
 
-// An exact rational a - b of two doubles as a GMP rational.
-struct Exact {
-  mpq_t v;
-  Exact() { mpq_init(v); }
-  ~Exact() { mpq_clear(v); }
-  Exact(const Exact&) = delete;
-  Exact& operator=(const Exact&) = delete;
+// Every double is an integer times a power of two, so six coordinates scaled by the smallest of
+// their powers are integers and the orientation determinant is an integer polynomial: GMP
+// integers decide it exactly, with no rational's gcd. The scratch integers are kept per thread.
+struct Scratch {
+  mpz_t v[8];
+  Scratch() {
+    for (auto& z : v) mpz_init(z);
+  }
+  ~Scratch() {
+    for (auto& z : v) mpz_clear(z);
+  }
+  Scratch(const Scratch&) = delete;
+  Scratch& operator=(const Scratch&) = delete;
 };
 
+// The exponent of x's last mantissa bit (x = M * 2^e with M a 53-bit integer); 0 gives INT_MAX.
+int low_exponent(double x) {
+  if (x == 0) return std::numeric_limits<int>::max();
+  int e = 0;
+  std::frexp(x, &e);
+  return e - 53;
+}
+
+// out = x / 2^low, an integer because low is at most x's low exponent.
+void scaled(mpz_t out, double x, int low) {
+  if (x == 0) return mpz_set_ui(out, 0);
+  int e = 0;
+  const double m = std::frexp(x, &e);
+  mpz_set_d(out, std::ldexp(m, 53));
+  mpz_mul_2exp(out, out, static_cast<mp_bitcnt_t>(e - 53 - low));
+}
+
 int exact_orientation(const Point& a, const Point& b, const Point& c) {
-  Exact ax, ay, bx, by, cx, cy, l, r;
-  mpq_set_d(ax.v, a.x), mpq_set_d(ay.v, a.y), mpq_set_d(bx.v, b.x), mpq_set_d(by.v, b.y);
-  mpq_set_d(cx.v, c.x), mpq_set_d(cy.v, c.y);
-  mpq_sub(bx.v, bx.v, ax.v), mpq_sub(by.v, by.v, ay.v);  // b - a
-  mpq_sub(cx.v, cx.v, ax.v), mpq_sub(cy.v, cy.v, ay.v);  // c - a
-  mpq_mul(l.v, bx.v, cy.v), mpq_mul(r.v, by.v, cx.v);
-  return mpq_cmp(l.v, r.v) > 0 ? 1 : mpq_cmp(l.v, r.v) < 0 ? -1 : 0;
+  thread_local Scratch s;
+  const double x[6] = {a.x, a.y, b.x, b.y, c.x, c.y};
+  int low = std::numeric_limits<int>::max();
+  for (double v : x) low = std::min(low, low_exponent(v));
+  if (low == std::numeric_limits<int>::max()) return 0;  // all six are zero
+  for (int k = 0; k < 6; ++k) scaled(s.v[k], x[k], low);
+  mpz_sub(s.v[2], s.v[2], s.v[0]), mpz_sub(s.v[3], s.v[3], s.v[1]);  // b - a
+  mpz_sub(s.v[4], s.v[4], s.v[0]), mpz_sub(s.v[5], s.v[5], s.v[1]);  // c - a
+  mpz_mul(s.v[6], s.v[2], s.v[5]), mpz_mul(s.v[7], s.v[3], s.v[4]);
+  const int cmp = mpz_cmp(s.v[6], s.v[7]);
+  return cmp > 0 ? 1 : cmp < 0 ? -1 : 0;
 }
 
 bool in_box(const Point& a, const Point& b, const Point& c) {
@@ -101,6 +129,15 @@ class EdgeGrid {
 // testing each against the earlier edges of its cells (each pair once).
 std::string touching_edges(const std::vector<Point>& poly) {
   const int n = static_cast<int>(poly.size());
+  auto touch = [&](int f, int e) {
+    return "edge " + std::to_string(f) + " and edge " + std::to_string(e) + " touch or cross";
+  };
+  if (n <= 16) {  // every pair: cheaper than the grid's allocations (the C-space's pieces)
+    for (int e = 2; e < n; ++e)
+      for (int f = e == n - 1 ? 1 : 0; f + 1 < e; ++f)
+        if (segments_touch(poly[f], poly[f + 1], poly[e], poly[(e + 1) % n])) return touch(f, e);
+    return "";
+  }
   EdgeGrid grid(poly);
   std::vector<int> tested_with(poly.size(), -1);
   for (int e = 0; e < n; ++e) {
@@ -116,8 +153,7 @@ std::string touching_edges(const std::vector<Point>& poly) {
       }
       occupants.push_back(e);
     });
-    if (other >= 0)
-      return "edge " + std::to_string(other) + " and edge " + std::to_string(e) + " touch or cross";
+    if (other >= 0) return touch(other, e);
   }
   return "";
 }

@@ -77,9 +77,9 @@ TEST(Polygon, OrientationIsExactOnNearlyCollinearTriples) {
 
 TEST(Polygon, SimplicityAgreesWithBruteForceOnRandomAndDegenerateRings) {
   std::mt19937_64 rng(7);
-  int simple = 0, not_simple = 0;
+  int simple = 0, not_simple = 0, large = 0;  // large: past the pairwise test, in the grid
   for (int k = 0; k < 3000; ++k) {
-    const int n = 3 + static_cast<int>(rng() % 9);
+    const int n = 3 + static_cast<int>(rng() % (k % 8 < 4 ? 9 : 40));
     std::vector<Point> p;
     const int kind = k % 4;
     for (int i = 0; i < n; ++i) {
@@ -104,6 +104,7 @@ TEST(Polygon, SimplicityAgreesWithBruteForceOnRandomAndDegenerateRings) {
     const bool want = brute_force_simple(p);
     ASSERT_EQ(polygon_simplicity_problem(p).empty(), want) << "ring " << k;
     (want ? simple : not_simple)++;
+    large += want && p.size() > 16;
     if (want) {
       std::vector<Point> r(p.rbegin(), p.rend());
       EXPECT_NE(is_counter_clockwise(p), is_counter_clockwise(r)) << k;
@@ -111,6 +112,7 @@ TEST(Polygon, SimplicityAgreesWithBruteForceOnRandomAndDegenerateRings) {
   }
   EXPECT_GT(simple, 500);
   EXPECT_GT(not_simple, 500);
+  EXPECT_GT(large, 300);
 }
 
 TEST(Polygon, AHugeSelfCrossingRingIsNamedQuickly) {
