@@ -8,6 +8,7 @@ function(nanoplan_test source)
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # support/: oracles
   target_compile_definitions(${name} PRIVATE
     NANOPLAN_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     NANOPLAN_SHARED_SCENES="${PROJECT_SOURCE_DIR}/../shared/scenes"
@@ -30,7 +31,7 @@ nanoplan_test(sequencing/precedence_test.cpp nanoplan::sequencing)
 nanoplan_test(sequencing/improve_test.cpp nanoplan::sequencing)
 nanoplan_test(io/json_test.cpp nanoplan::io)
 nanoplan_test(io/tables_test.cpp nanoplan::io)
-nanoplan_test(verify/verify_test.cpp nanoplan::verify)
+nanoplan_test(verify/verify_test.cpp nanoplan::verify PkgConfig::GMPXX)
 set(planner_tools nanoplan::planner nanoplan::scenes nanoplan::io nanoplan::verify)
 nanoplan_test(planner/planner_test.cpp ${planner_tools})
 nanoplan_test(planner/plan_digest_test.cpp ${planner_tools})

@@ -3,8 +3,8 @@
 // builds them: offset edges a few ulps either side of the clearance, endpoints projecting onto
 // the obstacle's vertices, points, crossings, tiny and huge magnitudes.
 #include "cspace_impl.hpp"
+#include "support/exact_distance.hpp"
 
-#include <gmpxx.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,38 +15,11 @@ using nanoplan::geometry::keeps_clearance;
 
 namespace {
 
-struct Q {
-  mpq_class x, y;
-};
-Q q(const Point& p) {
-  return {mpq_class(p.x), mpq_class(p.y)};
-}
-mpq_class sqdist_point_segment(const Q& o, const Q& a, const Q& b) {
-  const mpq_class dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;
-  mpq_class t = len2 == 0 ? mpq_class(0) : ((o.x - a.x) * dx + (o.y - a.y) * dy) / len2;
-  if (t < 0) t = 0;
-  if (t > 1) t = 1;
-  const mpq_class ex = a.x + t * dx - o.x, ey = a.y + t * dy - o.y;
-  return ex * ex + ey * ey;
-}
-int side(const Q& a, const Q& b, const Q& c) {
-  return sgn((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x));
-}
-bool on_segment(const Q& a, const Q& b, const Q& c) {
-  return side(a, b, c) == 0 && std::min(a.x, b.x) <= c.x && c.x <= std::max(a.x, b.x) &&
-         std::min(a.y, b.y) <= c.y && c.y <= std::max(a.y, b.y);
-}
-// The brute force: the segments meet, or the least endpoint-to-segment distance, against c².
+using namespace nanoplan::test;
+
 bool apart_by_brute_force(const Point& a, const Point& b, const Point& p, const Point& r,
                           double c) {
-  const Q A = q(a), B = q(b), P = q(p), R = q(r);
-  const bool cross = side(A, B, P) * side(A, B, R) < 0 && side(P, R, A) * side(P, R, B) < 0;
-  if (cross || on_segment(A, B, P) || on_segment(A, B, R) || on_segment(P, R, A) ||
-      on_segment(P, R, B))
-    return false;
-  const mpq_class d2 = std::min({sqdist_point_segment(A, P, R), sqdist_point_segment(B, P, R),
-                                 sqdist_point_segment(P, A, B), sqdist_point_segment(R, A, B)});
-  return d2 >= mpq_class(c) * mpq_class(c);
+  return sqdist_segments(exact(a), exact(b), exact(p), exact(r)) >= mpq_class(c) * mpq_class(c);
 }
 
 Point nudge(Point p, int ulps) {

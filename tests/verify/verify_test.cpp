@@ -1,10 +1,13 @@
 // The verifier on hand-made plans: one valid plan, one plan per broken rule (asserting the
 // violation it reports), and the valid cases that only look close.
+#include "support/exact_distance.hpp"
+
 #include <nanoplan/verify/verify.hpp>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 using namespace nanoplan;
 
@@ -277,4 +280,68 @@ TEST(Verify, MarksSayWhereEachViolationLies) {
   const auto* cost = find("cost.total is");
   ASSERT_TRUE(cost) << all(r);
   EXPECT_EQ(cost->place, ViolationPlace::Plan);
+}
+
+// Rule 2 against a rational brute force, on one-segment plans past points, segments and
+// star-shaped polygons: segments offset from an edge by the clearance give or take a few ulps,
+// tangent to the clearance circle of a vertex, or anywhere (crossing, inside, far), at scales
+// from 2^-40 to 2^40 and translated by large dyadic offsets. The double filter may only skip
+// what GMP would also find clear.
+TEST(Verify, ClearanceAgreesWithExactDistancesNearTheBoundary) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int violating = 0, clear = 0;
+  auto nudge = [&](Point p) {
+    const int ulps = static_cast<int>(rng() % 9) - 4;
+    for (int k = 0; k < std::abs(ulps); ++k)
+      p = {std::nextafter(p.x, ulps > 0 ? 1e300 : -1e300), p.y};
+    return p;
+  };
+  for (int k = 0; k < 6000; ++k) {
+    const double scale = std::ldexp(1.0, static_cast<int>(rng() % 81) - 40);
+    const Point shift{std::ldexp(double(rng() % 64), static_cast<int>(rng() % 40) - 20),
+                      std::ldexp(double(rng() % 64), static_cast<int>(rng() % 40) - 20)};
+    const int n = static_cast<int>(rng() % 8) + 1;
+    std::vector<Point> poly;
+    for (int i = 0; i < n; ++i) {  // star-shaped around the shift: simple, counter-clockwise
+      const double angle = 2 * 3.14159265358979 * (i + 0.5 + 0.4 * u(rng)) / n;
+      const double radius = scale * (0.5 + 0.5 * std::fabs(u(rng)));
+      poly.push_back({shift.x + radius * std::cos(angle), shift.y + radius * std::sin(angle)});
+    }
+    const double c = scale * (0.05 + 0.45 * std::fabs(u(rng)));
+    const Point& p = poly[rng() % poly.size()];
+    const Point& r = poly[(&p - poly.data() + 1) % poly.size()];
+    Point a, b;
+    const double len = std::hypot(r.x - p.x, r.y - p.y);
+    if (k % 3 == 0 && len > 0) {  // the edge pr offset by the clearance, either side
+      const double side = rng() % 2 ? 1 : -1;
+      const double nx = side * (r.y - p.y) / len, ny = -side * (r.x - p.x) / len;
+      a = nudge({p.x + c * nx, p.y + c * ny}), b = nudge({r.x + c * nx, r.y + c * ny});
+    } else if (k % 3 == 1) {  // tangent to the clearance circle of the vertex p
+      const double t = 3.14159265358979 * u(rng);
+      const Point touch = nudge({p.x + c * std::cos(t), p.y + c * std::sin(t)});
+      const double reach = scale * (0.1 + std::fabs(u(rng)));
+      a = {touch.x - reach * std::sin(t), touch.y + reach * std::cos(t)};
+      b = {touch.x + reach * std::sin(t), touch.y - reach * std::cos(t)};
+    } else {  // anywhere near the obstacle
+      a = {shift.x + 2 * scale * u(rng), shift.y + 2 * scale * u(rng)};
+      b = {shift.x + 2 * scale * u(rng), shift.y + 2 * scale * u(rng)};
+    }
+    if (a == b) continue;
+    Scene s;
+    s.object_radius = scale / 8;
+    s.objects = {{"o", a, "default"}};
+    s.destinations = {{"d", b, "default"}};
+    s.obstacles = {{"w", c, poly}};
+    const auto report = verify::verify_plan(s, plan_of(s, {step("o", "d", {a, b})}));
+    const bool want_violation =
+        test::sqdist_segment_obstacle(a, b, poly) < mpq_class(c) * mpq_class(c);
+    ASSERT_EQ(report.valid, !want_violation) << k << "\n" << all(report);
+    if (want_violation) {
+      EXPECT_TRUE(reports(report, "comes within")) << k << all(report);
+    }
+    (want_violation ? violating : clear)++;
+  }
+  EXPECT_GT(violating, 1500);
+  EXPECT_GT(clear, 1500);
 }

@@ -158,6 +158,51 @@ double dist_point_segment_d(const Point& o, const Point& a, const Point& b) {
   return std::hypot(o.x - (a.x + t * dx), o.y - (a.y + t * dy));
 }
 
+// The sign of the orientation determinant of (a, b, c) where doubles prove it (Shewchuk's error
+// bound for the rounded determinant), 0 where they cannot (then GMP decides). The verifier keeps
+// its own copy of this filter: it shares no geometry code with the planner.
+int certain_orientation(const Point& a, const Point& b, const Point& c) {
+  const double l = (b.x - a.x) * (c.y - a.y), r = (b.y - a.y) * (c.x - a.x), det = l - r;
+  const double sum = std::fabs(l) + std::fabs(r);
+  if (sum < 1e-280) return 0;  // near underflow the bound fails
+  const double bound = 3.3306690738754716e-16 * sum;
+  return det > bound ? 1 : -det > bound ? -1 : 0;
+}
+
+// Rule 2's double filter: true when the segment ab certainly keeps more than `gap` from every
+// edge of the obstacle and certainly starts outside it (so, meeting no edge, it stays outside).
+// Each fact is taken only where the error bound proves it: edges that certainly do not cross ab,
+// distances in doubles that clear the gap by far more than their rounding (1e-7 of the
+// magnitudes), the crossing parity from certain orientations. Anything less goes to GMP.
+bool clearly_clear(const Point& a, const Point& b, const std::vector<Point>& poly, double gap) {
+  const size_t n = poly.size();
+  auto apart = [&](const Point& p, const Point& q) {
+    const double mag =
+        std::max({std::fabs(a.x), std::fabs(a.y), std::fabs(b.x), std::fabs(b.y), std::fabs(p.x),
+                  std::fabs(p.y), std::fabs(q.x), std::fabs(q.y), gap, 1e-300});
+    const double d = std::min({dist_point_segment_d(a, p, q), dist_point_segment_d(b, p, q),
+                               dist_point_segment_d(p, a, b), dist_point_segment_d(q, a, b)});
+    return d - gap > 1e-7 * mag;
+  };
+  auto disjoint = [&](const Point& p, const Point& q) {
+    const int o1 = certain_orientation(a, b, p), o2 = certain_orientation(a, b, q);
+    const int o3 = certain_orientation(p, q, a), o4 = certain_orientation(p, q, b);
+    return (o1 != 0 && o1 == o2) || (o3 != 0 && o3 == o4);
+  };
+  if (n == 1) return apart(poly[0], poly[0]);
+  bool inside = false;
+  for (size_t e = 0; e < (n == 2 ? 1 : n); ++e) {
+    const Point &p = poly[e], &q = poly[(e + 1) % n];
+    if (!disjoint(p, q) || !apart(p, q)) return false;
+    if (n >= 3 && (p.y > a.y) != (q.y > a.y)) {  // the ray from a to +x: a left of the upward edge
+      const int side = p.y < q.y ? certain_orientation(p, q, a) : certain_orientation(q, p, a);
+      if (side == 0) return false;
+      if (side > 0) inside = !inside;
+    }
+  }
+  return !inside;
+}
+
 // Certified sums of Euclidean lengths. Each length is the square root of an exact rational
 // (the squared differences of double coordinates); MPFR rounds every root and every addition down
 // for the lower bound and up for the upper one, so the true sum lies in [lo, hi].
@@ -376,8 +421,10 @@ class Replay {
                     {ViolationPlace::Segment, 0, a, b, ob.o->id});
         continue;
       }
+      // Within a tolerance as large as the clearance nothing is too close; far edges need no GMP.
+      if (!(c > tol_) || clearly_clear(a, b, ob.o->polygon, c)) continue;
       const mpq_class d2 = sqdist_to_obstacle(qa, qb, ob.poly);
-      const mpq_class limit = c > tol_ ? mpq_class(c) - tol_q_ : mpq_class(0);
+      const mpq_class limit = mpq_class(c) - tol_q_;
       if (d2 < limit * limit)
         violation(head + ": segment " + std::to_string(k) + " comes within " +
                       fmt(std::sqrt(approx(d2))) + " of obstacle " + ob.o->id + " (clearance " +
