@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -178,16 +179,40 @@ std::vector<Point> rounded_ring(const EPolygon& poly, double margin) {
   return out;
 }
 
-// Adds a piece of the union (an edge's rectangle, a corner's fan) when it has an area. CGAL's
-// join needs simple pieces; a piece that rounding made self-crossing (offsets far below the
-// coordinates' resolution) sends the construction to its fallback.
-void add_piece(std::vector<EPolygon>& pieces, std::vector<Point> pts) {
+// A piece of the union (an edge's rectangle, a corner's fan) without repeated vertices, or
+// nothing when it has no area. CGAL's join needs simple pieces; a piece that rounding made
+// self-crossing (offsets far below the coordinates' resolution) sends the construction to its
+// fallback.
+std::optional<std::vector<Point>> piece(std::vector<Point> pts) {
   pts = drop_repeated_vertices(pts);
   bool flat = true;
   for (size_t i = 2; i < pts.size() && flat; ++i) flat = orient(pts[0], pts[1], pts[i]) == 0;
-  if (pts.size() < 3 || flat) return;  // no area: nothing to add
+  if (pts.size() < 3 || flat) return std::nullopt;  // no area: nothing to add
   if (!polygon_simplicity_problem(pts).empty()) throw RoundingFailed{};
-  pieces.push_back(make_polygon(pts));
+  return pts;
+}
+
+// Adds the corner's fan and the next edge's rectangle, as one piece where that is exactly
+// simple: the join then has one overlapping side fewer to decide exactly. They share the side
+// from the vertex v to q_out; when every other vertex of the fan lies strictly right of it and
+// every other vertex of the rectangle strictly left, they meet in that side only.
+void add_fan_and_rectangle(std::vector<EPolygon>& pieces, const std::vector<Point>& fan_points,
+                           const std::vector<Point>& rectangle_points) {
+  const auto fan = piece(fan_points), rectangle = piece(rectangle_points);
+  if (fan && rectangle && rectangle->size() == 4 && fan->size() >= 3) {
+    const Point &v = rectangle->at(0), &q_out = rectangle->at(1);
+    bool apart = fan->front() == v && fan->back() == q_out &&
+                 orient(v, q_out, (*rectangle)[2]) > 0 && orient(v, q_out, (*rectangle)[3]) > 0;
+    for (size_t k = 1; apart && k + 1 < fan->size(); ++k) apart = orient(v, q_out, (*fan)[k]) < 0;
+    if (apart) {
+      std::vector<Point> merged = *fan;
+      merged.push_back((*rectangle)[2]), merged.push_back((*rectangle)[3]);
+      pieces.push_back(make_polygon(merged));
+      return;
+    }
+  }
+  if (fan) pieces.push_back(make_polygon(*fan));
+  if (rectangle) pieces.push_back(make_polygon(*rectangle));
 }
 
 std::vector<Region> union_region(const std::vector<Point>& poly, double c, double max_arc,
@@ -198,13 +223,15 @@ std::vector<Region> union_region(const std::vector<Point>& poly, double c, doubl
   pieces.push_back(make_polygon(poly));
   for (size_t i = 0; i < m; ++i) {
     size_t j = (i + 1) % m;
-    add_piece(pieces, {poly[i], ks[i].q_out, ks[j].q_in, poly[j]});
-    if (ks[i].turn_sign > 0) {
-      std::vector<Point> fan{poly[i], ks[i].q_in};
-      corner_fan(poly[i], ks[i].a_in, ks[i].turn, c, max_arc, margin, fan);
-      push_unique(fan, ks[i].q_out);
-      add_piece(pieces, fan);
+    const std::vector<Point> rectangle{poly[i], ks[i].q_out, ks[j].q_in, poly[j]};
+    if (ks[i].turn_sign <= 0) {
+      if (auto r = piece(rectangle)) pieces.push_back(make_polygon(*r));
+      continue;
     }
+    std::vector<Point> fan{poly[i], ks[i].q_in};
+    corner_fan(poly[i], ks[i].a_in, ks[i].turn, c, max_arc, margin, fan);
+    push_unique(fan, ks[i].q_out);
+    add_fan_and_rectangle(pieces, fan, rectangle);
   }
   CGAL::Polygon_set_2<EK> set;
   set.join(pieces.begin(), pieces.end());
