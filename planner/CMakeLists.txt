@@ -6,6 +6,7 @@ nanoplan_library(planner SOURCES
   src/direct_assignment.cpp
   src/detours.cpp
   src/repair.cpp
+  src/reroute.cpp
   src/precedence.cpp
   src/cycles.cpp
   src/sequence.cpp

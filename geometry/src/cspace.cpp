@@ -498,6 +498,22 @@ CSpace CSpace::with_extra_obstacles(const std::vector<ObstacleShape>& given) con
   return CSpace(std::move(m));
 }
 
+CSpace CSpace::restricted_to(const Box& window) const {
+  auto m = std::make_unique<Impl>();
+  m->workspace = impl_->workspace;
+  m->max_arc = impl_->max_arc;
+  m->magnitude = impl_->magnitude;
+  m->obstacle_count = impl_->obstacle_count;
+  for (size_t i = 0; i < impl_->regions.size(); ++i) {
+    const Box& b = impl_->region_box[i];
+    if (b.min.x <= window.max.x && window.min.x <= b.max.x && b.min.y <= window.max.y &&
+        window.min.y <= b.max.y)
+      m->regions.push_back(impl_->regions[i]);
+  }
+  m->build_index();
+  return CSpace(std::move(m));
+}
+
 namespace {
 EK::FT squared_distance_to_path(const EPoint& o, const Polyline& path) {
   if (path.size() == 1) return CGAL::squared_distance(o, ep(path[0]));

@@ -1,7 +1,8 @@
 #include "repair.hpp"
 
-#include "resting_index.hpp"
+#include "reroute.hpp"
 
+#include <algorithm>
 #include <map>
 #include <memory>
 
@@ -16,32 +17,17 @@ std::vector<char> moved_objects(const Scene& s, const std::vector<MatchedPush>& 
   return moved;
 }
 
-// The C-space with every never-moved object as a disc of its interference distance, and its
-// path finder, built once per pushed type and round (a mesh costs far more than one search).
-struct Around {
-  geometry::CSpace space;
-  geometry::VisibilityGraph graph;
-  explicit Around(geometry::CSpace cs) : space(std::move(cs)), graph(space) {}
-};
-
-// A path around the never-moved objects, or none when the search finds none or its path still
-// disturbs one of them.
-std::optional<Polyline> reroute(Context& ctx, const MatchedPush& p, const RestingObjects& resting,
-                                const Around& around) {
-  const Scene& s = ctx.scene();
-  auto found =
-      around.graph.shortest_paths(s.destinations[p.destination].at, {s.objects[p.object].at}, 1);
-  if (!found[0] || resting.disturbed_by(p.object, found[0]->path)) return std::nullopt;
-  return found[0]->path;
-}
-
 // The C-spaces around the resting objects, per pushed type, and which objects moved when they
 // were built: a round whose moved objects are the same reuses them (often every round after the
 // first, when re-assignment only trades destinations among the objects already moving).
 struct AroundCache {
   std::vector<char> moved;
   std::map<std::string, std::unique_ptr<Around>> by_type;
+  int local_reroutes = 0;  // in all rounds: past a few, one full C-space costs less
 };
+
+// Local C-spaces cost a fraction of the full one each; past this many, the full one is cheaper.
+constexpr int kLocalReroutes = 8;
 
 // One round: pushes that disturb a never-moved object are rerouted around it or banned.
 bool repair_round(Context& ctx, std::vector<TypeProblem>& problems, int round, AroundCache& cache) {
@@ -52,6 +38,7 @@ bool repair_round(Context& ctx, std::vector<TypeProblem>& problems, int round, A
   const bool may_reroute = round < ctx.options().repair_rounds &&
                            ctx.options().path_finder == PathFinderKind::Visibility;
   if (cache.moved != moved) cache.by_type.clear(), cache.moved = moved;
+  const size_t resting_count = static_cast<size_t>(std::count(moved.begin(), moved.end(), 0));
   auto& around = cache.by_type;
   bool changed = false;
   for (const MatchedPush& p : pushes) {
@@ -63,14 +50,19 @@ bool repair_round(Context& ctx, std::vector<TypeProblem>& problems, int round, A
     if (may_reroute) {
       const std::string& type = s.objects[p.object].type;
       auto& space = around[type];
-      if (!space) {
-        std::vector<geometry::ObstacleShape> discs;
-        for (size_t i = 0; i < s.objects.size(); ++i)
-          if (!moved[i])
-            discs.push_back({{s.objects[i].at}, ctx.interference(type, s.objects[i].type)});
-        space = std::make_unique<Around>(ctx.cspace().with_extra_obstacles(discs));
+      LocalReroute local;
+      if (!space && cache.local_reroutes < kLocalReroutes) {
+        ++cache.local_reroutes;
+        local = reroute_locally(ctx, p, resting, moved, resting_count);
       }
-      path = reroute(ctx, p, resting, *space);
+      if (local.decided) {
+        path = local.path;
+      } else {
+        if (!space)
+          space = std::make_unique<Around>(
+              ctx.cspace().with_extra_obstacles(resting_discs(ctx, moved, type)));
+        path = reroute(ctx, p, resting, *space);
+      }
     }
     if (!path) {
       tp.graph.ban(c, p.row);

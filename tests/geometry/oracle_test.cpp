@@ -46,6 +46,38 @@ TEST(Oracle, IndexedQueryAgreesWithBruteForceOnRandomSegments) {
   EXPECT_LT(blocked, 95000);
 }
 
+// A C-space cut to a window answers like the whole one for segments inside the window (the
+// planner's local reroutes rely on it), never blocks what the whole one lets through, and holds
+// fewer regions than the whole one.
+TEST(Oracle, RestrictedCSpaceAgreesInsideItsWindow) {
+  Scene s = scene("uniform", 40, 30, 7);
+  CSpace cs(obstacle_shapes(s), default_cspace_options());
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(-50, 900), side(20, 300);
+  int inside_blocked = 0, outside_differs = 0;
+  for (int w = 0; w < 40; ++w) {
+    const Point lo{u(rng), u(rng)};
+    const Box window{lo, {lo.x + side(rng), lo.y + side(rng)}};
+    const CSpace near = cs.restricted_to(window);
+    EXPECT_LT(near.regions().size(), cs.regions().size());
+    std::uniform_real_distribution<double> in_x(window.min.x, window.max.x),
+        in_y(window.min.y, window.max.y);
+    for (int i = 0; i < 2000; ++i) {
+      const Point p{in_x(rng), in_y(rng)}, q{in_x(rng), in_y(rng)};
+      const bool safe = cs.segment_is_safe(p, q);
+      ASSERT_EQ(near.segment_is_safe(p, q), safe) << w << " " << i;
+      ASSERT_EQ(near.point_is_free(p), cs.point_is_free(p)) << w << " " << i;
+      inside_blocked += !safe;
+      const Point far{u(rng), u(rng)};
+      const bool whole = cs.segment_is_safe(p, far), cut = near.segment_is_safe(p, far);
+      ASSERT_TRUE(cut || !whole) << w << " " << i;
+      outside_differs += cut != whole;
+    }
+  }
+  EXPECT_GT(inside_blocked, 5000);
+  EXPECT_GT(outside_differs, 1000);
+}
+
 TEST(Oracle, IndexedQueryAgreesWithBruteForceOnAdversarialSegments) {
   // Endpoints on region vertices, on region edges, and on the lines through them.
   Scene s = scene("uniform", 20, 25, 3);

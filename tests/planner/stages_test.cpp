@@ -5,6 +5,7 @@
 #include "context.hpp"
 #include "eligibility.hpp"
 #include "precedence.hpp"
+#include "reroute.hpp"
 
 #include <nanoplan/matching/hungarian.hpp>
 #include <nanoplan/scenes/generate.hpp>
@@ -123,4 +124,52 @@ TEST(Stages, IncrementalRebuildEqualsAFullBuildAfterExchangesAndReroutes) {
     }
   EXPECT_GE(compared, 60);
   EXPECT_GE(with_arcs, 30);
+}
+
+// The local reroute (a C-space cut to the push's surroundings) against the reroute over every
+// resting object, its oracle: when it decides, the same verdict and a path as short.
+TEST(Stages, LocalRerouteAgreesWithTheRerouteAroundEveryRestingObject) {
+  std::mt19937_64 rng(5);
+  int decided = 0, found = 0, none = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const Scene s = generated("discs", 400, seed, 0.3);
+    const PlannerOptions o;
+    Progress quiet({});
+    Context ctx(s, o, quiet);
+    std::vector<char> moved(s.objects.size());
+    for (char& m : moved) m = static_cast<char>(rng() % 3 == 0);
+    const RestingObjects resting(ctx, moved);
+    const size_t resting_count = static_cast<size_t>(std::count(moved.begin(), moved.end(), 0));
+    const Around all(ctx.cspace().with_extra_obstacles(
+        resting_discs(ctx, moved, s.objects.front().type)));
+    for (int k = 0; k < 40; ++k) {
+      MatchedPush p;
+      do p.object = static_cast<int>(rng() % s.objects.size());
+      while (!moved[static_cast<size_t>(p.object)]);
+      // One of the destinations nearest to the object: a local window, as in a replan.
+      std::vector<std::pair<double, int>> near;
+      for (size_t d = 0; d < s.destinations.size(); ++d) {
+        const Point &a = s.objects[static_cast<size_t>(p.object)].at, &b = s.destinations[d].at;
+        near.push_back({std::hypot(a.x - b.x, a.y - b.y), static_cast<int>(d)});
+      }
+      std::partial_sort(near.begin(), near.begin() + 6, near.end());
+      p.destination = near[rng() % 6].second;
+      const LocalReroute local = reroute_locally(ctx, p, resting, moved, resting_count);
+      if (!local.decided) continue;
+      ++decided;
+      const auto global = reroute(ctx, p, resting, all);
+      ASSERT_EQ(local.path.has_value(), global.has_value()) << seed << " " << k;
+      if (!global) {
+        ++none;
+        continue;
+      }
+      ++found;
+      EXPECT_NEAR(path_length(*local.path), path_length(*global),
+                  1e-9 * path_length(*global)) << seed << " " << k;
+      EXPECT_TRUE(ctx.cspace().path_is_safe(*local.path));
+      EXPECT_FALSE(resting.disturbed_by(p.object, *local.path));
+    }
+  }
+  EXPECT_GT(found, 20) << decided << " decided, " << none << " without a path";
+  EXPECT_GT(none, 3) << decided << " decided, " << found << " with a path";
 }

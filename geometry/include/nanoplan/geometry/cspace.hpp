@@ -67,6 +67,11 @@ class CSpace {
   /// existing obstacles); the existing regions are reused, not rebuilt. \pre as the constructor's.
   CSpace with_extra_obstacles(const std::vector<ObstacleShape>& extra) const;
 
+  /// A copy holding only the regions whose bounding box meets the closed `window`: its free
+  /// space contains this one's, and a segment inside the window is safe in both or in neither.
+  /// Nothing is rebuilt but the index.
+  CSpace restricted_to(const Box& window) const;
+
   /// Number of region boundary edges (for statistics).
   std::size_t edge_count() const;
 

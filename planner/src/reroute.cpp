@@ -1,0 +1,75 @@
+// Reroutes around the objects at rest: in the C-space with all of them as discs, or in one cut
+// to a push's surroundings (see reroute.hpp).
+#include "reroute.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace nanoplan::pipeline {
+
+std::vector<geometry::ObstacleShape> resting_discs(const Context& ctx,
+                                                   const std::vector<char>& moved,
+                                                   const std::string& type, const Box* window) {
+  const Scene& s = ctx.scene();
+  size_t farthest = s.objects.size();
+  double reach = -1;
+  for (size_t i = 0; i < s.objects.size(); ++i) {
+    const double r = std::max(std::fabs(s.objects[i].at.x), std::fabs(s.objects[i].at.y));
+    if (!moved[i] && r > reach) farthest = i, reach = r;
+  }
+  std::vector<geometry::ObstacleShape> discs;
+  for (size_t i = 0; i < s.objects.size(); ++i) {
+    const Point& at = s.objects[i].at;
+    const bool inside = !window || i == farthest ||
+                        (at.x >= window->min.x && at.x <= window->max.x && at.y >= window->min.y &&
+                         at.y <= window->max.y);
+    if (!moved[i] && inside) discs.push_back({{at}, ctx.interference(type, s.objects[i].type)});
+  }
+  return discs;
+}
+
+std::optional<Polyline> reroute(Context& ctx, const MatchedPush& p, const RestingObjects& resting,
+                                const Around& around) {
+  const Scene& s = ctx.scene();
+  auto found =
+      around.graph.shortest_paths(s.destinations[p.destination].at, {s.objects[p.object].at}, 1);
+  if (!found[0] || resting.disturbed_by(p.object, found[0]->path)) return std::nullopt;
+  return found[0]->path;
+}
+
+// The reroute in a C-space holding only what lies near the push: the regions whose box meets a
+// window and the resting discs whose region could. A path no longer than L between the push's
+// ends stays within L / 2 of their midpoint; the window reaches that far and a disc's largest
+// extent (twice its radius) farther. So when the path found is no longer than the L its window
+// was built for, it meets nothing left out, and (the local free space holding the whole one) it
+// is as short as the search over everything would find; no path in the local space means none
+// at all. Whatever was left out, the path is checked exactly against the whole C-space and every
+// resting object. Windows grow twice at most; one that would hold half the discs is left to the
+// full C-space, which is built once a round and type.
+LocalReroute reroute_locally(Context& ctx, const MatchedPush& p, const RestingObjects& resting,
+                             const std::vector<char>& moved, size_t all_discs) {
+  const Scene& s = ctx.scene();
+  const Point from = s.objects[p.object].at, to = s.destinations[p.destination].at;
+  const Point mid{(from.x + to.x) / 2, (from.y + to.y) / 2};
+  // A disc's region reaches at most twice its radius from its centre (a triangle at the coarsest
+  // arc bound), so the window reaches that much farther.
+  const double slack = 4 * max_interference_distance(s);
+  double reach = 2 * std::hypot(to.x - from.x, to.y - from.y) + slack;
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    const double half = (reach + slack) / 2 * (1 + 1e-9);
+    const Box window{{mid.x - half, mid.y - half}, {mid.x + half, mid.y + half}};
+    const auto discs = resting_discs(ctx, moved, s.objects[p.object].type, &window);
+    if (2 * discs.size() > all_discs) return {};
+    const Around local(ctx.cspace().restricted_to(window).with_extra_obstacles(discs));
+    auto found = local.graph.shortest_paths(to, {from}, 1);
+    if (!found[0]) return {true, std::nullopt};
+    if (found[0]->length <= reach && ctx.cspace().path_is_safe(found[0]->path)) {
+      if (resting.disturbed_by(p.object, found[0]->path)) return {true, std::nullopt};
+      return {true, found[0]->path};
+    }
+    reach = 1.25 * found[0]->length;
+  }
+  return {};
+}
+
+}  // namespace nanoplan::pipeline
