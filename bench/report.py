@@ -95,6 +95,12 @@ lines += table_section(
     "bench/compare_order.py: the same pushes ordered both ways (travel ratio), the gap of "
     "each to the plan's `travel_lower_bound`, and the improver's time (`stats.order_ms`) "
     "against the rest of planning.", "order.md")
+lines += table_section(
+    "Re-planning after a failed push",
+    "bench/replan.py: the reference scene with 900 of its 1,000 pushes applied and 10 % of the "
+    "particles displaced by one to three radii (the rest within the tolerance): the whole "
+    "`nanoplan replan` process and its `planning_ms` against planning the scene from scratch; "
+    "medians of five in one run.", "replan.md")
 # Sections whose script may not have run (no Python package, no chromium).
 optional_sections = [
     ("Python: the package's overhead over the C++ it calls",
