@@ -277,22 +277,36 @@ bool segments_meet(const Point& a, const Point& b, const Point& p, const Point& 
 // vertices project onto the obstacle's vertices by construction, so the projection's side is
 // as uncertain in interval arithmetic as it can be, while every other comparison is clear.
 // NT is an interval type (comparisons are CGAL::Uncertain<bool>) or an exact one (bool).
+// Conjunction and disjunction in both logics: three-valued for intervals, plain for exact bools.
+CGAL::Uncertain<bool> both(CGAL::Uncertain<bool> x, CGAL::Uncertain<bool> y) {
+  return x & y;
+}
+CGAL::Uncertain<bool> either(CGAL::Uncertain<bool> x, CGAL::Uncertain<bool> y) {
+  return x | y;
+}
+bool both(bool x, bool y) {
+  return x && y;
+}
+bool either(bool x, bool y) {
+  return x || y;
+}
+
 template <class NT>
 auto point_keeps(const Point& p, const Point& a, const Point& b, const NT& c2) {
   const NT dx = NT(b.x) - NT(a.x), dy = NT(b.y) - NT(a.y);
   const NT ex = NT(p.x) - NT(a.x), ey = NT(p.y) - NT(a.y);
   const NT fx = NT(p.x) - NT(b.x), fy = NT(p.y) - NT(b.y);
   const NT along = dx * ex + dy * ey, length2 = dx * dx + dy * dy, cross = dx * ey - dy * ex;
-  return (ex * ex + ey * ey >= c2) & (fx * fx + fy * fy >= c2) &
-         ((cross * cross >= c2 * length2) | (along <= NT(0)) | (along >= length2));
+  return both(both(ex * ex + ey * ey >= c2, fx * fx + fy * fy >= c2),
+              either(cross * cross >= c2 * length2, either(along <= NT(0), along >= length2)));
 }
 
 // Are the closed segments ab and pq, which do not meet, at least sqrt(c2) apart? Then their
 // distance is the least of the four endpoint-to-segment distances.
 template <class NT>
 auto segments_keep(const Point& a, const Point& b, const Point& p, const Point& q, const NT& c2) {
-  return point_keeps(a, p, q, c2) & point_keeps(b, p, q, c2) & point_keeps(p, a, b, c2) &
-         point_keeps(q, a, b, c2);
+  return both(both(point_keeps(a, p, q, c2), point_keeps(b, p, q, c2)),
+              both(point_keeps(p, a, b, c2), point_keeps(q, a, b, c2)));
 }
 
 }  // namespace
