@@ -55,8 +55,31 @@ void close_ring(std::vector<Point>& ring) {
   while (ring.size() > 1 && ring.front() == ring.back()) ring.pop_back();
 }
 
-void corner_fan(const Point& v, double a_in, double turn, double c, double max_arc, double margin,
+// How a corner's arc becomes segments. Without a band: tangent segments spanning at most
+// max_arc each, so the region reaches c / cos(max_arc / 2) beyond the corner. With a band (the
+// margin option; c is then the clearance plus the band): chords of the circle of radius c, as few
+// as keep the clearance plus a quarter of the band from the corner, wherever those are no more
+// than max_arc would give (in a band too thin for that, the tangent segments stay).
+struct Arcs {
+  double max_arc = 0;  // radians
+  double band = 0;
+
+  // The angle one chord of the circle of radius c may span, or 0 where tangents are used.
+  double chord_step(double c) const {
+    if (!(band > 0)) return 0;
+    const double step = 2 * std::acos(std::min(1.0, (c - 0.75 * band) / c));
+    return step >= max_arc ? step : 0;
+  }
+};
+
+void corner_fan(const Point& v, double a_in, double turn, double c, const Arcs& arcs, double margin,
                 std::vector<Point>& out) {
+  if (const double step = arcs.chord_step(c)) {  // between q_in and q_out, on the circle
+    const int k = std::max(1, static_cast<int>(std::ceil(turn / step - 1e-12)));
+    for (int j = 1; j < k; ++j) push_unique(out, along(v, a_in + j * turn / k, c + margin));
+    return;
+  }
+  const double max_arc = arcs.max_arc;
   int k = std::max(1, static_cast<int>(std::ceil(turn / max_arc - 1e-12)));
   std::vector<double> tangents{a_in};
   for (int j = 1; j <= k; ++j) tangents.push_back(a_in + (j - 0.5) * turn / k);
@@ -95,22 +118,22 @@ std::vector<Corner> corners(const std::vector<Point>& poly, double c, double mar
 
 // Convex obstacles (points and segments included) need no Boolean operation: the offset chain
 // is itself the region.
-std::vector<Region> convex_region(const std::vector<Point>& poly, double c, double max_arc,
+std::vector<Region> convex_region(const std::vector<Point>& poly, double c, const Arcs& arcs,
                                   double margin) {
   Region r;
   if (poly.size() == 1) {
-    int k = std::max(3, static_cast<int>(std::ceil(2 * kPi / max_arc - 1e-12)));
-    double half = kPi / k;
-    for (int j = 0; j < k; ++j)
-      push_unique(r.outer, along(poly[0], 2 * half * j, c / std::cos(half) + margin));
+    const double step = arcs.chord_step(c);
+    const int k =
+        std::max(3, static_cast<int>(std::ceil(2 * kPi / (step ? step : arcs.max_arc) - 1e-12)));
+    const double half = kPi / k, radius = step ? c : c / std::cos(half);
+    for (int j = 0; j < k; ++j) push_unique(r.outer, along(poly[0], 2 * half * j, radius + margin));
     close_ring(r.outer);
     return {r};
   }
   auto ks = corners(poly, c, margin);
   for (size_t i = 0; i < poly.size(); ++i) {
     push_unique(r.outer, ks[i].q_in);
-    if (ks[i].turn_sign > 0)
-      corner_fan(poly[i], ks[i].a_in, ks[i].turn, c, max_arc, margin, r.outer);
+    if (ks[i].turn_sign > 0) corner_fan(poly[i], ks[i].a_in, ks[i].turn, c, arcs, margin, r.outer);
     push_unique(r.outer, ks[i].q_out);
   }
   close_ring(r.outer);
@@ -215,7 +238,7 @@ void add_fan_and_rectangle(std::vector<EPolygon>& pieces, const std::vector<Poin
   if (rectangle) pieces.push_back(make_polygon(*rectangle));
 }
 
-std::vector<Region> union_region(const std::vector<Point>& poly, double c, double max_arc,
+std::vector<Region> union_region(const std::vector<Point>& poly, double c, const Arcs& arcs,
                                  double margin) {
   const size_t m = poly.size();
   auto ks = corners(poly, c, margin);
@@ -229,7 +252,7 @@ std::vector<Region> union_region(const std::vector<Point>& poly, double c, doubl
       continue;
     }
     std::vector<Point> fan{poly[i], ks[i].q_in};
-    corner_fan(poly[i], ks[i].a_in, ks[i].turn, c, max_arc, margin, fan);
+    corner_fan(poly[i], ks[i].a_in, ks[i].turn, c, arcs, margin, fan);
     push_unique(fan, ks[i].q_out);
     add_fan_and_rectangle(pieces, fan, rectangle);
   }
@@ -396,11 +419,12 @@ std::vector<Point> convex_hull(std::vector<Point> pts) {
 // vertices. It contains the polygon's offset, so every path it allows is safe; it forbids the
 // polygon's notches too. Its margin grows until the certificate holds, which it does once the
 // margin dominates every rounding (the loop is bounded: the last margin is the clearance itself).
-std::vector<Region> fallback_regions(const ObstacleShape& o, double max_arc, double margin) {
+std::vector<Region> fallback_regions(const ObstacleShape& o, const Arcs& arcs, double margin) {
   const std::vector<Point> hull = convex_hull(o.polygon);
+  const double c = o.clearance + arcs.band;
   for (int attempt = 0; attempt < 40; ++attempt, margin *= 4) {
-    const double m = attempt == 39 ? std::max(margin, o.clearance) : margin;
-    std::vector<Region> regions = convex_region(hull, o.clearance, max_arc, m);
+    const double m = attempt == 39 ? std::max(margin, c) : margin;
+    std::vector<Region> regions = convex_region(hull, c, arcs, m);
     if (!certified(regions, o.polygon, o.clearance)) continue;
     for (Region& r : regions) r.hull = true;
     return regions;
@@ -413,10 +437,13 @@ std::vector<Region> fallback_regions(const ObstacleShape& o, double max_arc, dou
 }  // namespace
 
 namespace {
-std::vector<Region> obstacle_regions(const ObstacleShape& o, double max_arc, double magnitude,
+// The regions of one obstacle: its offset by the clearance plus the band, certified against the
+// clearance alone.
+std::vector<Region> obstacle_regions(const ObstacleShape& o, const Arcs& arcs, double magnitude,
                                      int index) {
   std::vector<Region> regions;
-  if (o.clearance == 0) {
+  const double c = o.clearance + arcs.band;
+  if (c == 0) {
     if (o.polygon.size() < 3)
       throw std::invalid_argument("clearance 0 needs a polygon of 3+ vertices");
     regions.push_back(Region{o.polygon, {}, -1});
@@ -424,19 +451,19 @@ std::vector<Region> obstacle_regions(const ObstacleShape& o, double max_arc, dou
     // The margin covers double rounding at the scene's magnitude, not at the clearance's: eight
     // ulps of it to start with, grown until the exact certificate holds, but never beyond the
     // contract's allowance of 1e-9 of the magnitude; past that, the convex-hull fallback.
-    const double first = (magnitude + o.clearance) * std::ldexp(1.0, -49);
-    const double allowance = 1e-9 * (magnitude + o.clearance);
+    const double first = (magnitude + c) * std::ldexp(1.0, -49);
+    const double allowance = 1e-9 * (magnitude + c);
     bool ok = false;
     for (double margin = first; margin <= allowance && !ok; margin *= 256) {
       try {
-        regions = is_convex(o.polygon) ? convex_region(o.polygon, o.clearance, max_arc, margin)
-                                       : union_region(o.polygon, o.clearance, max_arc, margin);
+        regions = is_convex(o.polygon) ? convex_region(o.polygon, c, arcs, margin)
+                                       : union_region(o.polygon, c, arcs, margin);
         ok = certified(regions, o.polygon, o.clearance);
       } catch (const RoundingFailed&) {
         ok = false;
       }
     }
-    if (!ok) regions = fallback_regions(o, max_arc, first);
+    if (!ok) regions = fallback_regions(o, arcs, first);
   }
   for (auto& r : regions) r.obstacle = index;
   return regions;
@@ -484,14 +511,17 @@ CSpace::CSpace(const std::vector<ObstacleShape>& given, const CSpaceOptions& opt
     : impl_(std::make_unique<Impl>()) {
   if (!(options.max_arc_angle_deg >= 0.1 && options.max_arc_angle_deg <= 180))
     throw std::invalid_argument("CSpace: max_arc_angle_deg must be in [0.1, 180]");
+  if (!(options.margin >= 0 && options.margin <= 1e15))
+    throw std::invalid_argument("CSpace: margin must be finite, >= 0 and at most 1e15");
   const std::vector<ObstacleShape> obstacles = checked_shapes(given);
   impl_->workspace = options.workspace;
   impl_->max_arc = options.max_arc_angle_deg * kPi / 180.0;
+  impl_->band = options.margin;
   impl_->magnitude = max_coordinate(obstacles, 0);
   impl_->obstacle_count = static_cast<int>(obstacles.size());
   for (size_t i = 0; i < obstacles.size(); ++i)
-    for (auto& r :
-         obstacle_regions(obstacles[i], impl_->max_arc, impl_->magnitude, static_cast<int>(i)))
+    for (auto& r : obstacle_regions(obstacles[i], Arcs{impl_->max_arc, impl_->band},
+                                    impl_->magnitude, static_cast<int>(i)))
       impl_->regions.push_back(std::move(r));
   impl_->build_index();
 }
@@ -501,11 +531,12 @@ CSpace CSpace::with_extra_obstacles(const std::vector<ObstacleShape>& given) con
   auto m = std::make_unique<Impl>();
   m->workspace = impl_->workspace;
   m->max_arc = impl_->max_arc;
+  m->band = impl_->band;
   m->magnitude = max_coordinate(extra, impl_->magnitude);
   m->regions = impl_->regions;
   m->obstacle_count = impl_->obstacle_count + static_cast<int>(extra.size());
   for (size_t i = 0; i < extra.size(); ++i)
-    for (auto& r : obstacle_regions(extra[i], m->max_arc, m->magnitude,
+    for (auto& r : obstacle_regions(extra[i], Arcs{m->max_arc, m->band}, m->magnitude,
                                     impl_->obstacle_count + static_cast<int>(i)))
       m->regions.push_back(std::move(r));
   m->build_index();
@@ -516,6 +547,7 @@ CSpace CSpace::restricted_to(const Box& window) const {
   auto m = std::make_unique<Impl>();
   m->workspace = impl_->workspace;
   m->max_arc = impl_->max_arc;
+  m->band = impl_->band;
   m->magnitude = impl_->magnitude;
   m->obstacle_count = impl_->obstacle_count;
   for (size_t i = 0; i < impl_->regions.size(); ++i) {

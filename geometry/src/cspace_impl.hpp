@@ -28,6 +28,7 @@ struct CSpace::Impl {
   std::vector<Region> regions;
   std::optional<Box> workspace;
   double max_arc = 0;    // radians
+  double band = 0;       // CSpaceOptions::margin
   double magnitude = 0;  // largest obstacle coordinate, for the rounding margin
   int obstacle_count = 0;
 

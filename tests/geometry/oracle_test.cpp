@@ -1,5 +1,7 @@
 // Differential tests: the indexed query against brute force, the reduced visibility graph
 // against the naive all-pairs graph, and answers unchanged by translation and rotation.
+#include "support/exact_distance.hpp"
+
 #include <nanoplan/geometry/cspace.hpp>
 #include <nanoplan/geometry/paths.hpp>
 #include <nanoplan/scenes/degenerate.hpp>
@@ -8,6 +10,7 @@
 #include <gmpxx.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdio>
 
 #include <random>
@@ -357,4 +360,68 @@ TEST(Oracle, EveryRegionContainsTheExactOffsetAndStaysWithinTheArcBound) {
   EXPECT_LT(hulls, obstacles / 10);  // the fallback stays the exception
   std::printf("%d obstacles (%d hull fallbacks), %d inner, %d outer points, %d vertices\n",
               obstacles, hulls, inner, outer, vertices);
+}
+
+// The margin option's regions: still certified against the clearance (no point closer is free,
+// no edge inside it), reaching the margin beyond it (every edge at least clearance + margin/4
+// away, up to rounding), within the band's bound (points beyond clearance + margin, or the
+// tangent bound where the band is too thin for chords, are free), and with fewer vertices than
+// the plain offset.
+TEST(Oracle, MarginRegionsKeepTheClearanceAndStayInTheirBand) {
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> unit(0, 1);
+  int inner = 0, outer = 0, vertices = 0, hulls = 0;
+  size_t plain_vertices = 0, band_vertices = 0;
+  const std::uint64_t seeds = 60;
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+    const Scene s = degenerate_scene(seed);
+    for (const Obstacle& o : s.obstacles) {
+      if (!(o.clearance > 1e-200)) continue;
+      double mag = 0;
+      for (const Point& v : o.polygon) mag = std::max({mag, std::fabs(v.x), std::fabs(v.y)});
+      const double m = o.clearance * std::array<double, 4>{0.01, 0.2, 0.5, 3}[seed % 4];
+      CSpaceOptions co;
+      const CSpace plain({{o.polygon, o.clearance}}, co);
+      co.margin = m;
+      const CSpace cs({{o.polygon, o.clearance}}, co);
+      bool hull = false;
+      for (const Region& r : cs.regions()) hull = hull || r.hull, band_vertices += r.outer.size();
+      for (const Region& r : plain.regions()) plain_vertices += r.outer.size();
+      hulls += hull;
+      const double c = o.clearance, slack = 1e-9 * mag + 4 * (c + m) * 1e-15;
+      const double bound = (c + m) / std::cos(kPi / 16) + slack;  // tangents at 22.5 degrees
+      const mpq_class c2 = mpq_class(c) * c, b2 = mpq_class(bound) * bound;
+      const mpq_class near = mpq_class(std::max(0.0, c + m / 4 - slack));
+      for (int k = 0; k < 60; ++k) {
+        const size_t i = static_cast<size_t>(rng() % o.polygon.size());
+        const Point a = o.polygon[i], b = o.polygon[(i + 1) % o.polygon.size()];
+        const double t = unit(rng), ang = 2 * kPi * unit(rng), r = (c + m) * 1.4 * unit(rng);
+        const Point p{a.x + t * (b.x - a.x) + r * std::cos(ang),
+                      a.y + t * (b.y - a.y) + r * std::sin(ang)};
+        const mpq_class d2 = exact_sqdist(p, o.polygon);
+        if (d2 < c2) {
+          ASSERT_FALSE(cs.point_is_free(p)) << "seed " << seed << ": closer than the clearance";
+          ++inner;
+        } else if (d2 > b2 && !hull) {
+          ASSERT_TRUE(cs.point_is_free(p)) << "seed " << seed << ": beyond the band is forbidden";
+          ++outer;
+        }
+      }
+      for (const Region& r : cs.regions())
+        for (size_t k = 0; k < r.outer.size(); ++k) {
+          const Point &v = r.outer[k], &w = r.outer[(k + 1) % r.outer.size()];
+          const mpq_class d2 = test::sqdist_segment_obstacle(v, w, o.polygon);
+          ASSERT_GE(d2, c2) << "seed " << seed << ": a region edge inside the clearance";
+          if (!hull) {
+            ASSERT_GE(d2, near * near) << "seed " << seed << ": an edge short of the margin";
+          }
+          ++vertices;
+        }
+    }
+  }
+  EXPECT_GT(inner, int(seeds) * 10);
+  EXPECT_GT(outer, int(seeds) * 2);
+  EXPECT_GT(vertices, int(seeds) * 20);
+  EXPECT_LT(hulls, vertices / 100);
+  EXPECT_LT(band_vertices, plain_vertices);
 }

@@ -15,6 +15,11 @@ namespace nanoplan::geometry {
 struct CSpaceOptions {
   double max_arc_angle_deg = 22.5;  ///< in [0.1, 180]: largest arc spanned by one tangent segment
   std::optional<Box> workspace;     ///< closed rectangle every free point lies in, if any
+  /// >= 0: every region reaches this much beyond its clearance along the obstacle's edges, and its
+  /// corners are chords of that circle, as few as keep the clearance plus a quarter of the margin
+  /// (where a band this thin would need more than max_arc_angle_deg gives, tangent segments).
+  /// The certificate is against the clearance alone. 0: the plain offset.
+  double margin = 0;
 };
 
 /// The documented defaults: 22.5 degree tangent segments, no workspace.
