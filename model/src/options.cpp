@@ -31,6 +31,7 @@ struct Range {
 constexpr Range kArcAngle{0.1, 180, false};  // below 0.1: millions of corner segments
 constexpr Range kPrmGrowth{1, 100, true};
 constexpr Range kTurnPenalty{0, 1e15, false};
+constexpr Range kMargin{0, 1e15, false};
 constexpr long long kMaxPrmSamples = 10'000'000, kMaxRepairRounds = 1000, kMaxOrderWork = 1'000'000;
 
 // Reads `value` as the option's type, or says why not.
@@ -94,6 +95,10 @@ const OptionRow kOptions[] = {
      "in [0.1, 180]: largest angle one tangent segment of a C-space corner spans; 180 is the "
      "paper's single chamfer (default 22.5)",
      [](PlannerOptions& o, const OptionText& t) { o.max_arc_angle_deg = t.number(kArcAngle); }},
+    {"margin",
+     ">= 0: detours keep this much more than the clearance where there is room, with corners "
+     "of as few segments as fit in that band; where there is no room, the clearance (default 0)",
+     [](PlannerOptions& o, const OptionText& t) { o.margin = t.number(kMargin); }},
     {"assignment",
      "paper (direct pushes first, detours for the uncovered) or geodesic (every pair costs its "
      "shortest safe path) (default paper)",
@@ -203,6 +208,7 @@ std::vector<std::pair<std::string, std::string>> changed_planner_options(const P
   if (o.order != d.order) out.push_back({"order", to_string(o.order)});
   if (o.order_work != d.order_work) out.push_back({"order_work", std::to_string(o.order_work)});
   if (o.fallback != d.fallback) out.push_back({"fallback", to_string(o.fallback)});
+  if (o.margin != d.margin) out.push_back({"margin", number(o.margin)});
   return out;
 }
 
@@ -211,6 +217,7 @@ void PlannerOptions::validate() const {
   if (!kArcAngle.contains(max_arc_angle_deg)) fail(kArcAngle.describe("max_arc_angle_deg"));
   if (!kPrmGrowth.contains(prm_growth)) fail(kPrmGrowth.describe("prm_growth"));
   if (!kTurnPenalty.contains(turn_penalty)) fail(kTurnPenalty.describe("turn_penalty"));
+  if (!kMargin.contains(margin)) fail(kMargin.describe("margin"));
   if (prm_max_samples < 1 || prm_max_samples > kMaxPrmSamples)
     fail("prm_max_samples must be in [1, 10000000]");
   if (repair_rounds < 0 || repair_rounds > kMaxRepairRounds)

@@ -1,5 +1,7 @@
 #include "context.hpp"
 
+#include <cmath>
+
 namespace nanoplan::pipeline {
 namespace {
 
@@ -29,6 +31,38 @@ const geometry::VisibilityGraph& Context::graph() {
     counters_.graph_ms += ms_since(t);
   }
   return *graph_;
+}
+
+const geometry::VisibilityGraph* Context::margin_graph() {
+  if (!(options_.margin > 0)) return nullptr;
+  if (!margin_graph_) {
+    auto t = Clock::now();
+    geometry::CSpaceOptions co = cspace_options(scene_, options_);
+    co.margin = options_.margin;
+    margin_cspace_.emplace(obstacle_shapes(scene_), co);
+    counters_.cspace_ms += ms_since(t);
+    t = Clock::now();
+    margin_graph_.emplace(*margin_cspace_);
+    counters_.graph_ms += ms_since(t);
+  }
+  return &*margin_graph_;
+}
+
+std::optional<geometry::FoundPath> Context::with_margin(std::optional<geometry::FoundPath> band,
+                                                        std::optional<geometry::FoundPath> plain,
+                                                        double margin) {
+  if (!band || !plain) return band ? band : plain;
+  // A path m farther out along the same route is longer by m per radian it turns, and by a few
+  // m where it leaves and rejoins the ends; a longer one took another route (around the far side
+  // of a wall whose gap only the clearance fits through).
+  double turning = 0;
+  const Polyline& p = plain->path;
+  for (size_t k = 1; k + 1 < p.size(); ++k) {
+    const double a = std::atan2(p[k].y - p[k - 1].y, p[k].x - p[k - 1].x);
+    const double b = std::atan2(p[k + 1].y - p[k].y, p[k + 1].x - p[k].x);
+    turning += std::fabs(std::remainder(b - a, 2 * kPi));
+  }
+  return band->length <= plain->length + margin * (turning + 4) ? band : plain;
 }
 
 bool Context::safe(const Point& a, const Point& b) {
@@ -67,6 +101,8 @@ double Context::interference(const std::string& a, const std::string& b) const {
 std::optional<Polyline> Context::find_path(const Point& from, const Point& to) {
   if (safe(from, to)) return Polyline{from, to};
   auto found = graph().shortest_paths(to, {from}, 1);
+  if (const auto* band = margin_graph())
+    found[0] = with_margin(band->shortest_paths(to, {from}, 1)[0], found[0], options_.margin);
   if (!found[0]) return std::nullopt;
   return found[0]->path;
 }

@@ -81,6 +81,16 @@ class Context {
   const geometry::CSpace& cspace() const { return cspace_; }
   /// The reduced visibility graph of the C-space (built, and timed, on the first call).
   const geometry::VisibilityGraph& graph();
+  /// With the margin option, the visibility graph of the C-space whose regions reach the margin
+  /// beyond each clearance (built, and timed, on the first call); null without a margin.
+  /// Detours are searched there first, and where it has no room, in graph().
+  const geometry::VisibilityGraph* margin_graph();
+  /// The detour the margin option takes for one pair: the margin C-space's path where it follows
+  /// the plain path's route farther out (no longer than the plain path plus the margin times its
+  /// turning in radians plus four margins), else the plain one.
+  static std::optional<geometry::FoundPath> with_margin(std::optional<geometry::FoundPath> band,
+                                                        std::optional<geometry::FoundPath> plain,
+                                                        double margin);
   /// Nodes of the visibility graph, 0 while graph() was never called.
   std::size_t graph_nodes() const { return graph_ ? graph_->node_count() : 0; }
   Counters& counters() { return counters_; }
@@ -114,6 +124,8 @@ class Context {
   Counters counters_;
   geometry::CSpace cspace_;
   std::optional<geometry::VisibilityGraph> graph_;
+  std::optional<geometry::CSpace> margin_cspace_;
+  std::optional<geometry::VisibilityGraph> margin_graph_;
 };
 
 }  // namespace nanoplan::pipeline

@@ -38,11 +38,20 @@ void find_paths_prm(Context& ctx, TypeProblem& tp, int r, const std::vector<char
     tp.gave_up[r] = 1;
 }
 
+// With a margin, each detour comes from its C-space where that path keeps the clearance's route
+// (Context::with_margin), else from the clearance's C-space.
 void find_paths_visibility(Context& ctx, TypeProblem& tp, int r) {
   const Scene& s = ctx.scene();
+  const Point& from = s.destinations[tp.dests[r]].at;
   std::vector<Point> targets;
   for (int o : tp.objs) targets.push_back(s.objects[o].at);
-  auto found = ctx.graph().shortest_paths(s.destinations[tp.dests[r]].at, targets);
+  auto found = ctx.graph().shortest_paths(from, targets);
+  if (const auto* band = ctx.margin_graph()) {
+    auto wide = band->shortest_paths(from, targets);
+    for (size_t c = 0; c < found.size(); ++c)
+      found[c] =
+          Context::with_margin(std::move(wide[c]), std::move(found[c]), ctx.options().margin);
+  }
   for (size_t c = 0; c < found.size(); ++c)
     if (found[c])
       add_found(ctx, tp, static_cast<int>(c), r, found[c]->path);

@@ -72,7 +72,7 @@ TEST(Model, EveryNameRoundTripsAndNamesAreDistinct) {
 
 TEST(Model, TheOptionTableSetsEveryOptionAndRefusesBadValues) {
   const auto& names = planner_option_names();
-  ASSERT_EQ(names.size(), 14u);
+  ASSERT_EQ(names.size(), 15u);
   for (const auto& n : names) EXPECT_FALSE(planner_option_help(n).empty()) << n;
   PlannerOptions o;
   set_planner_option(o, "max_arc_angle_deg", "180", "f", "p");
@@ -89,6 +89,7 @@ TEST(Model, TheOptionTableSetsEveryOptionAndRefusesBadValues) {
   set_planner_option(o, "order", "nearest_next", "f", "p");
   set_planner_option(o, "order_work", "0", "f", "p");
   set_planner_option(o, "fallback", "none", "f", "p");
+  set_planner_option(o, "margin", "2.5", "f", "p");
   EXPECT_EQ(o.max_arc_angle_deg, 180);
   EXPECT_EQ(o.assignment, AssignmentMode::Geodesic);
   EXPECT_EQ(o.path_finder, PathFinderKind::Prm);
@@ -103,6 +104,7 @@ TEST(Model, TheOptionTableSetsEveryOptionAndRefusesBadValues) {
   EXPECT_EQ(o.order, OrderKind::NearestNext);
   EXPECT_EQ(o.order_work, 0);
   EXPECT_EQ(o.fallback, FallbackKind::None);
+  EXPECT_EQ(o.margin, 2.5);
   EXPECT_NO_THROW(o.validate());
   auto error = [](const char* name, const char* value) -> std::string {
     PlannerOptions x;
@@ -121,6 +123,7 @@ TEST(Model, TheOptionTableSetsEveryOptionAndRefusesBadValues) {
       "s.json: options.solver: solver must be \"auto\", \"dense\" or \"sparse\", got \"fast\"");
   EXPECT_EQ(error("order", "best"),
             "s.json: options.order: order must be \"improved\" or \"nearest_next\", got \"best\"");
+  EXPECT_EQ(error("margin", "-1"), "s.json: options.margin: margin must be in [0, 1e+15]");
   EXPECT_EQ(error("fallback", "maybe"),
             "s.json: options.fallback: fallback must be \"squared\" or \"none\", got \"maybe\"");
   EXPECT_EQ(error("order_work", "1000001"), "s.json: options.order_work: order_work out of range");

@@ -697,3 +697,70 @@ TEST(Planner, ReimagedScenesMatchParticlesByPositionOrId) {
   for (const Object& o : clash.objects) ids.insert(o.id);
   EXPECT_EQ(ids, (std::set<std::string>{"a", "b", "c", "new1"}));
 }
+
+namespace {
+
+// The least distance, in doubles, from the path to any obstacle beyond that obstacle's clearance.
+double least_room(const Scene& s, const Polyline& path) {
+  auto to_segment = [](const Point& p, const Point& a, const Point& b) {
+    const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
+    const double t = l2 > 0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / l2, 0.0, 1.0) : 0;
+    return std::hypot(p.x - a.x - t * dx, p.y - a.y - t * dy);
+  };
+  double least = INFINITY;
+  for (const Obstacle& o : s.obstacles) {
+    const size_t n = o.polygon.size();
+    for (size_t k = 0; k + 1 < path.size(); ++k)
+      for (size_t e = 0; e < (n > 2 ? n : 1); ++e) {
+        const Point &a = path[k], &b = path[k + 1], &p = o.polygon[e], &q = o.polygon[(e + 1) % n];
+        least = std::min(least, std::min({to_segment(a, p, q), to_segment(b, p, q),
+                                          to_segment(p, a, b), to_segment(q, a, b)}) -
+                                    o.clearance);
+      }
+  }
+  return least;
+}
+
+}  // namespace
+
+// The margin option: plans stay valid; detours with room keep a quarter of the margin beyond
+// the clearance at their corners (the full margin along edges) and have fewer corners; a detour
+// through a gap too narrow for the margin still takes it, at the clearance, rather than the long
+// way round that the margin's C-space alone would find.
+TEST(Planner, MarginKeepsDetoursOffTheClearanceWithFewerCorners) {
+  int with_room = 0, corners_plain = 0, corners_margin = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const Scene s = generated("corridor", 30, -1, seed);
+    PlannerOptions o;
+    const Plan plain = plan_scene(s, o);
+    o.margin = 1;
+    const Plan wide = plan_scene(s, o);
+    expect_valid(s, wide, "corridor margin 1");
+    ASSERT_EQ(wide.status, plain.status);
+    for (const Step& st : plain.steps)
+      corners_plain += st.kind == StepKind::Detour ? int(st.path.size()) - 2 : 0;
+    for (const Step& st : wide.steps) {
+      if (st.kind != StepKind::Detour) continue;
+      corners_margin += int(st.path.size()) - 2;
+      with_room += least_room(s, st.path) >= 0.25 - 1e-9;
+    }
+  }
+  EXPECT_GT(with_room, 3);
+  EXPECT_LT(corners_margin, corners_plain);
+  // A wall with one gap 2 x 1.5 wide: room for the clearance 1, not for a margin of 1 more.
+  Scene gap;
+  gap.object_radius = 0.1;
+  gap.objects = {{"o", {0, -6}, "default"}};
+  gap.destinations = {{"d", {0, 5}, "default"}};
+  gap.obstacles = {{"left", 1, {{-20, -0.5}, {-1.5, -0.5}, {-1.5, 0.5}, {-20, 0.5}}},
+                   {"right", 1, {{1.5, -0.5}, {20, -0.5}, {20, 0.5}, {1.5, 0.5}}},
+                   {"post", 1, {{-0.2, -3}, {0.2, -3}, {0.2, -2.6}, {-0.2, -2.6}}}};
+  PlannerOptions o;
+  o.margin = 1;
+  const Plan p = plan_scene(gap, o);
+  ASSERT_EQ(p.status, PlanStatus::Ok);
+  expect_valid(gap, p, "a gap narrower than the margin allows");
+  ASSERT_EQ(p.steps.at(0).kind, StepKind::Detour);
+  for (const Point& q : p.steps[0].path)  // through the gap, not 20 units round the wall
+    EXPECT_LT(std::fabs(q.x), 2) << q.x << ", " << q.y;
+}

@@ -70,6 +70,7 @@ struct PlannerOptions {
   OrderKind order = OrderKind::Improved;  ///< improved or the paper's nearest-next
   int order_work = 2000;  ///< order improver's work budget per push, in [0, 1e6] (0: none)
   FallbackKind fallback = FallbackKind::Squared;  ///< replan a blocked plan with squared length
+  double margin = 0;  ///< >= 0: detours keep this much more than the clearance where there is room
 
   /// Throws std::invalid_argument naming the first field out of its range.
   void validate() const;
