@@ -83,7 +83,7 @@ class Context {
   const geometry::VisibilityGraph& graph();
   /// With the margin option, the visibility graph of the C-space whose regions reach the margin
   /// beyond each clearance (built, and timed, on the first call); null without a margin.
-  /// Detours are searched there first, and where it has no room, in graph().
+  /// Detours are searched there and in graph(); with_margin() picks one.
   const geometry::VisibilityGraph* margin_graph();
   /// The detour the margin option takes for one pair: the margin C-space's path where it follows
   /// the plain path's route farther out (no longer than the plain path plus the margin times its
