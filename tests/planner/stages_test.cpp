@@ -140,8 +140,8 @@ TEST(Stages, LocalRerouteAgreesWithTheRerouteAroundEveryRestingObject) {
     for (char& m : moved) m = static_cast<char>(rng() % 3 == 0);
     const RestingObjects resting(ctx, moved);
     const size_t resting_count = static_cast<size_t>(std::count(moved.begin(), moved.end(), 0));
-    const Around all(ctx.cspace().with_extra_obstacles(
-        resting_discs(ctx, moved, s.objects.front().type)));
+    const Around all(
+        ctx.cspace().with_extra_obstacles(resting_discs(ctx, moved, s.objects.front().type)));
     for (int k = 0; k < 40; ++k) {
       MatchedPush p;
       do p.object = static_cast<int>(rng() % s.objects.size());
@@ -164,8 +164,8 @@ TEST(Stages, LocalRerouteAgreesWithTheRerouteAroundEveryRestingObject) {
         continue;
       }
       ++found;
-      EXPECT_NEAR(path_length(*local.path), path_length(*global),
-                  1e-9 * path_length(*global)) << seed << " " << k;
+      EXPECT_NEAR(path_length(*local.path), path_length(*global), 1e-9 * path_length(*global))
+          << seed << " " << k;
       EXPECT_TRUE(ctx.cspace().path_is_safe(*local.path));
       EXPECT_FALSE(resting.disturbed_by(p.object, *local.path));
     }
