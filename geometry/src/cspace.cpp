@@ -286,14 +286,6 @@ bool clearly_apart(const Point& a, const Point& b, const Point& p, const Point& 
   return d > c + 1e-9 * magnitude;
 }
 
-// Do the closed segments ab and pq (either may be a point) share a point? Exact orientations.
-bool segments_meet(const Point& a, const Point& b, const Point& p, const Point& q) {
-  const int o1 = orient(a, b, p), o2 = orient(a, b, q), o3 = orient(p, q, a), o4 = orient(p, q, b);
-  if (o1 * o2 < 0 && o3 * o4 < 0) return true;
-  return (o1 == 0 && in_box(a, b, p)) || (o2 == 0 && in_box(a, b, q)) ||
-         (o3 == 0 && in_box(p, q, a)) || (o4 == 0 && in_box(p, q, b));
-}
-
 // Is the point p at least sqrt(c2) from the closed segment ab (a == b allowed)? Written without
 // a branch on where p projects: the distance is at least c exactly when both endpoints are, and
 // either the line is or p projects outside the open segment. That matters because the offset's
@@ -336,7 +328,7 @@ auto segments_keep(const Point& a, const Point& b, const Point& p, const Point& 
 
 // Interval arithmetic decides almost always; GMP rationals when it cannot.
 bool keeps_clearance(const Point& a, const Point& b, const Point& p, const Point& q, double c) {
-  if (segments_meet(a, b, p, q)) return false;
+  if (segments_touch(a, b, p, q)) return false;
   {
     using Interval = CGAL::Interval_nt<false>;
     CGAL::Protect_FPU_rounding<true> upward;

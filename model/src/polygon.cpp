@@ -64,15 +64,6 @@ bool in_box(const Point& a, const Point& b, const Point& c) {
          c.y <= std::max(a.y, b.y);
 }
 
-// Do the closed segments ab and cd share a point?
-bool segments_touch(const Point& a, const Point& b, const Point& c, const Point& d) {
-  const int o1 = orientation(a, b, c), o2 = orientation(a, b, d), o3 = orientation(c, d, a),
-            o4 = orientation(c, d, b);
-  if (o1 * o2 < 0 && o3 * o4 < 0) return true;
-  return (o1 == 0 && in_box(a, b, c)) || (o2 == 0 && in_box(a, b, d)) ||
-         (o3 == 0 && in_box(c, d, a)) || (o4 == 0 && in_box(c, d, b));
-}
-
 // A uniform grid over the polygon's box; every edge is entered in each cell its segment may
 // cross (a conservative raster: each row's x-range widened by whole cells beyond the rounding of
 // the double arithmetic), so two edges that share a point share a cell.
@@ -159,6 +150,14 @@ std::string touching_edges(const std::vector<Point>& poly) {
 }
 
 }  // namespace
+
+bool segments_touch(const Point& a, const Point& b, const Point& c, const Point& d) {
+  const int o1 = orientation(a, b, c), o2 = orientation(a, b, d), o3 = orientation(c, d, a),
+            o4 = orientation(c, d, b);
+  if (o1 * o2 < 0 && o3 * o4 < 0) return true;
+  return (o1 == 0 && in_box(a, b, c)) || (o2 == 0 && in_box(a, b, d)) ||
+         (o3 == 0 && in_box(c, d, a)) || (o4 == 0 && in_box(c, d, b));
+}
 
 int orientation(const Point& a, const Point& b, const Point& c) {
   const double l = (b.x - a.x) * (c.y - a.y), r = (b.y - a.y) * (c.x - a.x), det = l - r;

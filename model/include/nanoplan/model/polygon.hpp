@@ -12,6 +12,9 @@ namespace nanoplan {
 /// Exactly: +1 when c lies left of the directed line ab, -1 right, 0 on it.
 int orientation(const Point& a, const Point& b, const Point& c);
 
+/// Exactly: do the closed segments ab and cd share a point? Either may be a single point.
+bool segments_touch(const Point& a, const Point& b, const Point& c, const Point& d);
+
 /// Why a polygon is not simple (two non-adjacent edges touch, a spike doubles the boundary back,
 /// all vertices are collinear), or empty when it is.
 /// \pre consecutive repeated vertices (and a repeated closing vertex) were already dropped and
