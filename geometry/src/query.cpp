@@ -2,6 +2,8 @@
 // CGAL's Epick kernel evaluates exactly. No epsilon decides anything here.
 #include "cspace_impl.hpp"
 
+#include <nanoplan/model/polygon.hpp>
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <algorithm>
@@ -26,6 +28,9 @@ bool enters_wedge(const Point& u, const Point& v, const Point& w, const Point& t
 }  // namespace
 
 int orient(const Point& a, const Point& b, const Point& c) {
+  // The static filter decides most calls without building CGAL points (a quarter of a fine-arc
+  // graph search went there); CGAL's filtered predicate decides the rest exactly.
+  if (const int certain = certain_orientation(a, b, c)) return certain;
   switch (CGAL::orientation(cg(a), cg(b), cg(c))) {
     case CGAL::LEFT_TURN:
       return 1;

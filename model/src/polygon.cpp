@@ -160,13 +160,8 @@ bool segments_touch(const Point& a, const Point& b, const Point& c, const Point&
 }
 
 int orientation(const Point& a, const Point& b, const Point& c) {
-  const double l = (b.x - a.x) * (c.y - a.y), r = (b.y - a.y) * (c.x - a.x), det = l - r;
-  // Shewchuk's bound for the rounded determinant (ccwerrboundA), valid without underflow.
-  const double sum = std::fabs(l) + std::fabs(r), bound = 3.3306690738754716e-16 * sum;
-  if (sum < 1e-280) return exact_orientation(a, b, c);  // near underflow the bound fails
-  if (det > bound) return 1;
-  if (-det > bound) return -1;
-  return exact_orientation(a, b, c);
+  const int certain = certain_orientation(a, b, c);
+  return certain != 0 ? certain : exact_orientation(a, b, c);
 }
 
 std::vector<Point> drop_repeated_vertices(const std::vector<Point>& polygon) {
