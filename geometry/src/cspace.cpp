@@ -60,9 +60,21 @@ void close_ring(std::vector<Point>& ring) {
 // margin option; c is then the clearance plus the band): chords of the circle of radius c, as few
 // as keep the clearance plus a quarter of the band from the corner, wherever those are no more
 // than max_arc would give (in a band too thin for that, the tangent segments stay).
+//
+// An arc far below the scene's resolution needs no such fineness: where tangent segments of up to
+// 120 degrees stay within `fine` (2^-40 of the scene magnitude) of the circle, they are used, so
+// that an offset of a few ulps does not become thousands of vertices on the ulp grid.
 struct Arcs {
   double max_arc = 0;  // radians
   double band = 0;
+  double fine = 0;  // deviation from the circle that no tangent segment needs to go below
+
+  // The angle one tangent segment of the circle of radius c may span: max_arc, or more where
+  // even that stays within `fine` of the circle (c / cos(step / 2) - c <= fine).
+  double tangent_step(double c) const {
+    const double wide = 2 * std::min(kPi / 3, std::acos(c / (c + fine)));
+    return std::max(max_arc, wide);
+  }
 
   // The angle one chord of the circle of radius c may span, or 0 where tangents are used.
   double chord_step(double c) const {
@@ -79,8 +91,7 @@ void corner_fan(const Point& v, double a_in, double turn, double c, const Arcs& 
     for (int j = 1; j < k; ++j) push_unique(out, along(v, a_in + j * turn / k, c + margin));
     return;
   }
-  const double max_arc = arcs.max_arc;
-  int k = std::max(1, static_cast<int>(std::ceil(turn / max_arc - 1e-12)));
+  int k = std::max(1, static_cast<int>(std::ceil(turn / arcs.tangent_step(c) - 1e-12)));
   std::vector<double> tangents{a_in};
   for (int j = 1; j <= k; ++j) tangents.push_back(a_in + (j - 0.5) * turn / k);
   tangents.push_back(a_in + turn);
@@ -123,8 +134,8 @@ std::vector<Region> convex_region(const std::vector<Point>& poly, double c, cons
   Region r;
   if (poly.size() == 1) {
     const double step = arcs.chord_step(c);
-    const int k =
-        std::max(3, static_cast<int>(std::ceil(2 * kPi / (step ? step : arcs.max_arc) - 1e-12)));
+    const int k = std::max(
+        3, static_cast<int>(std::ceil(2 * kPi / (step ? step : arcs.tangent_step(c)) - 1e-12)));
     const double half = kPi / k, radius = step ? c : c / std::cos(half);
     for (int j = 0; j < k; ++j) push_unique(r.outer, along(poly[0], 2 * half * j, radius + margin));
     close_ring(r.outer);
@@ -495,6 +506,10 @@ double max_coordinate(const std::vector<ObstacleShape>& obstacles, double start)
     for (const Point& p : o.polygon) start = std::max({start, std::fabs(p.x), std::fabs(p.y)});
   return start;
 }
+
+Arcs arcs_of(const CSpace::Impl& cs) {
+  return Arcs{cs.max_arc, cs.band, std::ldexp(cs.magnitude, -40)};
+}
 }  // namespace
 
 CSpace::CSpace(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -512,8 +527,8 @@ CSpace::CSpace(const std::vector<ObstacleShape>& given, const CSpaceOptions& opt
   impl_->magnitude = max_coordinate(obstacles, 0);
   impl_->obstacle_count = static_cast<int>(obstacles.size());
   for (size_t i = 0; i < obstacles.size(); ++i)
-    for (auto& r : obstacle_regions(obstacles[i], Arcs{impl_->max_arc, impl_->band},
-                                    impl_->magnitude, static_cast<int>(i)))
+    for (auto& r :
+         obstacle_regions(obstacles[i], arcs_of(*impl_), impl_->magnitude, static_cast<int>(i)))
       impl_->regions.push_back(std::move(r));
   impl_->build_index();
 }
@@ -528,7 +543,7 @@ CSpace CSpace::with_extra_obstacles(const std::vector<ObstacleShape>& given) con
   m->regions = impl_->regions;
   m->obstacle_count = impl_->obstacle_count + static_cast<int>(extra.size());
   for (size_t i = 0; i < extra.size(); ++i)
-    for (auto& r : obstacle_regions(extra[i], Arcs{m->max_arc, m->band}, m->magnitude,
+    for (auto& r : obstacle_regions(extra[i], arcs_of(*m), m->magnitude,
                                     impl_->obstacle_count + static_cast<int>(i)))
       m->regions.push_back(std::move(r));
   m->build_index();

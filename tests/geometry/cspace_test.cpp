@@ -164,6 +164,36 @@ TEST(CSpace, CupWhoseOffsetClosesItsMouthHasAHole) {
   EXPECT_TRUE(open.segment_is_safe({5, 5}, {5, 15}));
 }
 
+// An offset of a few ulps drawn at 0.1 degrees was thousands of vertices on the ulp grid (one
+// soak scene spent 32 s searching them). Arcs whose segments can be coarse within 2^-40 of the
+// scene magnitude are; every vertex still keeps the clearance and stays within the contract's
+// relative 1e-9; arcs at the scene's own scale keep the angle asked for.
+TEST(CSpace, ArcsFarBelowTheScenesResolutionHaveFewSegments) {
+  const double magnitude = 1e3;
+  const Point at{magnitude, 0};
+  for (double c : {1e-310, 1e-13, 1e-9, 1.0}) {
+    CSpace cs = make({{{at}, c}}, 0.1);
+    ASSERT_EQ(cs.regions().size(), 1u);
+    const auto& ring = cs.regions()[0].outer;
+    if (c <= 1e-9)
+      EXPECT_LE(ring.size(), 6u) << c;
+    else
+      EXPECT_GE(ring.size(), 3600u) << c;  // 360 / 0.1
+    for (const Point& v : ring) {
+      const double d = std::hypot(v.x - at.x, v.y - at.y);
+      EXPECT_GE(d, c) << c;
+      EXPECT_LE(d, c / std::cos(0.1 * nanoplan::kPi / 360) + 1e-9 * magnitude) << c;
+    }
+    EXPECT_FALSE(cs.point_is_free(at));
+  }
+  std::vector<Point> square = box(0, 0, 2 * magnitude, 2 * magnitude);
+  CSpace flat = make({{square, 1e-310}}, 0.1);
+  ASSERT_EQ(flat.regions().size(), 1u);
+  EXPECT_LE(flat.regions()[0].outer.size(), 4u * 4);
+  EXPECT_FALSE(flat.point_is_free({magnitude, magnitude}));
+  EXPECT_TRUE(flat.point_is_free({-1e-6 * magnitude, magnitude}));
+}
+
 TEST(CSpace, LargeOffsetsAndTinyScales) {
   for (double scale : {1.0, 1e-6}) {
     for (double offset : {0.0, 1e9}) {
