@@ -217,12 +217,26 @@ std::vector<Point> rounded_ring(const EPolygon& poly, double margin) {
 // nothing when it has no area. CGAL's join needs simple pieces; a piece that rounding made
 // self-crossing (offsets far below the coordinates' resolution) sends the construction to its
 // fallback.
+// Is the ring simple because it is a fan around its first vertex v: every other vertex strictly
+// on one side of the line from v to the second, each strictly further round than the one before?
+// Then its edges lie in disjoint sectors of a half-turn around v. A corner's fan and an edge's
+// rectangle are such fans unless rounding bent them, and this costs two orientations a vertex
+// against the general test's sweep.
+bool fan_around_first(const std::vector<Point>& pts) {
+  const Point &v = pts[0], &first = pts[1];
+  const int side = orient(v, first, pts[2]);
+  if (side == 0) return false;
+  for (size_t k = 2; k < pts.size(); ++k)
+    if (orient(v, first, pts[k]) != side || orient(v, pts[k - 1], pts[k]) != side) return false;
+  return true;
+}
+
 std::optional<std::vector<Point>> piece(std::vector<Point> pts) {
   pts = drop_repeated_vertices(pts);
   bool flat = true;
   for (size_t i = 2; i < pts.size() && flat; ++i) flat = orient(pts[0], pts[1], pts[i]) == 0;
   if (pts.size() < 3 || flat) return std::nullopt;  // no area: nothing to add
-  if (!polygon_simplicity_problem(pts).empty()) throw RoundingFailed{};
+  if (!fan_around_first(pts) && !polygon_simplicity_problem(pts).empty()) throw RoundingFailed{};
   return pts;
 }
 
