@@ -292,7 +292,11 @@ void check_costs(const Scene& scene, const Plan& plan, const Report& violation) 
 class Replay {
  public:
   Replay(const Scene& scene, const Plan& plan, const VerifyOptions& options)
-      : scene_(scene), plan_(plan), tol_(options.tolerance), tol_q_(options.tolerance) {
+      : scene_(scene),
+        plan_(plan),
+        tol_(options.tolerance),
+        tol_q_(options.tolerance),
+        max_interference_(max_interference_distance(scene)) {
     for (size_t i = 0; i < scene.objects.size(); ++i) object_index_[scene.objects[i].id] = i;
     for (size_t i = 0; i < scene.destinations.size(); ++i)
       dest_index_[scene.destinations[i].id] = i;
@@ -453,6 +457,9 @@ class Replay {
     for (size_t other = 0; other < scene_.objects.size(); ++other) {
       if (other == obj) continue;
       const Point& o = where_[other];
+      // Most objects are far from the path even at the largest interference distance of any
+      // pair of types, which needs no lookup by type.
+      if (far_apart(Box{o.x, o.y, o.x, o.y}, pb, max_interference_)) continue;
       const double interference =
           interference_distance(scene_, pushed_type, scene_.objects[other].type);
       if (far_apart(Box{o.x, o.y, o.x, o.y}, pb, interference)) continue;
@@ -557,6 +564,7 @@ class Replay {
   const Plan& plan_;
   const double tol_;
   const mpq_class tol_q_;
+  const double max_interference_;
   Report rep_;
   int step_ = -1;  // the step being replayed, -1 before and after
   std::unordered_map<std::string, size_t> object_index_, dest_index_;
