@@ -6,11 +6,13 @@
 #include <nanoplan/io/json.hpp>
 #include <nanoplan/io/moves.hpp>
 #include <nanoplan/io/tables.hpp>
+#include <nanoplan/model/measure.hpp>
 #include <nanoplan/planner/moves.hpp>
 #include <nanoplan/planner/planner.hpp>
 #include <nanoplan/verify/verify.hpp>
 
 #include <iostream>
+#include <map>
 
 namespace nanoplan::cli {
 namespace {
@@ -79,23 +81,61 @@ int run_apply(const std::string& scene_path, const std::string& plan_path, long 
   return 0;
 }
 
+// The old plan's pushes still to do whose object re-imaging found where the plan left it (within
+// the placement tolerance): each becomes a kept push from the observed position along the rest
+// of its old path, which the planner takes where it is still valid. An object with more than one
+// step left (a buffer move, then its destination) is planned afresh.
+std::vector<KeptPush> pushes_to_keep(const Scene& expected, const Scene& next, const Plan& plan,
+                                     size_t done) {
+  std::map<std::string, int> steps_left, object_at, destination_at;
+  for (size_t k = done; k < plan.steps.size(); ++k) ++steps_left[plan.steps[k].object];
+  for (size_t i = 0; i < next.objects.size(); ++i)
+    object_at[next.objects[i].id] = static_cast<int>(i);
+  for (size_t d = 0; d < next.destinations.size(); ++d)
+    destination_at[next.destinations[d].id] = static_cast<int>(d);
+  std::map<std::string, Point> was;
+  for (const Object& o : expected.objects) was[o.id] = o.at;
+  std::vector<KeptPush> kept;
+  for (size_t k = done; k < plan.steps.size(); ++k) {
+    const Step& s = plan.steps[k];
+    const auto o = object_at.find(s.object);
+    const auto d = s.destination ? destination_at.find(*s.destination) : destination_at.end();
+    if (d == destination_at.end() || steps_left[s.object] != 1 || o == object_at.end() ||
+        !was.count(s.object))
+      continue;
+    const Point& now = next.objects[o->second].at;
+    if (!(distance(now, was[s.object]) <= next.placement_tolerance) ||
+        !(s.path.front() == was[s.object]))
+      continue;
+    KeptPush push{o->second, d->second, s.path};
+    push.path.front() = now;
+    kept.push_back(std::move(push));
+  }
+  return kept;
+}
+
 int run_replan(const ReplanArgs& a) {
   int status = 0;
   auto sp = checked(a.scene, a.plan, status);
   if (!sp) return status;
   const auto& [scene, plan] = *sp;
-  Scene next = scene_after(scene, plan.steps, steps_option(plan, a.done, "--done"));
+  const size_t done = steps_option(plan, a.done, "--done");
+  Scene next = scene_after(scene, plan.steps, done);
+  const Scene expected = next;
   if (!a.observed.empty()) {
     const io::Observed seen =
         io::read_observed(io::read_text_file(a.observed), io::input_name(a.observed), a.table);
     next = reimaged(next, seen.objects, seen.named);
   }
   if (a.tolerance) next.placement_tolerance = *a.tolerance;
-  // The scene it plans is one the reader accepts (ids, limits), as `verify` will read it.
-  next = io::parse_scene(io::write_scene(next), "<re-imaged scene>");
-  const Plan again = plan_scene(next, next.options);
+  // The scene it plans is one the reader accepts (ids, limits), read from the very text it
+  // writes, as `verify` will read it.
+  const std::string scene_text = io::write_scene(next);
+  next = io::parse_scene(scene_text, "<re-imaged scene>");
+  const Plan again =
+      plan_scene_keeping(next, next.options, pushes_to_keep(expected, next, plan, done));
   const std::string text = io::write_plan(again);
-  io::write_text_file_atomically(a.scene_out, io::write_scene(next));
+  io::write_text_file_atomically(a.scene_out, scene_text);
   write_or_print(a.out, text);
   return again.status == PlanStatus::Ok ? 0 : 2;
 }

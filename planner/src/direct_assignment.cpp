@@ -79,12 +79,49 @@ void test_near_tight(Context& ctx, TypeProblem& tp, const matching::Assignment& 
 
 }  // namespace
 
+// The kept pushes of one type as a problem of their own: a graph whose only edges are theirs,
+// open at their cost, so that each object keeps its destination and path (and the stages after
+// the assignment treat them as any other push).
+TypeProblem kept_problem(const Context& ctx, const std::string& type,
+                         const std::vector<Push>& kept) {
+  std::vector<int> objs, dests;
+  std::vector<Polyline> paths;
+  std::vector<matching::Edge> edges;
+  for (const Push& p : kept) {
+    if (ctx.scene().objects[p.object].type != type) continue;
+    const int k = static_cast<int>(objs.size());
+    const bool detour = p.path.size() > 2;
+    edges.push_back({k, k, ctx.cost_of(p.path), detour ? static_cast<int>(paths.size()) : -1});
+    if (detour) paths.push_back(p.path);
+    objs.push_back(p.object), dests.push_back(p.destination);
+  }
+  const size_t n = objs.size();
+  matching::BipartiteGraph graph(static_cast<int>(n), static_cast<int>(n));
+  graph.extend(edges);
+  return TypeProblem{type,
+                     std::move(objs),
+                     std::move(dests),
+                     std::move(graph),
+                     std::move(paths),
+                     std::vector<char>(n, 1),
+                     std::vector<char>(n, 0),
+                     std::vector<int>(n, -1)};
+}
+
 std::vector<TypeProblem> type_problems(const Context& ctx, const Eligibility& eligibility) {
   const Scene& s = ctx.scene();
   std::vector<std::string> types;
   std::map<std::string, std::pair<std::vector<int>, std::vector<int>>> members;  // objs, dests
+  std::vector<char> kept_object(s.objects.size(), 0), kept_destination(s.destinations.size(), 0);
+  std::vector<std::string> kept_types;
+  for (const Push& p : eligibility.kept) {
+    kept_object[p.object] = kept_destination[p.destination] = 1;
+    const std::string& t = s.objects[p.object].type;
+    if (std::find(kept_types.begin(), kept_types.end(), t) == kept_types.end())
+      kept_types.push_back(t);
+  }
   for (size_t d = 0; d < s.destinations.size(); ++d) {
-    if (eligibility.ruled_out[d] || eligibility.placed[d] >= 0) continue;
+    if (eligibility.ruled_out[d] || eligibility.placed[d] >= 0 || kept_destination[d]) continue;
     const std::string& t = s.destinations[d].type;
     if (!members.count(t)) types.push_back(t);
     members[t].second.push_back(static_cast<int>(d));
@@ -93,7 +130,7 @@ std::vector<TypeProblem> type_problems(const Context& ctx, const Eligibility& el
   for (int o : eligibility.placed)
     if (o >= 0) placed[o] = 1;
   for (size_t i = 0; i < s.objects.size(); ++i)
-    if (!eligibility.stuck[i] && !placed[i] && members.count(s.objects[i].type))
+    if (!eligibility.stuck[i] && !placed[i] && !kept_object[i] && members.count(s.objects[i].type))
       members[s.objects[i].type].first.push_back(static_cast<int>(i));
   std::vector<TypeProblem> out;
   for (const std::string& t : types) {
@@ -119,6 +156,7 @@ std::vector<TypeProblem> type_problems(const Context& ctx, const Eligibility& el
                               std::vector<char>(nd, 0),
                               std::vector<int>(nd, -1)});
   }
+  for (const std::string& t : kept_types) out.push_back(kept_problem(ctx, t, eligibility.kept));
   return out;
 }
 

@@ -83,4 +83,28 @@ Eligibility find_eligibility(const Context& ctx) {
   return out;
 }
 
+void keep_valid_pushes(const Context& ctx, const std::vector<Push>& candidates,
+                       Eligibility& eligibility) {
+  const Scene& s = ctx.scene();
+  std::vector<char> object_used(s.objects.size(), 0), destination_used(s.destinations.size(), 0);
+  for (int o : eligibility.placed)
+    if (o >= 0) object_used[o] = 1;
+  for (const Push& p : candidates) {
+    const bool indices = p.object >= 0 && static_cast<size_t>(p.object) < s.objects.size() &&
+                         p.destination >= 0 &&
+                         static_cast<size_t>(p.destination) < s.destinations.size();
+    if (!indices || p.path.size() < 2 || object_used[p.object] || destination_used[p.destination])
+      continue;
+    const Object& o = s.objects[p.object];
+    const Destination& d = s.destinations[p.destination];
+    if (eligibility.stuck[p.object] || eligibility.ruled_out[p.destination] ||
+        eligibility.placed[p.destination] >= 0 || o.type != d.type)
+      continue;
+    if (!(p.path.front() == o.at) || !(p.path.back() == d.at) || !ctx.cspace().path_is_safe(p.path))
+      continue;
+    object_used[p.object] = destination_used[p.destination] = 1;
+    eligibility.kept.push_back(p);
+  }
+}
+
 }  // namespace nanoplan::pipeline

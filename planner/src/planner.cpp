@@ -126,7 +126,23 @@ bool wants_fallback(const PlannerOptions& o, const Eligibility& e, const Plan& p
   return blocked && (o.cost != CostKind::SquaredLength || (any_placed && !(tolerance > 0)));
 }
 
-PlanStages run(const Scene& scene, const PlannerOptions& options, const ProgressFn& progress) {
+// With kept pushes, the plan that keeps them; where it is not ok, the scene is planned afresh
+// too and the plan that fills more wins (the kept one on a tie).
+PlanStages plan_keeping(Context& ctx, const Eligibility& eligibility, Progress& said,
+                        Clock::time_point start) {
+  PlanStages out = plan_with(ctx, eligibility, eligibility, said, start);
+  if (eligibility.kept.empty() || out.plan.status == PlanStatus::Ok) return out;
+  said.note("kept pushes: the plan is " + std::string(to_string(out.plan.status)) +
+            "; planning afresh");
+  Eligibility afresh = eligibility;
+  afresh.kept.clear();
+  PlanStages second = plan_with(ctx, afresh, afresh, said, start);
+  if (second.plan.unreachable.size() < out.plan.unreachable.size()) out = std::move(second);
+  return out;
+}
+
+PlanStages run(const Scene& scene, const PlannerOptions& options, const ProgressFn& progress,
+               const std::vector<KeptPush>& kept = {}) {
   const auto start = Clock::now();
   options.validate();
   Progress said(progress);
@@ -135,10 +151,18 @@ PlanStages run(const Scene& scene, const PlannerOptions& options, const Progress
   Context& ctx = *built;
   said.end(std::to_string(ctx.cspace().regions().size()) + " regions, " +
            std::to_string(ctx.cspace().edge_count()) + " edges");
-  const Eligibility eligibility = stage(said, "eligibility", [&] { return find_eligibility(ctx); });
-  said.end("");
+  const Eligibility eligibility = stage(said, "eligibility", [&] {
+    Eligibility e = find_eligibility(ctx);
+    std::vector<Push> candidates;
+    for (const KeptPush& k : kept) candidates.push_back({k.object, k.destination, k.path});
+    keep_valid_pushes(ctx, candidates, e);
+    return e;
+  });
+  said.end(kept.empty() ? ""
+                        : std::to_string(eligibility.kept.size()) + " of " +
+                              std::to_string(kept.size()) + " pushes kept");
 
-  PlanStages out = plan_with(ctx, eligibility, eligibility, said, start);
+  PlanStages out = plan_keeping(ctx, eligibility, said, start);
   if (wants_fallback(options, eligibility, out.plan, scene.placement_tolerance)) {
     said.note("fallback: " + std::to_string(out.plan.unreachable.size()) +
               " destinations empty; planning again with squared length" +
@@ -146,6 +170,7 @@ PlanStages run(const Scene& scene, const PlannerOptions& options, const Progress
     ctx.set_cost(CostKind::SquaredLength);
     // A placement tolerance declares the objects within it done (a re-imaged scene): they stay.
     Eligibility released = eligibility;
+    released.kept.clear();
     if (!(scene.placement_tolerance > 0)) released.placed.assign(released.placed.size(), -1);
     PlanStages second = plan_with(ctx, released, eligibility, said, start);
     const bool keep = second.plan.unreachable.size() < out.plan.unreachable.size();
@@ -180,6 +205,11 @@ Plan plan_scene(const Scene& scene, const PlannerOptions& options, const Progres
 
 Plan plan_scene(const Scene& scene) {
   return plan_scene(scene, scene.options);
+}
+
+Plan plan_scene_keeping(const Scene& scene, const PlannerOptions& options,
+                        const std::vector<KeptPush>& kept, const ProgressFn& progress) {
+  return run(scene, options, progress, kept).plan;
 }
 
 PlanStages plan_stages(const Scene& scene, const PlannerOptions& options) {

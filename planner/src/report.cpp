@@ -12,8 +12,10 @@ namespace {
 
 // Why a destination the assignment left uncovered stays empty.
 Reason uncovered_reason(const Scene& s, const std::vector<TypeProblem>& problems, size_t d) {
+  // The type's problem that holds d (kept pushes have problems of their own).
   const auto tp = std::find_if(problems.begin(), problems.end(), [&](const TypeProblem& p) {
-    return p.type == s.destinations[d].type;
+    return p.type == s.destinations[d].type &&
+           std::find(p.dests.begin(), p.dests.end(), static_cast<int>(d)) != p.dests.end();
   });
   if (tp == problems.end()) return Reason::Disconnected;  // no usable object of its type at all
   const int r = static_cast<int>(

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -200,4 +201,57 @@ TEST(Loop, ReplanPushesAgainOnlyTheParticlesKnockedOff) {
     Outcome v = run("verify " + q(next) + " " + q(again));
     EXPECT_EQ(v.code, 0) << v.out;
   }
+}
+
+// Replanning halfway keeps the old plan's pushes for the particles re-imaging found where the
+// plan left them (noise below the tolerance): each is pushed to the same destination along the
+// same path from its observed position; the two knocked aside are planned afresh. The old plan
+// minimised squared lengths and the replan minimises lengths, so a fresh assignment would differ.
+TEST(Loop, ReplanKeepsTheOldPushesOfTheParticlesNotDisturbed) {
+  const fs::path scene = scratch() / "keep.json", plan = scratch() / "keep.plan.json",
+                 after = scratch() / "keep.after.json";
+  ASSERT_EQ(run("generate --objects 40 --obstacles 4 --seed 9 -o " + q(scene)).code, 0);
+  ASSERT_EQ(run("plan " + q(scene) + " --cost squared -o " + q(plan)).code, 0);
+  const json p = json::parse(slurp(plan));
+  const size_t n = p["steps"].size(), done = n / 2;
+  ASSERT_EQ(run("apply " + q(scene) + " " + q(plan) + " --steps " + std::to_string(done) + " -o " +
+                q(after))
+                .code,
+            0);
+  const double tolerance = 0.5, radius = json::parse(slurp(scene))["object_radius"];
+  std::map<std::string, json> old_step;
+  for (size_t k = done; k < n; ++k) old_step[p["steps"][k]["object"]] = p["steps"][k];
+  json observed = {{"objects", json::array()}};
+  const std::set<std::string> knocked{p["steps"][done]["object"], p["steps"][done + 1]["object"]};
+  int k = 0;
+  const json after_scene = json::parse(slurp(after));
+  for (const json& o : after_scene["objects"]) {
+    Point at{o["at"][0].get<double>(), o["at"][1].get<double>()};
+    const double noise = 0.3 * tolerance * ((k++ % 3) - 1.0);
+    at.x += noise, at.y -= noise;
+    if (knocked.count(o["id"])) at.y += 3 * radius;
+    observed["objects"].push_back({{"id", o["id"]}, {"at", {at.x, at.y}}});
+  }
+  const fs::path obs = scratch() / "keep.observed.json", next = scratch() / "keep.next.json",
+                 again = scratch() / "keep.again.json";
+  std::ofstream(obs) << observed.dump();
+  Outcome r = run("replan " + q(scene) + " " + q(plan) + " --done " + std::to_string(done) +
+                  " --observed " + q(obs) + " --tolerance " + std::to_string(tolerance) +
+                  " --scene-out " + q(next) + " -o " + q(again));
+  ASSERT_LE(r.code, 2) << r.err;
+  Outcome v = run("verify " + q(next) + " " + q(again));
+  EXPECT_EQ(v.code, 0) << v.out;
+  int kept = 0;
+  const json replanned = json::parse(slurp(again));
+  for (const json& st : replanned["steps"]) {
+    const std::string id = st["object"];
+    if (knocked.count(id) || !old_step.count(id)) continue;
+    const json& was = old_step[id];
+    EXPECT_EQ(st["destination"], was["destination"]) << id;
+    ASSERT_EQ(st["path"].size(), was["path"].size()) << id;
+    EXPECT_LE(dist(st["path"][0], was["path"][0]), tolerance) << id;
+    for (size_t i = 1; i < st["path"].size(); ++i) EXPECT_EQ(st["path"][i], was["path"][i]) << id;
+    ++kept;
+  }
+  EXPECT_EQ(kept, static_cast<int>(old_step.size() - knocked.size()));
 }

@@ -764,3 +764,105 @@ TEST(Planner, MarginKeepsDetoursOffTheClearanceWithFewerCorners) {
   for (const Point& q : p.steps[0].path)  // through the gap, not 20 units round the wall
     EXPECT_LT(std::fabs(q.x), 2) << q.x << ", " << q.y;
 }
+
+namespace {
+// The plan's pushes as kept pushes of `s` (scene indices), each object's first step only.
+std::vector<KeptPush> as_kept(const Scene& s, const Plan& p) {
+  std::map<std::string, int> object, destination;
+  for (size_t i = 0; i < s.objects.size(); ++i) object[s.objects[i].id] = static_cast<int>(i);
+  for (size_t d = 0; d < s.destinations.size(); ++d)
+    destination[s.destinations[d].id] = static_cast<int>(d);
+  std::vector<KeptPush> kept;
+  std::set<std::string> seen;
+  for (const Step& st : p.steps)
+    if (st.destination && seen.insert(st.object).second)
+      kept.push_back({object.at(st.object), destination.at(*st.destination), st.path});
+  return kept;
+}
+
+bool same_steps(const Plan& a, const Plan& b) {
+  if (a.steps.size() != b.steps.size()) return false;
+  for (size_t k = 0; k < a.steps.size(); ++k)
+    if (a.steps[k].object != b.steps[k].object ||
+        a.steps[k].destination != b.steps[k].destination || a.steps[k].path != b.steps[k].path)
+      return false;
+  return true;
+}
+}  // namespace
+
+// Re-planning keeps an earlier plan's pushes where they are still valid, even where a fresh
+// assignment would choose otherwise: two objects' destinations swapped stay swapped, and the rest
+// of the plan is planned as usual; every plan verifies.
+TEST(Planner, KeptPushesStayAsTheyAreAndTheRestIsPlanned) {
+  const Scene s = generated("uniform", 40, 4, 3);
+  const Plan fresh = plan_scene(s);
+  ASSERT_EQ(fresh.status, PlanStatus::Ok);
+  std::vector<KeptPush> kept = as_kept(s, fresh);
+  ASSERT_GE(kept.size(), 10u);
+  // Two straight pushes with their destinations exchanged, where both new straight pushes are safe.
+  const geometry::CSpace cs(obstacle_shapes(s), cspace_options(s, s.options));
+  bool swapped = false;
+  for (size_t a = 0; a < kept.size() && !swapped; ++a)
+    for (size_t b = a + 1; b < kept.size() && !swapped; ++b) {
+      const Point oa = s.objects[kept[a].object].at, ob = s.objects[kept[b].object].at;
+      const Point da = s.destinations[kept[a].destination].at,
+                  db = s.destinations[kept[b].destination].at;
+      if (kept[a].path.size() != 2 || kept[b].path.size() != 2 || !cs.segment_is_safe(oa, db) ||
+          !cs.segment_is_safe(ob, da))
+        continue;
+      std::swap(kept[a].destination, kept[b].destination);
+      kept[a].path = {oa, db}, kept[b].path = {ob, da};
+      swapped = true;
+    }
+  ASSERT_TRUE(swapped);
+  // Keep every other push: the rest are assigned afresh.
+  std::vector<KeptPush> half;
+  for (size_t k = 0; k < kept.size(); ++k)
+    if (k % 2 == 0 || kept[k].path.size() == 2) half.push_back(kept[k]);
+  const Plan again = plan_scene_keeping(s, s.options, half);
+  expect_valid(s, again, "kept");
+  ASSERT_EQ(again.status, PlanStatus::Ok);
+  std::map<std::string, const Step*> step_of;
+  for (const Step& st : again.steps) step_of[st.object] = &st;
+  for (const KeptPush& k : half) {
+    const Step* st = step_of.at(s.objects[k.object].id);
+    EXPECT_EQ(*st->destination, s.destinations[k.destination].id) << st->object;
+    EXPECT_EQ(st->path, k.path) << st->object;
+  }
+  EXPECT_TRUE(same_steps(plan_scene_keeping(s, s.options, {}), fresh));
+}
+
+// Kept pushes that are not valid are ignored, so the plan is the fresh one: a path through an
+// obstacle, one that does not start at its object, indices out of range, a one-point path. Of
+// two kept pushes to one destination the first counts.
+TEST(Planner, InvalidKeptPushesAreIgnored) {
+  const Scene s = load("reference/uniform-200x150-20obs.json");
+  const Plan fresh = plan_scene(s);
+  const geometry::CSpace cs(obstacle_shapes(s), cspace_options(s, s.options));
+  std::vector<KeptPush> invalid;
+  for (size_t i = 0; i < s.objects.size() && invalid.empty(); ++i)
+    for (size_t d = 0; d < s.destinations.size() && invalid.empty(); ++d)
+      if (!cs.segment_is_safe(s.objects[i].at, s.destinations[d].at))
+        invalid.push_back(
+            {static_cast<int>(i), static_cast<int>(d), {s.objects[i].at, s.destinations[d].at}});
+  ASSERT_EQ(invalid.size(), 1u);
+  const Point off{s.objects[0].at.x + 1e-3, s.objects[0].at.y};
+  invalid.push_back({0, 0, {off, s.destinations[0].at}});
+  invalid.push_back({-1, 0, {s.objects[0].at, s.destinations[0].at}});
+  invalid.push_back({0, static_cast<int>(s.destinations.size()), {s.objects[0].at}});
+  const Plan again = plan_scene_keeping(s, s.options, invalid);
+  EXPECT_TRUE(same_steps(again, fresh));
+
+  std::vector<KeptPush> twice = as_kept(s, fresh);
+  ASSERT_GE(twice.size(), 2u);
+  const KeptPush first = twice[0];
+  KeptPush second = twice[1];
+  second.destination = first.destination;
+  second.path = {s.objects[second.object].at, s.destinations[first.destination].at};
+  const Plan both = plan_scene_keeping(s, s.options, {first, second});
+  expect_valid(s, both, "a destination kept twice");
+  bool first_kept = false;
+  for (const Step& st : both.steps)
+    first_kept |= st.object == s.objects[first.object].id && st.path == first.path;
+  EXPECT_TRUE(first_kept);
+}

@@ -52,6 +52,22 @@ Plan plan_scene(const Scene& scene, const PlannerOptions& options, const Progres
 /// Plans with the scene's own options.
 Plan plan_scene(const Scene& scene);
 
+/// A push of an earlier plan to keep when planning again: scene indices, and the path from the
+/// object's position to the destination's.
+struct KeptPush {
+  int object = -1;       ///< index into the scene's objects
+  int destination = -1;  ///< index into the scene's destinations
+  Polyline path;         ///< from the object's position to the destination's
+};
+
+/// Plans `scene` as plan_scene does, except that each kept push still valid stays as it is: its
+/// object usable and not placed, its destination of the object's type, open and not placed, its
+/// path exactly safe, each object and destination kept once. Only the rest is assigned; if the
+/// plan is then not `ok`, the scene is planned afresh and the plan that fills more is returned.
+/// Invalid kept pushes are ignored, not errors.
+Plan plan_scene_keeping(const Scene& scene, const PlannerOptions& options,
+                        const std::vector<KeptPush>& kept, const ProgressFn& progress = {});
+
 /// Plans and keeps the intermediate stages (for `nanoplan render --stage`).
 PlanStages plan_stages(const Scene& scene, const PlannerOptions& options);
 
