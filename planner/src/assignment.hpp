@@ -30,7 +30,8 @@ struct MatchedPush : Push {
   int problem = -1, row = -1;
 };
 
-/// The per-type problems over the eligible objects and destinations, nothing tested yet.
+/// The per-type problems over the eligible objects and destinations, nothing tested yet, then
+/// one per type for the kept pushes (their edges only, open).
 std::vector<TypeProblem> type_problems(const Context& ctx, const Eligibility& eligibility);
 
 /// The Assignment over lazily tested straight pushes (stage 2): solves on lower bounds, tests the

@@ -77,8 +77,6 @@ void test_near_tight(Context& ctx, TypeProblem& tp, const matching::Assignment& 
     for (int c : tp.graph.cheapest_untested(r, kNearTight, &a)) test_edge(ctx, tp, c, r, false);
 }
 
-}  // namespace
-
 // The kept pushes of one type as a problem of their own: a graph whose only edges are theirs,
 // open at their cost, so that each object keeps its destination and path (and the stages after
 // the assignment treat them as any other push).
@@ -107,6 +105,8 @@ TypeProblem kept_problem(const Context& ctx, const std::string& type,
                      std::vector<char>(n, 0),
                      std::vector<int>(n, -1)};
 }
+
+}  // namespace
 
 std::vector<TypeProblem> type_problems(const Context& ctx, const Eligibility& eligibility) {
   const Scene& s = ctx.scene();
