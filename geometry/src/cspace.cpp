@@ -213,10 +213,6 @@ std::vector<Point> rounded_ring(const EPolygon& poly, double margin) {
   return out;
 }
 
-// A piece of the union (an edge's rectangle, a corner's fan) without repeated vertices, or
-// nothing when it has no area. CGAL's join needs simple pieces; a piece that rounding made
-// self-crossing (offsets far below the coordinates' resolution) sends the construction to its
-// fallback.
 // Is the ring simple because it is a fan around its first vertex v: every other vertex strictly
 // on one side of the line from v to the second, each strictly further round than the one before?
 // Then its edges lie in disjoint sectors of a half-turn around v. A corner's fan and an edge's
@@ -231,6 +227,10 @@ bool fan_around_first(const std::vector<Point>& pts) {
   return true;
 }
 
+// A piece of the union (an edge's rectangle, a corner's fan) without repeated vertices, or
+// nothing when it has no area. CGAL's join needs simple pieces; a piece that rounding made
+// self-crossing (offsets far below the coordinates' resolution) sends the construction to its
+// fallback.
 std::optional<std::vector<Point>> piece(std::vector<Point> pts) {
   pts = drop_repeated_vertices(pts);
   bool flat = true;
