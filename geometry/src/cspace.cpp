@@ -582,28 +582,56 @@ CSpace CSpace::restricted_to(const Box& window) const {
 }
 
 namespace {
-EK::FT squared_distance_to_path(const EPoint& o, const Polyline& path) {
-  if (path.size() == 1) return CGAL::squared_distance(o, ep(path[0]));
-  EK::FT best = -1;
-  for (size_t i = 1; i < path.size(); ++i) {
-    EK::FT d = path[i - 1] == path[i]
-                   ? CGAL::squared_distance(o, ep(path[i]))
-                   : CGAL::squared_distance(o, ESegment(ep(path[i - 1]), ep(path[i])));
-    if (best < 0 || d < best) best = d;
-  }
-  return best;
+
+// Does `o` keep at least sqrt(c2) from every segment of `path` (a one-point path: from its
+// point)? NT as for point_keeps.
+template <class NT>
+auto keeps_from_path(const Point& o, const Polyline& path, const NT& c2) {
+  auto keep = point_keeps(o, path[0], path[path.size() > 1], c2);
+  for (size_t i = 2; i < path.size(); ++i)
+    keep = both(keep, point_keeps(o, path[i - 1], path[i], c2));
+  return keep;
 }
+
+// The least of two squared distances: an interval's own min, or the exact one.
+CGAL::Interval_nt<false> least(const CGAL::Interval_nt<false>& a,
+                               const CGAL::Interval_nt<false>& b) {
+  return CGAL::min(a, b);
+}
+CGAL::Gmpq least(const CGAL::Gmpq& a, const CGAL::Gmpq& b) {
+  return a < b ? a : b;
+}
+
+// Is `o` closer to `path` than sqrt(c2), c2 made by square(limit) and, for disturbs, cut to
+// o's squared distance from the path's first point? Intervals decide almost always (a resting
+// object is rarely within rounding of the interference distance); GMP rationals when they
+// cannot.
+template <class Limit>
+bool closer_to_path(const Point& o, const Polyline& path, Limit&& limit2) {
+  {
+    using Interval = CGAL::Interval_nt<false>;
+    CGAL::Protect_FPU_rounding<true> upward;
+    const CGAL::Uncertain<bool> keep = keeps_from_path(o, path, limit2(Interval()));
+    if (CGAL::is_certain(keep)) return !CGAL::get_certain(keep);
+  }
+  return !keeps_from_path(o, path, limit2(CGAL::Gmpq()));
+}
+
 }  // namespace
 
 bool closer_than(const Point& o, const Polyline& path, double limit) {
-  return squared_distance_to_path(ep(o), path) < EK::FT(limit) * EK::FT(limit);
+  return closer_to_path(o, path, [&](auto zero) {
+    using NT = decltype(zero);
+    return NT(limit) * NT(limit);
+  });
 }
 
 bool disturbs(const Point& o, const Polyline& path, double limit) {
-  EPoint eo = ep(o);
-  EK::FT lim2 = EK::FT(limit) * EK::FT(limit);
-  EK::FT from_start = CGAL::squared_distance(eo, ep(path.front()));
-  return squared_distance_to_path(eo, path) < (from_start < lim2 ? from_start : lim2);
+  return closer_to_path(o, path, [&](auto zero) {
+    using NT = decltype(zero);
+    const NT dx = NT(o.x) - NT(path.front().x), dy = NT(o.y) - NT(path.front().y);
+    return least(NT(limit) * NT(limit), dx * dx + dy * dy);
+  });
 }
 
 }  // namespace nanoplan::geometry
