@@ -43,7 +43,8 @@ const std::pair<OrderKind, const char*> kOrders[] = {{OrderKind::Improved, "impr
                                                      {OrderKind::NearestNext, "nearest_next"}};
 
 const std::pair<FallbackKind, const char*> kFallbacks[] = {{FallbackKind::None, "none"},
-                                                           {FallbackKind::Squared, "squared"}};
+                                                           {FallbackKind::Squared, "squared"},
+                                                           {FallbackKind::Chains, "chains"}};
 const std::pair<TipMoveKind, const char*> kTipMoves[] = {{TipMoveKind::Travel, "travel"},
                                                          {TipMoveKind::Land, "land"},
                                                          {TipMoveKind::Push, "push"},

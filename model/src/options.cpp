@@ -149,11 +149,12 @@ const OptionRow kOptions[] = {
        o.order_work = static_cast<int>(t.integer(0, kMaxOrderWork));
      }},
     {"fallback",
-     "squared or none: when destinations stay empty on a precedence cycle or a planner limit, "
-     "squared plans again with squared length, objects already in place free to move, and keeps "
-     "that plan if it fills more (default squared)",
+     "chains, squared or none: when destinations stay empty on a precedence cycle or a planner "
+     "limit, squared plans again with squared length, objects already in place free to move, and "
+     "keeps that plan if it fills more; chains then fills what is still empty by shifting chains "
+     "and clearing moves from where the better plan leaves the objects (default chains)",
      [](PlannerOptions& o, const OptionText& t) {
-       o.fallback = t.choice({FallbackKind::Squared, FallbackKind::None});
+       o.fallback = t.choice({FallbackKind::Chains, FallbackKind::Squared, FallbackKind::None});
      }},
 };
 
@@ -234,7 +235,8 @@ void PlannerOptions::validate() const {
   if (order != OrderKind::Improved && order != OrderKind::NearestNext)
     fail("order is not an OrderKind");
   if (order_work < 0 || order_work > kMaxOrderWork) fail("order_work must be in [0, 1000000]");
-  if (fallback != FallbackKind::None && fallback != FallbackKind::Squared)
+  if (fallback != FallbackKind::None && fallback != FallbackKind::Squared &&
+      fallback != FallbackKind::Chains)
     fail("fallback is not a FallbackKind");
 }
 

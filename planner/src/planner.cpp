@@ -3,6 +3,7 @@
 // loop keeps never-moved objects undisturbed (repair.cpp). Precedence cycles, the paper's
 // FAILURE, are resolved where a change of destinations, paths or a buffer move allows (cycles.cpp).
 #include "assignment.hpp"
+#include "chains.hpp"
 #include "context.hpp"
 #include "eligibility.hpp"
 #include "repair.hpp"
@@ -12,6 +13,7 @@
 #include <nanoplan/model/names.hpp>
 
 #include <algorithm>
+#include <map>
 
 namespace nanoplan {
 namespace {
@@ -61,6 +63,16 @@ void drop_pushes_in_place(const Scene& s, SequenceResult& seq, Eligibility& elig
                      seq.unplaced.end());
 }
 
+// Pushes of objects that started on a destination of their type.
+long moved_in_place(const std::vector<Push>& pushes, const Eligibility& in_place) {
+  std::vector<char> placed;
+  for (int o : in_place.placed)
+    if (o >= 0) placed.resize(std::max(placed.size(), size_t(o) + 1)), placed[o] = 1;
+  return std::count_if(pushes.begin(), pushes.end(), [&](const Push& p) {
+    return size_t(p.object) < placed.size() && placed[p.object];
+  });
+}
+
 // Assignment to report on one eligibility; `in_place` is the first plan's, which names the
 // objects that started on a destination of their type.
 PlanStages plan_with(Context& ctx, Eligibility eligibility, const Eligibility& in_place,
@@ -105,25 +117,104 @@ PlanStages plan_with(Context& ctx, Eligibility eligibility, const Eligibility& i
                   {eligibility, problems, repaired, sequence, assigned_push_length, sequencing_ms},
                   start);
   });
-  for (const Push& p : sequence.pushes)
-    out.plan.stats.moved_in_place += std::find(in_place.placed.begin(), in_place.placed.end(),
-                                               p.object) != in_place.placed.end();
+  out.plan.stats.moved_in_place = moved_in_place(sequence.pushes, in_place);
   said.end(std::string("plan ") + to_string(out.plan.status));
   return out;
 }
 
-// The fallback runs when destinations stay empty on a cycle or a planner limit, and planning
-// again with squared length (and objects in place free to move, without a placement tolerance)
-// could change something.
-bool wants_fallback(const PlannerOptions& o, const Eligibility& e, const Plan& plan,
-                    double tolerance) {
-  if (o.fallback != FallbackKind::Squared || plan.status == PlanStatus::Ok) return false;
+// The chains fallback's plan: every push straight and already in execution order (chains.cpp).
+// With a placement tolerance the objects in place are done and no chain moves them.
+PlanStages complete_by_chains(Context& ctx, const Eligibility& eligibility, const Plan& first,
+                              Progress& said, Clock::time_point start) {
+  const Scene& scene = ctx.scene();
+  PlanStages out;
+  const auto t = Clock::now();
+  std::map<std::string, int> object_of, destination_of;
+  for (size_t i = 0; i < scene.objects.size(); ++i) object_of[scene.objects[i].id] = int(i);
+  for (size_t d = 0; d < scene.destinations.size(); ++d)
+    destination_of[scene.destinations[d].id] = int(d);
+  std::vector<Push> done;
+  for (const Step& st : first.steps)
+    done.push_back({object_of.at(st.object),
+                    st.destination ? destination_of.at(*st.destination) : -1, st.path});
+  const ChainFill fill = stage(said, "chains", [&] {
+    return fill_by_chains(ctx, eligibility, !(scene.placement_tolerance > 0), done);
+  });
+  said.end(std::to_string(fill.searches) + " searches, " + std::to_string(fill.pushes.size()) +
+           " pushes, " + std::to_string(fill.chain_pushes) + " off a destination, " +
+           std::to_string(fill.buffer_moves) + " clearing moves");
+  Repaired repaired;
+  repaired.dropped = fill.reason;
+  SequenceResult sequence;
+  sequence.pushes = fill.pushes;
+  sequence.buffer_moves = static_cast<int>(fill.buffer_moves);
+  double push_length = 0;
+  for (const Push& p : sequence.pushes) push_length += path_length(p.path);
+  out.extended = steps_of(scene, sequence.pushes);
+  const double chains_ms = ms_since(t);
+  out.plan = stage(said, "report", [&] {
+    // The type problems only name why a destination stays empty (too few objects, ...).
+    const std::vector<TypeProblem> problems = type_problems(ctx, eligibility);
+    return report(ctx, {eligibility, problems, repaired, sequence, push_length, chains_ms}, start);
+  });
+  out.plan.stats.moved_in_place = moved_in_place(sequence.pushes, eligibility);
+  said.end(std::string("plan ") + to_string(out.plan.status));
+  return out;
+}
+
+// The fallback runs when destinations stay empty and planning again could change something: by
+// chains for every reason but forbidden and crowded; with squared length (and objects in place
+// free to move, without a placement tolerance) on a cycle or a planner limit, unless the first
+// plan was exactly that.
+bool wants_fallback(FallbackKind kind, const PlannerOptions& o, const Eligibility& e,
+                    const Plan& plan, double tolerance) {
+  if (kind == FallbackKind::None || plan.status == PlanStatus::Ok) return false;
   const bool blocked = std::any_of(plan.reasons.begin(), plan.reasons.end(), [](const auto& r) {
     return r.second == Reason::Cycle || r.second == Reason::GaveUp;
   });
+  // Chains also move objects in place and clear crowding ones: any destination left empty can
+  // gain, except where it is forbidden or crowded.
+  if (kind == FallbackKind::Chains)
+    return std::any_of(plan.reasons.begin(), plan.reasons.end(), [](const auto& r) {
+      return r.second != Reason::Forbidden && r.second != Reason::Crowded;
+    });
   const bool any_placed =
       std::any_of(e.placed.begin(), e.placed.end(), [](int object) { return object >= 0; });
   return blocked && (o.cost != CostKind::SquaredLength || (any_placed && !(tolerance > 0)));
+}
+
+// The squared fallback's plan: squared length, and the objects in place free to move unless a
+// placement tolerance declares them done (a re-imaged scene).
+PlanStages plan_squared(Context& ctx, const Eligibility& eligibility, Progress& said,
+                        Clock::time_point start) {
+  ctx.set_cost(CostKind::SquaredLength);
+  Eligibility released = eligibility;
+  released.kept.clear();
+  if (!(ctx.scene().placement_tolerance > 0)) released.placed.assign(released.placed.size(), -1);
+  return plan_with(ctx, released, eligibility, said, start);
+}
+
+// Runs one fallback on a plan that left destinations empty; keeps its plan when it leaves fewer
+// empty.
+void fall_back(FallbackKind kind, Context& ctx, const Eligibility& eligibility, PlanStages& out,
+               Progress& said, Clock::time_point start) {
+  const Scene& scene = ctx.scene();
+  if (!wants_fallback(kind, ctx.options(), eligibility, out.plan, scene.placement_tolerance))
+    return;
+  const bool chains = kind == FallbackKind::Chains;
+  said.note(std::string("fallback: ") + std::to_string(out.plan.unreachable.size()) +
+            " destinations empty; " +
+            (chains ? "filling them by shifting chains"
+                    : std::string("planning again with squared length") +
+                          (scene.placement_tolerance > 0 ? "" : ", objects in place free")));
+  PlanStages second = chains ? complete_by_chains(ctx, eligibility, out.plan, said, start)
+                             : plan_squared(ctx, eligibility, said, start);
+  const bool keep = second.plan.unreachable.size() < out.plan.unreachable.size();
+  const long runs = out.plan.stats.fallback_runs + 1;
+  if (keep) out = std::move(second);
+  out.plan.stats.fallback_runs = runs, out.plan.stats.fallback_kept |= keep;
+  said.note(std::string("fallback: ") + (keep ? "kept" : "not kept") + ", " +
+            std::to_string(out.plan.unreachable.size()) + " destinations empty");
 }
 
 // With kept pushes, the plan that keeps them; where it is not ok, the scene is planned afresh
@@ -163,22 +254,12 @@ PlanStages run(const Scene& scene, const PlannerOptions& options, const Progress
                               std::to_string(kept.size()) + " pushes kept");
 
   PlanStages out = plan_keeping(ctx, eligibility, said, start);
-  if (wants_fallback(options, eligibility, out.plan, scene.placement_tolerance)) {
-    said.note("fallback: " + std::to_string(out.plan.unreachable.size()) +
-              " destinations empty; planning again with squared length" +
-              (scene.placement_tolerance > 0 ? "" : ", objects in place free"));
-    ctx.set_cost(CostKind::SquaredLength);
-    // A placement tolerance declares the objects within it done (a re-imaged scene): they stay.
-    Eligibility released = eligibility;
-    released.kept.clear();
-    if (!(scene.placement_tolerance > 0)) released.placed.assign(released.placed.size(), -1);
-    PlanStages second = plan_with(ctx, released, eligibility, said, start);
-    const bool keep = second.plan.unreachable.size() < out.plan.unreachable.size();
-    if (keep) out = std::move(second);
-    out.plan.stats.fallback_runs = 1, out.plan.stats.fallback_kept = keep;
-    said.note(std::string("fallback: ") + (keep ? "kept" : "not kept") + ", " +
-              std::to_string(out.plan.unreachable.size()) + " destinations empty");
-  }
+  // Squared length first (dense arrays: each object moved once); where destinations still stay
+  // empty, chains complete the better plan.
+  if (options.fallback != FallbackKind::None)
+    fall_back(FallbackKind::Squared, ctx, eligibility, out, said, start);
+  if (options.fallback == FallbackKind::Chains)
+    fall_back(FallbackKind::Chains, ctx, eligibility, out, said, start);
   out.plan.stats.planning_ms = ms_since(start);
   out.cspace = ctx.cspace().regions();
   return out;

@@ -24,7 +24,7 @@ TEST(Model, ADefaultConstructedOptionsStructHoldsTheDocumentedDefaults) {
   EXPECT_TRUE(o.resolve_cycles);
   EXPECT_EQ(o.cost, CostKind::Length);
   EXPECT_EQ(o.turn_penalty, 0.0);
-  EXPECT_EQ(o.fallback, FallbackKind::Squared);
+  EXPECT_EQ(o.fallback, FallbackKind::Chains);
   EXPECT_NO_THROW(o.validate());
   Scene s;
   EXPECT_EQ(s.options.max_arc_angle_deg, 22.5);
@@ -125,7 +125,8 @@ TEST(Model, TheOptionTableSetsEveryOptionAndRefusesBadValues) {
             "s.json: options.order: order must be \"improved\" or \"nearest_next\", got \"best\"");
   EXPECT_EQ(error("margin", "-1"), "s.json: options.margin: margin must be in [0, 1e+15]");
   EXPECT_EQ(error("fallback", "maybe"),
-            "s.json: options.fallback: fallback must be \"squared\" or \"none\", got \"maybe\"");
+            "s.json: options.fallback: fallback must be \"chains\", \"squared\" or \"none\", got "
+            "\"maybe\"");
   EXPECT_EQ(error("order_work", "1000001"), "s.json: options.order_work: order_work out of range");
   EXPECT_EQ(error("speed", "1"), "s.json: options.speed: unknown option \"speed\"");
   EXPECT_EQ(error("seed", "-1"), "s.json: options.seed: seed out of range");

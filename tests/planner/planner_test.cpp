@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
@@ -304,11 +305,20 @@ TEST(Planner, CyclesAreResolvedOrReportedWithTheirPushes) {
     expect_valid(s, p, name);
     PlannerOptions off = s.options;
     off.resolve_cycles = false;
+    off.fallback = FallbackKind::None;
     Plan q = plan_scene(s, off);
     EXPECT_EQ(q.status, PlanStatus::Infeasible);
     for (const auto& d : s.destinations) EXPECT_EQ(reason(q, d.id), "cycle") << name;
     EXPECT_NE(q.message.find("precedence cycle"), std::string::npos);
     expect_valid(s, q, name);
+    // The chains fallback completes the unresolved plan from where it leaves the objects.
+    off.fallback = FallbackKind::Chains;
+    Plan c = plan_scene(s, off);
+    expect_valid(s, c, name + std::string(" by chains"));
+    EXPECT_LE(c.unreachable.size(), q.unreachable.size()) << name;
+    if (std::string(name) != "one-lane-pocket.json") {
+      EXPECT_EQ(c.status, PlanStatus::Ok) << name;
+    }
   }
 }
 
@@ -550,11 +560,14 @@ TEST(Planner, TheFallbackKeepsObjectsPlacedWithinATolerance) {
   s.placement_tolerance = 0.01;
   const Plan p = plan_scene(s);
   expect_valid(s, p, "tolerant array");
-  EXPECT_EQ(p.stats.fallback_runs, 1);
+  EXPECT_GE(p.stats.fallback_runs, 1);
   EXPECT_EQ(p.stats.moved_in_place, 0);
   std::set<std::pair<double, double>> sites;
   for (const Destination& d : s.destinations) sites.insert({d.at.x, d.at.y});
-  for (const Step& st : p.steps) EXPECT_EQ(sites.count({st.path[0].x, st.path[0].y}), 0u);
+  std::set<std::string> in_place;
+  for (const Object& o : s.objects)
+    if (sites.count({o.at.x, o.at.y})) in_place.insert(o.id);
+  for (const Step& st : p.steps) EXPECT_EQ(in_place.count(st.object), 0u) << st.object;
 }
 
 // Fewer atoms than sites: infeasible with too_few, and every destination it lists is empty at
@@ -865,4 +878,99 @@ TEST(Planner, InvalidKeptPushesAreIgnored) {
   for (const Step& st : both.steps)
     first_kept |= st.object == s.objects[first.object].id && st.path == first.path;
   EXPECT_TRUE(first_kept);
+}
+
+namespace {
+
+// Brute force over every assignment of destinations to objects and every order of their
+// straight pushes: is there a plan that fills every destination, each push disturbing no object
+// where it then rests (the contract's rule 3)? Objects already on their assigned destination
+// stay. No obstacles (the array layout has none).
+bool straight_plan_exists(const Scene& s) {
+  const size_t n = s.objects.size(), m = s.destinations.size();
+  std::vector<int> pick(m, -1);
+  std::vector<char> used(n, 0);
+  const double limit = interference_distance(s, "", "");
+  auto orders_work = [&]() {
+    std::vector<std::pair<int, int>> pushes;  // (object, destination)
+    std::vector<Point> at;
+    for (const Object& o : s.objects) at.push_back(o.at);
+    for (size_t d = 0; d < m; ++d)
+      if (!(at[pick[d]] == s.destinations[d].at)) pushes.push_back({pick[d], int(d)});
+    std::set<std::pair<double, double>> ends;  // every destination ends with exactly one object
+    for (size_t i = 0; i < n; ++i)
+      if (!used[i]) ends.insert({at[i].x, at[i].y});
+    for (size_t d = 0; d < m; ++d)
+      if (!ends.insert({s.destinations[d].at.x, s.destinations[d].at.y}).second) return false;
+    std::sort(pushes.begin(), pushes.end());
+    do {
+      std::vector<Point> now = at;
+      bool ok = true;
+      for (auto [o, d] : pushes) {
+        const Polyline path{now[o], s.destinations[d].at};
+        for (size_t u = 0; u < n && ok; ++u)
+          ok = int(u) == o || !geometry::disturbs(now[u], path, limit);
+        if (!ok) break;
+        now[o] = path.back();
+      }
+      if (ok) return true;
+    } while (std::next_permutation(pushes.begin(), pushes.end()));
+    return false;
+  };
+  std::function<bool(size_t)> assign = [&](size_t d) {
+    if (d == m) return orders_work();
+    for (size_t i = 0; i < n; ++i) {
+      if (used[i] || s.objects[i].type != s.destinations[d].type) continue;
+      used[i] = 1, pick[d] = int(i);
+      const bool found = assign(d + 1);
+      used[i] = 0;
+      if (found) return true;
+    }
+    return false;
+  };
+  return assign(0);
+}
+
+}  // namespace
+
+// The oracle on small arrays (at most 6 atoms): whenever brute force over assignments
+// and orders of straight pushes finds a valid plan, nanoplan (default options) plans ok, and
+// every plan verifies.
+TEST(Planner, SmallArraysPlanOkWheneverBruteForceFindsAPlan) {
+  int feasible = 0, infeasible = 0;
+  for (double factor : {0.5, 0.75, 1.0})
+    for (std::uint64_t seed = 1; seed <= 80; ++seed) {
+      GenerateOptions g = default_generate_options();
+      g.layout = "array", g.grid = 4, g.load = 0.35, g.block = 2, g.seed = seed;
+      g.interference = factor * 4 * g.radius;
+      const Scene s = generate_scene(g);
+      if (s.objects.size() > 6 || s.objects.size() < s.destinations.size()) continue;
+      const Plan p = plan_scene(s);
+      const std::string what = "factor " + std::to_string(factor) + " seed " + std::to_string(seed);
+      expect_valid(s, p, what);
+      if (straight_plan_exists(s)) {
+        ++feasible;
+        EXPECT_EQ(p.status, PlanStatus::Ok) << what << ": " << p.message;
+      } else {
+        ++infeasible;
+      }
+    }
+  EXPECT_GT(feasible, 60);
+  RecordProperty("brute_force_infeasible", infeasible);
+}
+
+// `generate --layout discs --density 0.4`, seeds 1 to 10: at least 9 plan ok (the issue's
+// target; 3 of 10 before the chains fallback), every plan verified.
+TEST(Planner, DenseDiscPackingsPlanOkByChainsAndClearingMoves) {
+  int ok = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    GenerateOptions g = default_generate_options();
+    g.layout = "discs", g.density = 0.4, g.seed = seed;
+    const Scene s = generate_scene(g);
+    const Plan p = plan_scene(s);
+    expect_valid(s, p, "discs 0.4 seed " + std::to_string(seed));
+    ok += p.status == PlanStatus::Ok;
+    for (const Step& st : p.steps) EXPECT_GE(st.path.size(), 2u);
+  }
+  EXPECT_GE(ok, 9);
 }

@@ -47,7 +47,7 @@ enum class PathFinderKind { Visibility, Prm };
 /// Which solver assigns objects to destinations (the optimum is the same).
 enum class SolverKind { Auto, Dense, Sparse };
 /// What the planner does when destinations stay empty on a precedence cycle or a planner limit.
-enum class FallbackKind { None, Squared };
+enum class FallbackKind { None, Squared, Chains };
 /// How the pushes are ordered once the precedence graph is acyclic.
 enum class OrderKind {
   Improved,    ///< the nearest-next order improved by local search (exact for a few pushes)
@@ -69,7 +69,7 @@ struct PlannerOptions {
   SolverKind solver = SolverKind::Auto;   ///< dense, sparse (certified), or auto (by size)
   OrderKind order = OrderKind::Improved;  ///< improved or the paper's nearest-next
   int order_work = 2000;  ///< order improver's work budget per push, in [0, 1e6] (0: none)
-  FallbackKind fallback = FallbackKind::Squared;  ///< replan a blocked plan with squared length
+  FallbackKind fallback = FallbackKind::Chains;  ///< replan a blocked plan, then complete it by chains
   double margin = 0;  ///< >= 0: detours keep this much more than the clearance where there is room
 
   /// Throws std::invalid_argument naming the first field out of its range.
