@@ -101,6 +101,11 @@ lines += table_section(
     "particles displaced by one to three radii (the rest within the tolerance): the whole "
     "`nanoplan replan` process and its `planning_ms` against planning the scene from scratch; "
     "medians of five in one run.", "replan.md")
+lines += table_section(
+    "Dense arrays and disc packings, default options",
+    "bench/dense.py: the array family (`generate --layout array`, seed 1) by grid, load and "
+    "interference, and the disc packings at density 0.4 (seeds 1 to 10); every plan verified.",
+    "dense.md")
 # Sections whose script may not have run (no Python package, no chromium).
 optional_sections = [
     ("Python: the package's overhead over the C++ it calls",
