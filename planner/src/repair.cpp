@@ -28,9 +28,19 @@ struct AroundCache {
 
 // Local C-spaces cost a fraction of the full one each; past this many, the full one is cheaper.
 constexpr int kLocalReroutes = 8;
+// Reroutes tried before a round where most pushes disturb judges them hopeless: the local ones,
+// before the C-space around every resting disc is built.
+constexpr size_t kRerouteSample = kLocalReroutes;
+
+// What one round found: pushes that disturbed a never-moved object, of how many, and how many of
+// those a reroute kept.
+struct RoundCounts {
+  size_t disturbing = 0, pushes = 0, rerouted = 0;
+};
 
 // One round: pushes that disturb a never-moved object are rerouted around it or banned.
-bool repair_round(Context& ctx, std::vector<TypeProblem>& problems, int round, AroundCache& cache) {
+RoundCounts repair_round(Context& ctx, std::vector<TypeProblem>& problems, int round,
+                         AroundCache& cache) {
   const Scene& s = ctx.scene();
   const std::vector<MatchedPush> pushes = matched_pushes(ctx, problems);
   const std::vector<char> moved = moved_objects(s, pushes);
@@ -40,14 +50,22 @@ bool repair_round(Context& ctx, std::vector<TypeProblem>& problems, int round, A
   if (cache.moved != moved) cache.by_type.clear(), cache.moved = moved;
   const size_t resting_count = static_cast<size_t>(std::count(moved.begin(), moved.end(), 0));
   auto& around = cache.by_type;
-  bool changed = false;
-  for (const MatchedPush& p : pushes) {
-    if (!resting.disturbed_by(p.object, p.path)) continue;
-    changed = true;
+  std::vector<const MatchedPush*> disturbing;
+  for (const MatchedPush& p : pushes)
+    if (resting.disturbed_by(p.object, p.path)) disturbing.push_back(&p);
+  RoundCounts counts{disturbing.size(), pushes.size(), 0};
+  // Where most pushes disturb, reroutes stop once the first kRerouteSample tried kept under a
+  // tenth (a dense array's placed atoms leave no way round); the rest are banned.
+  const bool most = 2 * disturbing.size() >= pushes.size();
+  size_t tried = 0;
+  for (const MatchedPush* q : disturbing) {
+    const MatchedPush& p = *q;
     TypeProblem& tp = problems[p.problem];
     const int c = tp.match[p.row];
     std::optional<Polyline> path;
-    if (may_reroute) {
+    const bool hopeless = most && tried >= kRerouteSample && 10 * counts.rerouted < tried;
+    if (may_reroute && !hopeless) {
+      ++tried;
       const std::string& type = s.objects[p.object].type;
       auto& space = around[type];
       LocalReroute local;
@@ -71,9 +89,9 @@ bool repair_round(Context& ctx, std::vector<TypeProblem>& problems, int round, A
     const bool detour = push_kind(*path) == StepKind::Detour;
     tp.graph.open({c, p.row, ctx.cost_of(*path), detour ? static_cast<int>(tp.paths.size()) : -1});
     if (detour) tp.paths.push_back(*path);
-    ++ctx.counters().reroutes;
+    ++ctx.counters().reroutes, ++counts.rerouted;
   }
-  return changed;
+  return counts;
 }
 
 }  // namespace
@@ -81,10 +99,22 @@ bool repair_round(Context& ctx, std::vector<TypeProblem>& problems, int round, A
 Repaired repair(Context& ctx, std::vector<TypeProblem>& problems) {
   Repaired out;
   AroundCache cache;
+  size_t before = 0;
   for (; out.rounds <= ctx.options().repair_rounds; ++out.rounds) {
     ctx.progress().tick("round " + std::to_string(out.rounds + 1));
-    if (!repair_round(ctx, problems, static_cast<int>(out.rounds), cache)) break;
+    const RoundCounts n = repair_round(ctx, problems, static_cast<int>(out.rounds), cache);
+    if (n.disturbing == 0) break;
     for (auto& tp : problems) assign_type(ctx, tp, nullptr);
+    // Hopeless: most pushes pass objects that never move (a dense array whose placed atoms close
+    // every way in), and reroutes kept under a tenth of them or the round before freed under a
+    // tenth. More rounds would only drop the same pushes later; the fallback plans such scenes.
+    const bool most = 2 * n.disturbing >= n.pushes;
+    if (most &&
+        (10 * n.rerouted < n.disturbing || (out.rounds > 0 && 10 * n.disturbing >= 9 * before))) {
+      ++out.rounds;
+      break;
+    }
+    before = n.disturbing;
   }
   // Dropping a push leaves its object resting, which may disturb another: repeat to a fixed point.
   const Scene& s = ctx.scene();

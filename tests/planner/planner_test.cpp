@@ -553,6 +553,23 @@ TEST(Planner, DenseArraysPlanOkWithTheDefaults) {
 
 // With a placement tolerance the placed objects are declared done: the fallback may still run
 // (squared length) but never moves them, even where that leaves sites empty.
+// The repair loop gives up early where most pushes pass placed atoms that never move and no
+// reroute helps (the 30 x 30 array's first plan: 9 rounds before, every one of them futile).
+TEST(Planner, TheRepairLoopStopsEarlyWhereMostPushesPassPlacedAtoms) {
+  GenerateOptions g = default_generate_options();
+  g.layout = "array", g.grid = 30, g.load = 0.5, g.seed = 1;
+  const Scene s = generate_scene(g);
+  PlannerOptions none = s.options;
+  none.fallback = FallbackKind::None;
+  const Plan q = plan_scene(s, none);
+  expect_valid(s, q, "the first plan");
+  EXPECT_EQ(q.status, PlanStatus::Infeasible);
+  EXPECT_LE(q.stats.repair_rounds, 2);
+  EXPECT_GT(std::count_if(q.reasons.begin(), q.reasons.end(),
+                          [](const auto& r) { return r.second == Reason::GaveUp; }),
+            0);
+}
+
 TEST(Planner, TheFallbackKeepsObjectsPlacedWithinATolerance) {
   GenerateOptions g = default_generate_options();
   g.layout = "array", g.grid = 14, g.load = 0.5, g.seed = 1;
