@@ -15,6 +15,7 @@
 #include <set>
 #include <sstream>
 #include <string_view>
+#include <type_traits>
 #include <unordered_set>
 
 namespace nanoplan::io {
@@ -187,6 +188,15 @@ class Reader {
     return d == 0 ? 0.0 : d;  // -0 and 0 are the same coordinate
   }
 
+  // An integer in [-1e9, 1e9] (a destination's priority level).
+  long priority(const json& v, const std::string& path) const {
+    if (!v.is_number_integer()) fail(path, std::string("expected an integer, got ") + type_name(v));
+    const bool huge = v.is_number_unsigned() && v.get<unsigned long long>() > 1000000000ULL;
+    const long long q = huge ? 0 : v.get<long long>();
+    if (huge || q < -1000000000LL || q > 1000000000LL) fail(path, "priority out of [-1e9, 1e9]");
+    return static_cast<long>(q);
+  }
+
   std::string string(const json& v, const std::string& path) const {
     if (!v.is_string()) fail(path, std::string("expected a string, got ") + type_name(v));
     return v.get<std::string>();
@@ -271,11 +281,19 @@ void read_objects_and_destinations(const Reader& r, const json& doc, Scene& s) {
     };
     for (size_t i = 0; i < a.size(); ++i) {
       p.assign(field).append("[").append(std::to_string(i)).append("]");
-      r.expect_object(a[i], p, {"id", "at", "type"});
-      typename std::decay_t<decltype(out)>::value_type item;
+      using Item = typename std::decay_t<decltype(out)>::value_type;
+      constexpr bool destination = std::is_same_v<Item, Destination>;
+      if constexpr (destination)
+        r.expect_object(a[i], p, {"id", "at", "type", "priority"});
+      else
+        r.expect_object(a[i], p, {"id", "at", "type"});
+      Item item;
       item.id = r.string(r.require(a[i], p, "id"), at_leaf(".id"));
       item.at = r.point(r.require(a[i], p, "at"), at_leaf(".at"));
       if (auto t = a[i].find("type"); t != a[i].end()) item.type = r.string(*t, at_leaf(".type"));
+      if constexpr (destination)
+        if (auto q = a[i].find("priority"); q != a[i].end())
+          item.priority = r.priority(*q, at_leaf(".priority"));
       if (!type_known(item.type))
         r.fail(at_leaf(".type"), "type \"" + item.type + "\" is not declared");
       out.push_back(std::move(item));
@@ -536,6 +554,9 @@ std::string write_scene(const Scene& s) {
   };
   doc["objects"] = placed(s.objects);
   doc["destinations"] = placed(s.destinations);
+  for (size_t d = 0; d < s.destinations.size(); ++d)
+    if (s.destinations[d].priority != 0)
+      doc["destinations"][d]["priority"] = s.destinations[d].priority;
   json obs = json::array();
   for (const auto& o : s.obstacles) {
     json poly = json::array();

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <queue>
+#include <tuple>
 #include <unordered_map>
 
 namespace nanoplan::pipeline {
@@ -100,16 +102,20 @@ class CellGrid {
 // A chain's cost, compared lexicographically: pushes of objects that started on a destination of
 // their type (the rule above the cost: they stay unless needed), then pushes, then their cost.
 struct Key {
+  long robbed = 0;  // 1: the chain ends by emptying a destination of a lower priority level
   long in_place = 0, pushes = 0;
   double cost = 0;
   bool operator>(const Key& o) const {
+    if (robbed != o.robbed) return robbed > o.robbed;
     if (in_place != o.in_place) return in_place > o.in_place;
     return pushes != o.pushes ? pushes > o.pushes : cost > o.cost;
   }
 };
 
 // A search entry: destination `node` reached at `key`; with `source` >= 0 (an index into the
-// search's free objects and their paths) the free object that fills it, which ends the chain.
+// search's free objects and their paths) the free object that fills it, which ends the chain;
+// with kRob the chain ends there, `node` left empty (it is of a lower priority level).
+constexpr int kRob = -2;
 struct Entry {
   Key key;
   int node = -1, source = -1;
@@ -158,6 +164,12 @@ class Filler {
       if (!e.stuck[i] && filling_[i] < 0) free_[t].insert(int(i), at_[i]);
     }
     link_destinations(all, cell);
+    lowest_level_.assign(free_.size(), std::numeric_limits<long>::max());
+    for (size_t d = 0; d < s_.destinations.size(); ++d) {
+      const auto t = types_.find(s_.destinations[d].type);
+      if (open(int(d)) && t != types_.end())
+        lowest_level_[t->second] = std::min(lowest_level_[t->second], s_.destinations[d].priority);
+    }
   }
 
   /// Runs pushes already planned (valid in their order) on the state.
@@ -165,36 +177,34 @@ class Filler {
     for (const Push& p : done) move(p.object, p.path.back(), p.destination);
   }
 
-  // Passes over the holes while the last one filled some: a chain moves objects, which may open
-  // the way to a hole an earlier search of the pass found closed.
+  // Passes over the holes while the last one filled some (at most kMaxPasses): a chain moves
+  // objects, which may open the way to a hole an earlier search of the pass found closed.
   ChainFill run() {
     ChainFill out;
     out.reason.assign(s_.destinations.size(), std::nullopt);
     std::vector<int> holes = holes_in_order();
     for (size_t pass = 0, filled = 1; filled > 0 && !holes.empty() && pass < kMaxPasses; ++pass) {
       filled = 0;
-      std::vector<int> left;
       for (size_t n = 0; n < holes.size(); ++n) {
         const int h = holes[n];
         ++out.searches;
         out.reason[h].reset();
         std::optional<std::vector<Push>> pushes = attempt(h, out.reason[h]);
         if (pushes) {
-          ++filled, --out.chain_pushes;  // the last push of a chain brings a free object
+          ++filled;
           for (Push& p : *pushes) {
-            (p.destination < 0 ? out.buffer_moves : out.chain_pushes) += 1;
+            out.buffer_moves += p.destination < 0;
             out.pushes.push_back(std::move(p));
           }
-        } else {
-          left.push_back(h);
         }
         ctx_.progress().tick("pass " + std::to_string(pass + 1) + ": " + std::to_string(n + 1) +
                              " of " + std::to_string(holes.size()) +
                              " empty destinations searched, " + std::to_string(out.pushes.size()) +
                              " pushes");
       }
-      holes = std::move(left);
+      holes = holes_in_order();  // a chain that empties a lower level makes a hole there
     }
+    out.chain_pushes = off_destination_;
     return out;
   }
 
@@ -226,8 +236,9 @@ class Filler {
     }
   }
 
-  // The open destinations no object rests on, those nearest their type's pattern centre first:
-  // filled from the inside out, a chain into the middle still finds gaps at the rim.
+  // The open destinations no object rests on, the highest priority first, then those nearest
+  // their type's pattern centre: filled from the inside out, a chain into the middle still finds
+  // gaps at the rim.
   std::vector<int> holes_in_order() const {
     std::map<std::string, std::pair<Point, int>> centre;  // sum of places and count, per type
     for (size_t d = 0; d < s_.destinations.size(); ++d) {
@@ -235,17 +246,17 @@ class Filler {
       auto& c = centre[s_.destinations[d].type];
       c.first.x += place(int(d)).x, c.first.y += place(int(d)).y, ++c.second;
     }
-    std::vector<std::pair<double, int>> order;
+    std::vector<std::tuple<long, double, int>> order;  // highest priority first, then centre
     for (size_t d = 0; d < s_.destinations.size(); ++d) {
       if (!open(int(d)) || holder_[d] >= 0) continue;
       const auto& c = centre.at(s_.destinations[d].type);
       const double dx = place(int(d)).x - c.first.x / c.second,
                    dy = place(int(d)).y - c.first.y / c.second;
-      order.push_back({dx * dx + dy * dy, int(d)});
+      order.push_back({-s_.destinations[d].priority, dx * dx + dy * dy, int(d)});
     }
     std::sort(order.begin(), order.end());
     std::vector<int> out;
-    for (const auto& o : order) out.push_back(o.second);
+    for (const auto& o : order) out.push_back(std::get<2>(o));
     return out;
   }
 
@@ -314,7 +325,9 @@ class Filler {
     const auto type_it = types_.find(s_.destinations[h].type);
     if (type_it == types_.end()) return std::nullopt;
     const int type = type_it->second;
-    if (free_[type].empty()) return std::nullopt;  // no object could end a chain
+    const long level = s_.destinations[h].priority;
+    if (free_[type].empty() && level <= lowest_level_.at(type))
+      return std::nullopt;  // no object could end a chain
     std::unordered_map<int, Key> best{{h, Key{}}};
     std::unordered_map<int, std::pair<int, Polyline>> next;  // y -> (x, path): y's object to x
     std::unordered_map<int, char> settled;
@@ -326,7 +339,8 @@ class Filler {
     while (!queue.empty()) {
       const Entry e = queue.top();
       queue.pop();
-      if (e.source >= 0) return chain(h, e.node, ends[e.source], next);
+      if (e.source >= 0) return chain(h, e.node, &ends[e.source], next);
+      if (e.source == kRob) return chain(h, e.node, nullptr, next);
       if (settled[e.node]) continue;
       settled[e.node] = 1;
       if (++nodes > kMaxNodes || --settles_left_ < 0) {
@@ -336,7 +350,8 @@ class Filler {
       const int x = e.node, vacated = x == h ? -1 : holder_[x], filled = x == h ? -1 : h;
       for (int f : free_near(type, place(x)))
         if (auto path = route(f, place(x), vacated, filled, detours)) {
-          const Key k{e.key.in_place, e.key.pushes + 1, e.key.cost + ctx_.cost_of(*path)};
+          const Key k{e.key.robbed, e.key.in_place, e.key.pushes + 1,
+                      e.key.cost + ctx_.cost_of(*path)};
           queue.push({k, x, int(ends.size())});
           ends.push_back({f, std::move(*path)});
         }
@@ -347,20 +362,23 @@ class Filler {
           continue;
         auto path = route(o, place(x), vacated, filled, no_detours);
         if (!path) continue;
-        const Key k{e.key.in_place + started_in_place_[o], e.key.pushes + 1,
+        const Key k{e.key.robbed, e.key.in_place + started_in_place_[o], e.key.pushes + 1,
                     e.key.cost + ctx_.cost_of(*path)};
         const auto it = best.find(y);
         if (it != best.end() && !(it->second > k)) continue;
         best[y] = k, next[y] = {x, std::move(*path)};
         queue.push({k, y, -1});
+        // Too few objects: a destination of a lower level may give its object up.
+        if (s_.destinations[y].priority < level)
+          queue.push({Key{1, k.in_place, k.pushes, k.cost}, y, kRob});
       }
     }
     return std::nullopt;
   }
 
-  // The chain ending at node `last` (filled by `source`: a free object and its path), in
-  // execution order: the object next to h first, the free object last.
-  std::vector<Push> chain(int h, int last, const std::pair<int, Polyline>& source,
+  // The chain ending at node `last` (filled by `source`, a free object and its path, or left
+  // empty when there is none), in execution order: the object next to h first.
+  std::vector<Push> chain(int h, int last, const std::pair<int, Polyline>* source,
                           const std::unordered_map<int, std::pair<int, Polyline>>& next) {
     std::vector<int> nodes{last};
     while (nodes.back() != h) nodes.push_back(next.at(nodes.back()).first);
@@ -368,7 +386,7 @@ class Filler {
     std::vector<Push> out;
     for (size_t i = 1; i < nodes.size(); ++i)
       out.push_back({holder_[nodes[i]], nodes[i - 1], next.at(nodes[i]).second});
-    out.push_back({source.first, last, source.second});
+    if (source) out.push_back({source->first, last, source->second});
     return out;
   }
 
@@ -507,6 +525,7 @@ class Filler {
       }
       done.push_back(move(p.object, p.path.back(), p.destination));
     }
+    for (const Undo& u : done) off_destination_ += u.filling >= 0;
     return true;
   }
 
@@ -517,6 +536,7 @@ class Filler {
   double max_i_;
   int detours_left_ = kDetoursPerFill;
   long settles_left_ = kSettlesPerFill;
+  long off_destination_ = 0;            // pushes of objects off a destination, in the chains kept
   std::vector<Point> at_;               // per object: where it rests now
   std::vector<int> holder_, filling_;   // per destination: its object; per object: its destination
   std::vector<char> started_in_place_;  // per object
@@ -525,6 +545,7 @@ class Filler {
   std::vector<CellGrid> free_;            // per type: movable objects on no destination
   std::vector<std::vector<int>> links_;   // per destination
   std::optional<CellGrid> destinations_;  // the open destinations
+  std::vector<long> lowest_level_;        // per type: the lowest priority of its destinations
   Box bounds_;                            // where buffer spots may go
 };
 

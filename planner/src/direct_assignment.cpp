@@ -108,6 +108,24 @@ TypeProblem kept_problem(const Context& ctx, const std::string& type,
 
 }  // namespace
 
+namespace {
+
+// With fewer objects than destinations, the destinations of the highest priority levels, down to
+// the first level that takes the last object: the levels below stay empty (too_few). The
+// assignment chooses among the last level's destinations by cost.
+void keep_highest_priorities(const Scene& s, size_t objects, std::vector<int>& dests) {
+  if (objects >= dests.size()) return;
+  std::vector<long> levels;
+  for (int d : dests) levels.push_back(s.destinations[d].priority);
+  std::sort(levels.begin(), levels.end(), std::greater<long>());
+  const long last = levels[objects];  // the level that holds the (objects + 1)-th destination
+  dests.erase(std::remove_if(dests.begin(), dests.end(),
+                             [&](int d) { return s.destinations[d].priority < last; }),
+              dests.end());
+}
+
+}  // namespace
+
 std::vector<TypeProblem> type_problems(const Context& ctx, const Eligibility& eligibility) {
   const Scene& s = ctx.scene();
   std::vector<std::string> types;
@@ -135,6 +153,7 @@ std::vector<TypeProblem> type_problems(const Context& ctx, const Eligibility& el
   std::vector<TypeProblem> out;
   for (const std::string& t : types) {
     auto& [objs, dests] = members[t];
+    keep_highest_priorities(s, objs.size(), dests);
     // By value: the sparse graph keeps its bound for as long as it lives.
     auto bound = [&ctx, objs = objs, dests = dests](int c, int r) {
       return ctx.straight_cost(ctx.scene().objects[objs[c]].at,

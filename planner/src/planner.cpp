@@ -63,6 +63,19 @@ void drop_pushes_in_place(const Scene& s, SequenceResult& seq, Eligibility& elig
                      seq.unplaced.end());
 }
 
+// Does plan a fill more than plan b, level by level (destination priorities, the highest first:
+// lexicographic), that is: fewer empty destinations at the first level where they differ?
+bool fills_more(const Scene& s, const Plan& a, const Plan& b) {
+  std::map<std::string, long> level;
+  for (const Destination& d : s.destinations) level[d.id] = d.priority;
+  std::map<long, long, std::greater<long>> empty;  // level -> a's empty minus b's
+  for (const std::string& id : a.unreachable) ++empty[level.at(id)];
+  for (const std::string& id : b.unreachable) --empty[level.at(id)];
+  for (const auto& [l, difference] : empty)
+    if (difference != 0) return difference < 0;
+  return false;
+}
+
 // Pushes of objects that started on a destination of their type.
 long moved_in_place(const std::vector<Push>& pushes, const Eligibility& in_place) {
   std::vector<char> placed;
@@ -152,10 +165,17 @@ PlanStages complete_by_chains(Context& ctx, const Eligibility& eligibility, cons
   for (const Push& p : sequence.pushes) push_length += path_length(p.path);
   out.extended = steps_of(scene, sequence.pushes);
   const double chains_ms = ms_since(t);
+  // Only the objects in place that no step moves still fill their destination where they are
+  // (a squared plan replayed under the chains may have shifted them).
+  Eligibility at_end = eligibility;
+  std::vector<char> pushed(scene.objects.size(), 0);
+  for (const Push& p : sequence.pushes) pushed[p.object] = 1;
+  for (int& o : at_end.placed)
+    if (o >= 0 && pushed[o]) o = -1;
   out.plan = stage(said, "report", [&] {
     // The type problems only name why a destination stays empty (too few objects, ...).
-    const std::vector<TypeProblem> problems = type_problems(ctx, eligibility);
-    return report(ctx, {eligibility, problems, repaired, sequence, push_length, chains_ms}, start);
+    const std::vector<TypeProblem> problems = type_problems(ctx, at_end);
+    return report(ctx, {at_end, problems, repaired, sequence, push_length, chains_ms}, start);
   });
   out.plan.stats.moved_in_place = moved_in_place(sequence.pushes, eligibility);
   said.end(std::string("plan ") + to_string(out.plan.status));
@@ -194,8 +214,8 @@ PlanStages plan_squared(Context& ctx, const Eligibility& eligibility, Progress& 
   return plan_with(ctx, released, eligibility, said, start);
 }
 
-// Runs one fallback on a plan that left destinations empty; keeps its plan when it leaves fewer
-// empty.
+// Runs one fallback on a plan that left destinations empty; keeps its plan when it fills more
+// (level by level, see fills_more).
 void fall_back(FallbackKind kind, Context& ctx, const Eligibility& eligibility, PlanStages& out,
                Progress& said, Clock::time_point start) {
   const Scene& scene = ctx.scene();
@@ -209,7 +229,7 @@ void fall_back(FallbackKind kind, Context& ctx, const Eligibility& eligibility, 
                           (scene.placement_tolerance > 0 ? "" : ", objects in place free")));
   PlanStages second = chains ? complete_by_chains(ctx, eligibility, out.plan, said, start)
                              : plan_squared(ctx, eligibility, said, start);
-  const bool keep = second.plan.unreachable.size() < out.plan.unreachable.size();
+  const bool keep = fills_more(scene, second.plan, out.plan);
   const long runs = out.plan.stats.fallback_runs + 1;
   if (keep) out = std::move(second);
   out.plan.stats.fallback_runs = runs, out.plan.stats.fallback_kept |= keep;
@@ -228,7 +248,7 @@ PlanStages plan_keeping(Context& ctx, const Eligibility& eligibility, Progress& 
   Eligibility afresh = eligibility;
   afresh.kept.clear();
   PlanStages second = plan_with(ctx, afresh, afresh, said, start);
-  if (second.plan.unreachable.size() < out.plan.unreachable.size()) out = std::move(second);
+  if (fills_more(ctx.scene(), second.plan, out.plan)) out = std::move(second);
   return out;
 }
 

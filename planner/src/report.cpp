@@ -17,7 +17,13 @@ Reason uncovered_reason(const Scene& s, const std::vector<TypeProblem>& problems
     return p.type == s.destinations[d].type &&
            std::find(p.dests.begin(), p.dests.end(), static_cast<int>(d)) != p.dests.end();
   });
-  if (tp == problems.end()) return Reason::Disconnected;  // no usable object of its type at all
+  if (tp == problems.end()) {
+    // Left out for a higher priority level (objects too few), or no usable object of its type.
+    const bool typed = std::any_of(problems.begin(), problems.end(), [&](const TypeProblem& p) {
+      return p.type == s.destinations[d].type && !p.objs.empty();
+    });
+    return typed ? Reason::TooFew : Reason::Disconnected;
+  }
   const int r = static_cast<int>(
       std::find(tp->dests.begin(), tp->dests.end(), static_cast<int>(d)) - tp->dests.begin());
   if (tp->gave_up[r]) return Reason::GaveUp;
@@ -52,11 +58,17 @@ void occupied(const Scene& s, const std::vector<Push>& pushes,
 
 std::vector<std::optional<Reason>> reasons(const Scene& s, const Findings& found) {
   std::vector<std::optional<Reason>> reason(s.destinations.size());
+  // Filled where an object's last push ends (a chain may push an object on again, or empty a
+  // destination of a lower priority level), or where a placed object is never pushed.
   std::vector<char> filled(s.destinations.size(), 0);
-  for (const auto& p : found.sequence.pushes)
-    if (p.destination >= 0) filled[p.destination] = 1;
-  for (size_t d = 0; d < s.destinations.size(); ++d)
-    if (found.eligibility.placed[d] >= 0 && !found.eligibility.ruled_out[d]) filled[d] = 1;
+  std::vector<int> last(s.objects.size(), -2);  // -2: never pushed
+  for (const auto& p : found.sequence.pushes) last[p.object] = p.destination;
+  for (int d : last)
+    if (d >= 0) filled[d] = 1;
+  for (size_t d = 0; d < s.destinations.size(); ++d) {
+    const int o = found.eligibility.placed[d];
+    if (o >= 0 && last[o] == -2 && !found.eligibility.ruled_out[d]) filled[d] = 1;
+  }
   for (const auto& p : found.sequence.unplaced)
     if (p.destination >= 0) reason[p.destination] = Reason::Cycle;
   occupied(s, found.sequence.pushes, reason);

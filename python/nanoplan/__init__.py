@@ -50,14 +50,16 @@ def _points(a, name):
 def scene(objects, destinations, *, radius=1.0, interference=None, obstacles=(),
           clearances=None, obstacle_ids=None, object_ids=None, destination_ids=None,
           object_types=None, destination_types=None, types=None, workspace=None,
-          robot_start=None, robot=None, placement_tolerance=0.0, units="nm", options=None):
+          robot_start=None, robot=None, placement_tolerance=0.0, units="nm", options=None,
+          priorities=None):
     """A scene from arrays: ``objects`` (n, 2) and ``destinations`` (m, 2) centres.
 
     ``obstacles`` is a list of (k, 2) polygons (k = 1: a point, 2: a segment) with one clearance
     each in ``clearances``; ``types`` maps type names to radii; ``workspace`` is
     (xmin, ymin, xmax, ymax); ``robot`` holds the time model's fields (push_speed,
     travel_speed, tip_radius, land_s, lift_s, reapproach_deg); ``options`` the planner options
-    the scene carries. Ids default to o0, o1, ... and d0, d1, ...
+    the scene carries; ``priorities`` one integer level per destination (higher levels are
+    filled first where objects are too few). Ids default to o0, o1, ... and d0, d1, ...
     """
     obstacles = [_points(p, "an obstacle") for p in obstacles]
     if clearances is None:
@@ -74,7 +76,8 @@ def scene(objects, destinations, *, radius=1.0, interference=None, obstacles=(),
         types=types, workspace=None if workspace is None else _np.asarray(workspace, float),
         robot_start=None if robot_start is None else _np.asarray(robot_start, float),
         robot=robot or {}, placement_tolerance=float(placement_tolerance), units=units,
-        options=options or {})
+        options=options or {},
+        priorities=None if priorities is None else [int(p) for p in priorities])
 
 
 def plan(scene, progress=None, **options):

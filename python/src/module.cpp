@@ -126,6 +126,7 @@ struct SceneArgs {
   std::vector<Array> obstacles;
   std::vector<double> clearances;
   std::optional<std::vector<std::string>> obstacle_ids;
+  std::optional<std::vector<long>> priorities;  // per destination
   std::optional<std::map<std::string, double>> types;
   std::optional<Array> workspace, robot_start;
   double placement_tolerance = 0;
@@ -142,6 +143,12 @@ Scene scene_of_arrays(const Array& objects, const Array& destinations, const Sce
       placed_items(points_of(objects, "objects"), a.object_ids, a.object_types, 'o', "objects");
   j["destinations"] = placed_items(points_of(destinations, "destinations"), a.destination_ids,
                                    a.destination_types, 'd', "destinations");
+  if (a.priorities) {
+    if (a.priorities->size() != j["destinations"].size())
+      throw std::invalid_argument("destinations and priorities differ in number");
+    for (size_t d = 0; d < a.priorities->size(); ++d)
+      j["destinations"][d]["priority"] = (*a.priorities)[d];
+  }
   if (a.clearances.size() != a.obstacles.size())
     throw std::invalid_argument("obstacles and clearances differ in number");
   if (a.obstacle_ids && a.obstacle_ids->size() != a.obstacles.size())
@@ -427,6 +434,7 @@ PYBIND11_MODULE(_nanoplan, m) {
         take("radius", a.radius), take("interference", a.interference);
         take("obstacles", a.obstacles), take("clearances", a.clearances);
         take("obstacle_ids", a.obstacle_ids), take("types", a.types);
+        take("priorities", a.priorities);
         take("workspace", a.workspace), take("robot_start", a.robot_start);
         take("placement_tolerance", a.placement_tolerance), take("units", a.units);
         take("options", a.options), take("robot", a.robot);

@@ -175,10 +175,18 @@ void array_layout(Builder& b, const GenerateOptions& o) {
       if (b.rng.uniform() < o.load)
         b.s.objects.push_back(Object{"a" + std::to_string(b.s.objects.size()),
                                      snap(Point{i * pitch, j * pitch}), "default"});
+  // Priorities fall from the centre, ring by ring (the rim 0), so that when atoms are too few
+  // the holes go to the rim.
+  const auto ring = [&](int i, int j) {
+    return std::max(std::abs(2 * (i - first) - (block - 1)),
+                    std::abs(2 * (j - first) - (block - 1))) /
+           2;
+  };
   for (int i = first; i < first + block; ++i)
     for (int j = first; j < first + block; ++j)
       b.s.destinations.push_back(Destination{"s" + std::to_string(b.s.destinations.size()),
-                                             snap(Point{i * pitch, j * pitch}), "default"});
+                                             snap(Point{i * pitch, j * pitch}), "default",
+                                             (block - 1) / 2 - ring(i, j)});
 }
 
 // Concave cups with objects hidden inside; destinations behind them.

@@ -166,3 +166,31 @@ TEST(Json, TheRobotsTimeModelIsReadCheckedAndWrittenBack) {
   EXPECT_EQ(error_of(scene_with("[]", R"(,"robot":{"speed":1})")),
             "s.json: robot.speed: unknown field \"speed\"");
 }
+
+// A destination's `priority`: an integer level, 0 when absent, written back only when set; not a
+// field of objects; non-integers and levels beyond 1e9 are bad input naming the field.
+TEST(Json, DestinationPrioritiesAreReadCheckedAndWrittenBack) {
+  const Scene s = io::parse_scene(
+      R"({"objects":[],"destinations":[{"id":"a","at":[0,0],"priority":3},{"id":"b","at":[9,0]},{"id":"c","at":[0,9],"priority":-1000000000}]})",
+      "s.json");
+  ASSERT_EQ(s.destinations.size(), 3u);
+  EXPECT_EQ(s.destinations[0].priority, 3);
+  EXPECT_EQ(s.destinations[1].priority, 0);
+  EXPECT_EQ(s.destinations[2].priority, -1000000000);
+  const std::string text = io::write_scene(s);
+  EXPECT_EQ(text.find("\"priority\": 0"), std::string::npos);
+  const Scene back = io::parse_scene(text, "back.json");
+  for (size_t d = 0; d < 3; ++d)
+    EXPECT_EQ(back.destinations[d].priority, s.destinations[d].priority);
+  EXPECT_EQ(error_of(R"({"objects":[],"destinations":[{"id":"a","at":[0,0],"priority":1.5}]})"),
+            "s.json: destinations[0].priority: expected an integer, got a number");
+  EXPECT_EQ(
+      error_of(R"({"objects":[],"destinations":[{"id":"a","at":[0,0],"priority":1000000001}]})"),
+      "s.json: destinations[0].priority: priority out of [-1e9, 1e9]");
+  EXPECT_EQ(
+      error_of(
+          R"({"objects":[],"destinations":[{"id":"a","at":[0,0],"priority":18446744073709551615}]})"),
+      "s.json: destinations[0].priority: priority out of [-1e9, 1e9]");
+  EXPECT_EQ(error_of(R"({"objects":[{"id":"o","at":[0,0],"priority":1}],"destinations":[]})"),
+            "s.json: objects[0].priority: unknown field \"priority\"");
+}

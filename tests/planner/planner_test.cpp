@@ -17,6 +17,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -990,4 +991,50 @@ TEST(Planner, DenseDiscPackingsPlanOkByChainsAndClearingMoves) {
     for (const Step& st : p.steps) EXPECT_GE(st.path.size(), 2u);
   }
   EXPECT_GE(ok, 9);
+}
+
+// Where every object ends, as the set of occupied positions.
+std::set<std::pair<double, double>> held_positions(const Scene& s, const Plan& p) {
+  std::map<std::string, Point> at;
+  for (const Object& o : s.objects) at[o.id] = o.at;
+  for (const Step& st : p.steps) at[st.object] = st.path.back();
+  std::set<std::pair<double, double>> held;
+  for (const auto& [id, q] : at) held.insert({q.x, q.y});
+  return held;
+}
+
+// Destination priorities with too few objects: `generate --layout array` gives the block's sites
+// levels that fall from the centre, and the plan fills the highest levels first: no empty site
+// lies on a higher level than a filled one, so the holes go to the rim. Without the levels the
+// same scenes leave holes inside (the test checks that it is the levels that do it).
+TEST(Planner, PrioritiesFillTheHighestLevelsFirstWhenObjectsAreTooFew) {
+  int inner_holes_without = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    GenerateOptions g = default_generate_options();
+    g.layout = "array", g.grid = 12, g.load = 0.5, g.block = 11, g.seed = seed;
+    const Scene s = generate_scene(g);
+    ASSERT_LT(s.objects.size(), s.destinations.size());
+    const std::string what = "seed " + std::to_string(seed);
+    const Plan p = plan_scene(s);
+    expect_valid(s, p, what);
+    const auto held = held_positions(s, p);
+    long lowest_filled = std::numeric_limits<long>::max();
+    long highest_empty = std::numeric_limits<long>::min();
+    for (const Destination& d : s.destinations) {
+      if (held.count({d.at.x, d.at.y}))
+        lowest_filled = std::min(lowest_filled, d.priority);
+      else
+        highest_empty = std::max(highest_empty, d.priority);
+    }
+    EXPECT_LE(highest_empty, lowest_filled) << what;
+    EXPECT_GE(p.reasons.size(), s.destinations.size() - s.objects.size()) << what;
+    Scene flat = s;
+    for (Destination& d : flat.destinations) d.priority = 0;
+    const Plan q = plan_scene(flat);
+    expect_valid(flat, q, what + " without levels");
+    const auto flat_held = held_positions(flat, q);
+    for (const Destination& d : s.destinations)
+      inner_holes_without += d.priority > highest_empty && !flat_held.count({d.at.x, d.at.y});
+  }
+  EXPECT_GT(inner_holes_without, 0);
 }

@@ -99,6 +99,18 @@ def test_an_infeasible_plan_is_a_result_with_reasons():
     assert nanoplan.verify(s, p)[0]
 
 
+def test_priorities_choose_which_destination_one_object_fills():
+    # One object between two destinations, the nearer one at the lower level: the higher wins.
+    s = nanoplan.scene([[0, 0]], [[3, 0], [-9, 0]], radius=1, priorities=[0, 2])
+    p = nanoplan.plan(s)
+    assert p.status == "infeasible" and p.unreachable == ["d0"]
+    assert nanoplan.verify(s, p)[0]
+    flat = nanoplan.plan(nanoplan.scene([[0, 0]], [[3, 0], [-9, 0]], radius=1))
+    assert flat.unreachable == ["d1"]  # without levels, the nearer one
+    with pytest.raises(ValueError, match="priorities differ in number"):
+        nanoplan.scene([[0, 0]], [[3, 0]], priorities=[1, 2])
+
+
 def test_progress_lines_arrive_and_a_raising_callback_propagates():
     s = nanoplan.generate("uniform", objects=30, seed=2)
     lines = []

@@ -69,7 +69,8 @@ struct PlannerOptions {
   SolverKind solver = SolverKind::Auto;   ///< dense, sparse (certified), or auto (by size)
   OrderKind order = OrderKind::Improved;  ///< improved or the paper's nearest-next
   int order_work = 2000;  ///< order improver's work budget per push, in [0, 1e6] (0: none)
-  FallbackKind fallback = FallbackKind::Chains;  ///< replan a blocked plan, then complete it by chains
+  FallbackKind fallback =
+      FallbackKind::Chains;  ///< replan a blocked plan, then complete it by chains
   double margin = 0;  ///< >= 0: detours keep this much more than the clearance where there is room
 
   /// Throws std::invalid_argument naming the first field out of its range.
@@ -99,6 +100,8 @@ struct Destination {
   std::string id;                ///< unique among destinations
   Point at;                      ///< target centre
   std::string type = "default";  ///< type name
+  /// Fill order where objects are too few: higher levels first (lexicographic), then cost.
+  long priority = 0;
 };
 
 /// An immovable obstacle: polygon normalised (repeats dropped, counter-clockwise) and clearance.
