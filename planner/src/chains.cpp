@@ -411,21 +411,8 @@ class Filler {
     resting_->insert(o, to);
     return u;
   }
-  void undo(const Undo& u) {
-    const int o = u.object;
-    CellGrid& free = free_[type_index(s_.objects[o].type)];
-    resting_->erase(o, at_[o]);
-    if (filling_[o] >= 0)
-      holder_[filling_[o]] = -1;
-    else
-      free.erase(o, at_[o]);
-    at_[o] = u.at, filling_[o] = u.filling;
-    if (u.filling >= 0)
-      holder_[u.filling] = o;
-    else
-      free.insert(o, u.at);
-    resting_->insert(o, u.at);
-  }
+  // Puts an object back where a move took it from.
+  void undo(const Undo& u) { move(u.object, u.at, u.filling); }
 
   // The free objects (of any type) closer to destination h than the interference distance:
   // every push into h would disturb all but the one pushed. Farthest first.
