@@ -51,7 +51,7 @@ for grid in grids:
             s, p, wall = plan(["--layout", "array", "--grid", str(grid), "--load", str(load),
                                "--interference", str(factor * spacing), "--seed", "1"], name)
             st = p["stats"]
-            buffers = sum(1 for x in p["steps"] if x.get("destination") is None)
+            buffers = st["clearing_moves"]
             rows.append(f"| array {grid}x{grid}, load {load}, interference {factor} spacing | "
                         f"{len(s['objects'])} / {len(s['destinations'])} | {p['status']} | "
                         f"{len(p['steps'])} | {st['moved_in_place']} | {buffers} | "
@@ -62,7 +62,7 @@ for seed in range(1, 11):
     s, p, wall = plan(["--layout", "discs", "--density", "0.4", "--seed", str(seed)], f"discs-{seed}")
     ok += p["status"] == "ok"
     st = p["stats"]
-    buffers = sum(1 for x in p["steps"] if x.get("destination") is None)
+    buffers = st["clearing_moves"]
     rows.append(f"| discs, density 0.4, seed {seed} | {len(s['objects'])} / "
                 f"{len(s['destinations'])} | {p['status']} | {len(p['steps'])} | "
                 f"{st['moved_in_place']} | {buffers} | {st['planning_ms']:.0f} | {wall:.2f} s |")

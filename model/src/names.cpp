@@ -77,7 +77,8 @@ const CountStat kCounts[] = {{"objects", &PlanStats::objects},
                              {"reroutes", &PlanStats::reroutes},
                              {"moved_in_place", &PlanStats::moved_in_place},
                              {"fallback_runs", &PlanStats::fallback_runs},
-                             {"fallback_kept", &PlanStats::fallback_kept}};
+                             {"fallback_kept", &PlanStats::fallback_kept},
+                             {"clearing_moves", &PlanStats::clearing_moves}};
 const TimeStat kTimes[] = {
     {"cspace_ms", &PlanStats::cspace_ms},         {"direct_graph_ms", &PlanStats::direct_graph_ms},
     {"assignment_ms", &PlanStats::assignment_ms}, {"path_finding_ms", &PlanStats::path_finding_ms},

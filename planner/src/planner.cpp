@@ -160,7 +160,10 @@ PlanStages complete_by_chains(Context& ctx, const Eligibility& eligibility, cons
   repaired.dropped = fill.reason;
   SequenceResult sequence;
   sequence.pushes = fill.pushes;
-  sequence.buffer_moves = static_cast<int>(fill.buffer_moves);
+  // The replayed plan's own cycle changes; the chains' clearing moves are counted apart.
+  sequence.buffer_moves = static_cast<int>(first.stats.buffer_moves);
+  sequence.exchanges = static_cast<int>(first.stats.exchanges);
+  sequence.initial_fvs = static_cast<int>(first.stats.initial_fvs);
   double push_length = 0;
   for (const Push& p : sequence.pushes) push_length += path_length(p.path);
   out.extended = steps_of(scene, sequence.pushes);
@@ -178,6 +181,7 @@ PlanStages complete_by_chains(Context& ctx, const Eligibility& eligibility, cons
     return report(ctx, {at_end, problems, repaired, sequence, push_length, chains_ms}, start);
   });
   out.plan.stats.moved_in_place = moved_in_place(sequence.pushes, eligibility);
+  out.plan.stats.clearing_moves = fill.buffer_moves + first.stats.clearing_moves;
   said.end(std::string("plan ") + to_string(out.plan.status));
   return out;
 }
@@ -274,12 +278,16 @@ PlanStages run(const Scene& scene, const PlannerOptions& options, const Progress
                               std::to_string(kept.size()) + " pushes kept");
 
   PlanStages out = plan_keeping(ctx, eligibility, said, start);
-  // Squared length first (dense arrays: each object moved once); where destinations still stay
-  // empty, chains complete the better plan.
+  // A first plan left with a few holes is completed by chains (objects in place stay unless a
+  // chain needs them). Then squared length (dense arrays, many holes: each object moved once,
+  // where chains would push the same atoms on for every hole behind them); where destinations
+  // still stay empty, chains complete the better plan.
+  const bool chains = options.fallback == FallbackKind::Chains;
+  if (chains && out.plan.unreachable.size() <= std::max<size_t>(8, scene.destinations.size() / 20))
+    fall_back(FallbackKind::Chains, ctx, eligibility, out, said, start);
   if (options.fallback != FallbackKind::None)
     fall_back(FallbackKind::Squared, ctx, eligibility, out, said, start);
-  if (options.fallback == FallbackKind::Chains)
-    fall_back(FallbackKind::Chains, ctx, eligibility, out, said, start);
+  if (chains) fall_back(FallbackKind::Chains, ctx, eligibility, out, said, start);
   out.plan.stats.planning_ms = ms_since(start);
   out.cspace = ctx.cspace().regions();
   return out;

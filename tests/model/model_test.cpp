@@ -142,7 +142,7 @@ TEST(Model, TheStatsTableCoversEveryFieldOnce) {
     EXPECT_TRUE(seen.insert(name).second) << name;
     ++k;
   });
-  EXPECT_EQ(k, 26);  // the optional stats are absent until set
+  EXPECT_EQ(k, 27);  // the optional stats are absent until set
   double v = 1;
   for (const auto& name : seen) EXPECT_TRUE(set_stat(s, name, v++)) << name;
   EXPECT_TRUE(set_stat(s, "extra_push_length", 0.5));

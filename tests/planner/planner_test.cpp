@@ -981,6 +981,7 @@ TEST(Planner, SmallArraysPlanOkWheneverBruteForceFindsAPlan) {
 // target; 3 of 10 before the chains fallback), every plan verified.
 TEST(Planner, DenseDiscPackingsPlanOkByChainsAndClearingMoves) {
   int ok = 0;
+  long clearing = 0;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     GenerateOptions g = default_generate_options();
     g.layout = "discs", g.density = 0.4, g.seed = seed;
@@ -988,9 +989,16 @@ TEST(Planner, DenseDiscPackingsPlanOkByChainsAndClearingMoves) {
     const Plan p = plan_scene(s);
     expect_valid(s, p, "discs 0.4 seed " + std::to_string(seed));
     ok += p.status == PlanStatus::Ok;
-    for (const Step& st : p.steps) EXPECT_GE(st.path.size(), 2u);
+    clearing += p.stats.clearing_moves;
+    long buffer_steps = 0;
+    for (const Step& st : p.steps) {
+      EXPECT_GE(st.path.size(), 2u);
+      buffer_steps += !st.destination.has_value();
+    }
+    EXPECT_GE(buffer_steps, p.stats.clearing_moves);  // each is a buffer step of the plan
   }
   EXPECT_GE(ok, 9);
+  EXPECT_GT(clearing, 0);  // the clearing moves are what some of them need
 }
 
 // Where every object ends, as the set of occupied positions.

@@ -208,8 +208,9 @@ struct PlanStats {
   long repair_rounds = 0;      ///< rounds of the never-moved-object repair loop
   long reroutes = 0;           ///< pushes sent around resting objects (repair and cycles)
   long moved_in_place = 0;     ///< pushes of objects that started on a destination of their type
-  long fallback_runs = 0;      ///< 1 when the fallback planned the scene again
-  long fallback_kept = 0;      ///< 1 when the plan is the fallback's (it filled more)
+  long fallback_runs = 0;      ///< fallbacks run (squared, chains)
+  long fallback_kept = 0;      ///< 1 when the plan is a fallback's (it filled more)
+  long clearing_moves = 0;     ///< chains' moves of crowding objects to a free spot (buffer steps)
   double cspace_ms = 0;        ///< building the C-space
   double direct_graph_ms = 0;  ///< testing straight pushes
   double assignment_ms = 0;    ///< solving assignments
