@@ -19,8 +19,11 @@ lo = (GRID - BLOCK) // 2
 bi, bj = np.meshgrid(np.arange(lo, lo + BLOCK), np.arange(lo, lo + BLOCK), indexing="ij")
 sites = np.column_stack([bi.ravel(), bj.ravel()]) * SPACING
 
-# Atoms touch at one spacing: the interference distance is the spacing.
-scene = nanoplan.scene(atoms, sites, radius=SPACING / 4, interference=SPACING, units="um")
+# Atoms touch at one spacing: the interference distance is the spacing. Priorities fall ring by
+# ring from the block's centre: were the atoms too few, the holes would go to the rim.
+ring = np.maximum(np.abs(2 * (bi - lo) - (BLOCK - 1)), np.abs(2 * (bj - lo) - (BLOCK - 1))) // 2
+scene = nanoplan.scene(atoms, sites, radius=SPACING / 4, interference=SPACING, units="um",
+                       priorities=((BLOCK - 1) // 2 - ring).ravel())
 plan = nanoplan.plan(scene)
 valid, violations = nanoplan.verify(scene, plan)
 stats = plan.stats
