@@ -219,12 +219,12 @@ PlanStages plan_squared(Context& ctx, const Eligibility& eligibility, Progress& 
 }
 
 // Runs one fallback on a plan that left destinations empty; keeps its plan when it fills more
-// (level by level, see fills_more).
-void fall_back(FallbackKind kind, Context& ctx, const Eligibility& eligibility, PlanStages& out,
+// (level by level, see fills_more), and then says so.
+bool fall_back(FallbackKind kind, Context& ctx, const Eligibility& eligibility, PlanStages& out,
                Progress& said, Clock::time_point start) {
   const Scene& scene = ctx.scene();
   if (!wants_fallback(kind, ctx.options(), eligibility, out.plan, scene.placement_tolerance))
-    return;
+    return false;
   const bool chains = kind == FallbackKind::Chains;
   said.note(std::string("fallback: ") + std::to_string(out.plan.unreachable.size()) +
             " destinations empty; " +
@@ -239,6 +239,7 @@ void fall_back(FallbackKind kind, Context& ctx, const Eligibility& eligibility, 
   out.plan.stats.fallback_runs = runs, out.plan.stats.fallback_kept |= keep;
   said.note(std::string("fallback: ") + (keep ? "kept" : "not kept") + ", " +
             std::to_string(out.plan.unreachable.size()) + " destinations empty");
+  return keep;
 }
 
 // With kept pushes, the plan that keeps them; where it is not ok, the scene is planned afresh
@@ -282,12 +283,15 @@ PlanStages run(const Scene& scene, const PlannerOptions& options, const Progress
   // chain needs them). Then squared length (dense arrays, many holes: each object moved once,
   // where chains would push the same atoms on for every hole behind them); where destinations
   // still stay empty, chains complete the better plan.
+  // (Chains never run twice on one plan: what they could not fill there, they cannot.)
   const bool chains = options.fallback == FallbackKind::Chains;
+  bool completed = false;
   if (chains && out.plan.unreachable.size() <= std::max<size_t>(8, scene.destinations.size() / 20))
-    fall_back(FallbackKind::Chains, ctx, eligibility, out, said, start);
-  if (options.fallback != FallbackKind::None)
-    fall_back(FallbackKind::Squared, ctx, eligibility, out, said, start);
-  if (chains) fall_back(FallbackKind::Chains, ctx, eligibility, out, said, start);
+    fall_back(FallbackKind::Chains, ctx, eligibility, out, said, start), completed = true;
+  if (options.fallback != FallbackKind::None &&
+      fall_back(FallbackKind::Squared, ctx, eligibility, out, said, start))
+    completed = false;
+  if (chains && !completed) fall_back(FallbackKind::Chains, ctx, eligibility, out, said, start);
   out.plan.stats.planning_ms = ms_since(start);
   out.cspace = ctx.cspace().regions();
   return out;
