@@ -106,10 +106,6 @@ TypeProblem kept_problem(const Context& ctx, const std::string& type,
                      std::vector<int>(n, -1)};
 }
 
-}  // namespace
-
-namespace {
-
 // With fewer objects than destinations, the destinations of the highest priority levels, down to
 // the first level that takes the last object: the levels below stay empty (too_few). The
 // assignment chooses among the last level's destinations by cost.
