@@ -151,8 +151,9 @@ const OptionRow kOptions[] = {
     {"fallback",
      "chains, squared or none: when destinations stay empty on a precedence cycle or a planner "
      "limit, squared plans again with squared length, objects already in place free to move, and "
-     "keeps that plan if it fills more; chains then fills what is still empty by shifting chains "
-     "and clearing moves from where the better plan leaves the objects (default chains)",
+     "keeps that plan if it fills more; chains also fills what stays empty by shifting chains and "
+     "clearing moves (a first plan with few holes before squared, the better plan after) "
+     "(default chains)",
      [](PlannerOptions& o, const OptionText& t) {
        o.fallback = t.choice({FallbackKind::Chains, FallbackKind::Squared, FallbackKind::None});
      }},
