@@ -548,15 +548,14 @@ std::string write_scene(const Scene& s) {
     for (const auto& it : items) {
       json o = {{"id", it.id}, {"at", point_json(it.at)}};
       if (it.type != "default") o["type"] = it.type;
+      if constexpr (std::is_same_v<std::decay_t<decltype(it)>, Destination>)
+        if (it.priority != 0) o["priority"] = it.priority;
       a.push_back(o);
     }
     return a;
   };
   doc["objects"] = placed(s.objects);
   doc["destinations"] = placed(s.destinations);
-  for (size_t d = 0; d < s.destinations.size(); ++d)
-    if (s.destinations[d].priority != 0)
-      doc["destinations"][d]["priority"] = s.destinations[d].priority;
   json obs = json::array();
   for (const auto& o : s.obstacles) {
     json poly = json::array();
