@@ -78,7 +78,8 @@ const CountStat kCounts[] = {{"objects", &PlanStats::objects},
                              {"moved_in_place", &PlanStats::moved_in_place},
                              {"fallback_runs", &PlanStats::fallback_runs},
                              {"fallback_kept", &PlanStats::fallback_kept},
-                             {"clearing_moves", &PlanStats::clearing_moves}};
+                             {"clearing_moves", &PlanStats::clearing_moves},
+                             {"lattice_pushes", &PlanStats::lattice_pushes}};
 const TimeStat kTimes[] = {
     {"cspace_ms", &PlanStats::cspace_ms},         {"direct_graph_ms", &PlanStats::direct_graph_ms},
     {"assignment_ms", &PlanStats::assignment_ms}, {"path_finding_ms", &PlanStats::path_finding_ms},

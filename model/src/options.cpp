@@ -125,6 +125,10 @@ const OptionRow kOptions[] = {
      }},
     {"resolve_cycles", "true or false: break precedence cycles (default true)",
      [](PlannerOptions& o, const OptionText& t) { o.resolve_cycles = t.boolean(); }},
+    {"lattice",
+     "true or false: a trap grid (objects and a full block of sites on one square grid, no "
+     "obstacles, one type) is planned by moves along the grid (default true)",
+     [](PlannerOptions& o, const OptionText& t) { o.lattice = t.boolean(); }},
     {"cost", "length, squared or turns (length plus turn_penalty per detour turn) (default length)",
      [](PlannerOptions& o, const OptionText& t) {
        o.cost = t.choice({CostKind::Length, CostKind::SquaredLength, CostKind::LengthPlusTurns});
@@ -211,6 +215,7 @@ std::vector<std::pair<std::string, std::string>> changed_planner_options(const P
   if (o.order_work != d.order_work) out.push_back({"order_work", std::to_string(o.order_work)});
   if (o.fallback != d.fallback) out.push_back({"fallback", to_string(o.fallback)});
   if (o.margin != d.margin) out.push_back({"margin", number(o.margin)});
+  if (o.lattice != d.lattice) out.push_back({"lattice", o.lattice ? "true" : "false"});
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include "chains.hpp"
 #include "context.hpp"
 #include "eligibility.hpp"
+#include "lattice.hpp"
 #include "repair.hpp"
 #include "report.hpp"
 #include "sequence.hpp"
@@ -135,21 +136,28 @@ PlanStages plan_with(Context& ctx, Eligibility eligibility, const Eligibility& i
   return out;
 }
 
-// The chains fallback's plan: every push straight and already in execution order (chains.cpp).
-// With a placement tolerance the objects in place are done and no chain moves them.
-PlanStages complete_by_chains(Context& ctx, const Eligibility& eligibility, const Plan& first,
-                              Progress& said, Clock::time_point start) {
-  const Scene& scene = ctx.scene();
-  PlanStages out;
-  const auto t = Clock::now();
+// A plan's steps as pushes (scene indices), in its order.
+std::vector<Push> pushes_of(const Scene& scene, const Plan& plan) {
   std::map<std::string, int> object_of, destination_of;
   for (size_t i = 0; i < scene.objects.size(); ++i) object_of[scene.objects[i].id] = int(i);
   for (size_t d = 0; d < scene.destinations.size(); ++d)
     destination_of[scene.destinations[d].id] = int(d);
   std::vector<Push> done;
-  for (const Step& st : first.steps)
+  for (const Step& st : plan.steps)
     done.push_back({object_of.at(st.object),
                     st.destination ? destination_of.at(*st.destination) : -1, st.path});
+  return done;
+}
+
+// The chains fallback's plan: every push straight and already in execution order (chains.cpp),
+// after the pushes `done` (valid in their order; `first` counts how they were made). With a
+// placement tolerance the objects in place are done and no chain moves them.
+PlanStages complete_by_chains(Context& ctx, const Eligibility& eligibility,
+                              const std::vector<Push>& done, const PlanStats& first, Progress& said,
+                              Clock::time_point start) {
+  const Scene& scene = ctx.scene();
+  PlanStages out;
+  const auto t = Clock::now();
   const ChainFill fill = stage(said, "chains", [&] {
     return fill_by_chains(ctx, eligibility, !(scene.placement_tolerance > 0), done);
   });
@@ -161,9 +169,9 @@ PlanStages complete_by_chains(Context& ctx, const Eligibility& eligibility, cons
   SequenceResult sequence;
   sequence.pushes = fill.pushes;
   // The replayed plan's own cycle changes; the chains' clearing moves are counted apart.
-  sequence.buffer_moves = static_cast<int>(first.stats.buffer_moves);
-  sequence.exchanges = static_cast<int>(first.stats.exchanges);
-  sequence.initial_fvs = static_cast<int>(first.stats.initial_fvs);
+  sequence.buffer_moves = static_cast<int>(first.buffer_moves);
+  sequence.exchanges = static_cast<int>(first.exchanges);
+  sequence.initial_fvs = static_cast<int>(first.initial_fvs);
   double push_length = 0;
   for (const Push& p : sequence.pushes) push_length += path_length(p.path);
   out.extended = steps_of(scene, sequence.pushes);
@@ -181,7 +189,7 @@ PlanStages complete_by_chains(Context& ctx, const Eligibility& eligibility, cons
     return report(ctx, {at_end, problems, repaired, sequence, push_length, chains_ms}, start);
   });
   out.plan.stats.moved_in_place = moved_in_place(sequence.pushes, eligibility);
-  out.plan.stats.clearing_moves = fill.buffer_moves + first.stats.clearing_moves;
+  out.plan.stats.clearing_moves = fill.buffer_moves + first.clearing_moves;
   said.end(std::string("plan ") + to_string(out.plan.status));
   return out;
 }
@@ -231,7 +239,8 @@ bool fall_back(FallbackKind kind, Context& ctx, const Eligibility& eligibility, 
             (chains ? "filling them by shifting chains"
                     : std::string("planning again with squared length") +
                           (scene.placement_tolerance > 0 ? "" : ", objects in place free")));
-  PlanStages second = chains ? complete_by_chains(ctx, eligibility, out.plan, said, start)
+  PlanStages second = chains ? complete_by_chains(ctx, eligibility, pushes_of(scene, out.plan),
+                                                  out.plan.stats, said, start)
                              : plan_squared(ctx, eligibility, said, start);
   const bool keep = fills_more(scene, second.plan, out.plan);
   const long runs = out.plan.stats.fallback_runs + 1;
@@ -257,6 +266,12 @@ PlanStages plan_keeping(Context& ctx, const Eligibility& eligibility, Progress& 
   return out;
 }
 
+PlanStages finish(PlanStages out, const Context& ctx, Clock::time_point start) {
+  out.plan.stats.planning_ms = ms_since(start);
+  out.cspace = ctx.cspace().regions();
+  return out;
+}
+
 PlanStages run(const Scene& scene, const PlannerOptions& options, const ProgressFn& progress,
                const std::vector<KeptPush>& kept = {}) {
   const auto start = Clock::now();
@@ -278,6 +293,22 @@ PlanStages run(const Scene& scene, const PlannerOptions& options, const Progress
                         : std::to_string(eligibility.kept.size()) + " of " +
                               std::to_string(kept.size()) + " pushes kept");
 
+  // A trap grid: moves along the grid, the chains for what they leave; kept when ok, else only
+  // when it fills more than the general pipeline's plan.
+  std::optional<PlanStages> on_grid;
+  if (options.lattice && kept.empty()) {
+    std::optional<LatticePlan> grid =
+        stage(said, "lattice", [&] { return plan_lattice(ctx, eligibility); });
+    said.end(grid ? std::to_string(grid->pushes.size()) + " pushes " +
+                        (grid->moves == LatticeMoves::Corridors ? "between the rows"
+                                                                : "compacting columns and rows")
+                  : std::string("not a trap grid"));
+    if (grid) {
+      on_grid = complete_by_chains(ctx, eligibility, grid->pushes, PlanStats{}, said, start);
+      on_grid->plan.stats.lattice_pushes = static_cast<long>(grid->pushes.size());
+      if (on_grid->plan.status == PlanStatus::Ok) return finish(std::move(*on_grid), ctx, start);
+    }
+  }
   PlanStages out = plan_keeping(ctx, eligibility, said, start);
   // A first plan left with a few holes is completed by chains (objects in place stay unless a
   // chain needs them). Then squared length (dense arrays, many holes: each object moved once,
@@ -292,9 +323,8 @@ PlanStages run(const Scene& scene, const PlannerOptions& options, const Progress
       fall_back(FallbackKind::Squared, ctx, eligibility, out, said, start))
     completed = false;
   if (chains && !completed) fall_back(FallbackKind::Chains, ctx, eligibility, out, said, start);
-  out.plan.stats.planning_ms = ms_since(start);
-  out.cspace = ctx.cspace().regions();
-  return out;
+  if (on_grid && fills_more(scene, on_grid->plan, out.plan)) out = std::move(*on_grid);
+  return finish(std::move(out), ctx, start);
 }
 
 }  // namespace

@@ -72,7 +72,7 @@ TEST(Model, EveryNameRoundTripsAndNamesAreDistinct) {
 
 TEST(Model, TheOptionTableSetsEveryOptionAndRefusesBadValues) {
   const auto& names = planner_option_names();
-  ASSERT_EQ(names.size(), 15u);
+  ASSERT_EQ(names.size(), 16u);
   for (const auto& n : names) EXPECT_FALSE(planner_option_help(n).empty()) << n;
   PlannerOptions o;
   set_planner_option(o, "max_arc_angle_deg", "180", "f", "p");
@@ -90,6 +90,7 @@ TEST(Model, TheOptionTableSetsEveryOptionAndRefusesBadValues) {
   set_planner_option(o, "order_work", "0", "f", "p");
   set_planner_option(o, "fallback", "none", "f", "p");
   set_planner_option(o, "margin", "2.5", "f", "p");
+  set_planner_option(o, "lattice", "false", "f", "p");
   EXPECT_EQ(o.max_arc_angle_deg, 180);
   EXPECT_EQ(o.assignment, AssignmentMode::Geodesic);
   EXPECT_EQ(o.path_finder, PathFinderKind::Prm);
@@ -105,6 +106,7 @@ TEST(Model, TheOptionTableSetsEveryOptionAndRefusesBadValues) {
   EXPECT_EQ(o.order_work, 0);
   EXPECT_EQ(o.fallback, FallbackKind::None);
   EXPECT_EQ(o.margin, 2.5);
+  EXPECT_FALSE(o.lattice);
   EXPECT_NO_THROW(o.validate());
   auto error = [](const char* name, const char* value) -> std::string {
     PlannerOptions x;
@@ -142,7 +144,7 @@ TEST(Model, TheStatsTableCoversEveryFieldOnce) {
     EXPECT_TRUE(seen.insert(name).second) << name;
     ++k;
   });
-  EXPECT_EQ(k, 27);  // the optional stats are absent until set
+  EXPECT_EQ(k, 28);  // the optional stats are absent until set
   double v = 1;
   for (const auto& name : seen) EXPECT_TRUE(set_stat(s, name, v++)) << name;
   EXPECT_TRUE(set_stat(s, "extra_push_length", 0.5));

@@ -506,13 +506,13 @@ TEST(Planner, ArrayLayoutIsTheTrapGridFamilyAndItsPlansVerify) {
     }
 }
 
-// Issue 13's family with the defaults: trap arrays at loads 0.5 and 0.7, interference from half
-// the spacing to the spacing. Placed atoms are kept first; where that leaves sites empty on cycles
-// or limits, the fallback plans again with squared length and placed atoms free to shift. Every
-// plan is ok and verified, no step has zero length, and moved_in_place counts exactly the steps
-// whose atom started on a site. Without the fallback the same family is infeasible somewhere
-// (else this test would not show what the fallback does).
-TEST(Planner, DenseArraysPlanOkWithTheDefaults) {
+// Issue 13's family through the general pipeline (the trap-grid stage off): trap arrays at loads
+// 0.5 and 0.7, interference from half the spacing to the spacing. Placed atoms are kept first;
+// where that leaves sites empty on cycles or limits, the fallback plans again with squared length
+// and placed atoms free to shift. Every plan is ok and verified, no step has zero length, and
+// moved_in_place counts exactly the steps whose atom started on a site. Without the fallback the
+// same family is infeasible somewhere (else this test would not show what the fallback does).
+TEST(Planner, DenseArraysPlanOkThroughTheGeneralPipeline) {
   int infeasible_without = 0, cases = 0;
   for (std::uint64_t seed = 1; seed <= 2; ++seed)
     for (double load : {0.5, 0.7})
@@ -523,7 +523,9 @@ TEST(Planner, DenseArraysPlanOkWithTheDefaults) {
         const Scene s = generate_scene(g);
         const std::string what = "seed " + std::to_string(seed) + " load " + std::to_string(load) +
                                  " interference " + std::to_string(spacings);
-        const Plan p = plan_scene(s);
+        PlannerOptions general = s.options;
+        general.lattice = false;
+        const Plan p = plan_scene(s, general);
         EXPECT_EQ(p.status, PlanStatus::Ok) << what << ": " << p.message;
         expect_valid(s, p, what);
         std::set<std::pair<double, double>> sites;
@@ -537,7 +539,7 @@ TEST(Planner, DenseArraysPlanOkWithTheDefaults) {
           moved_in_place += sites.count({a.x, a.y}) > 0;
         }
         EXPECT_EQ(p.stats.moved_in_place, moved_in_place) << what;
-        PlannerOptions none = s.options;
+        PlannerOptions none = general;
         none.fallback = FallbackKind::None;
         const Plan q = plan_scene(s, none);
         expect_valid(s, q, what + " without the fallback");
@@ -561,7 +563,7 @@ TEST(Planner, TheRepairLoopStopsEarlyWhereMostPushesPassPlacedAtoms) {
   g.layout = "array", g.grid = 30, g.load = 0.5, g.seed = 1;
   const Scene s = generate_scene(g);
   PlannerOptions none = s.options;
-  none.fallback = FallbackKind::None;
+  none.fallback = FallbackKind::None, none.lattice = false;
   const Plan q = plan_scene(s, none);
   expect_valid(s, q, "the first plan");
   EXPECT_EQ(q.status, PlanStatus::Infeasible);
@@ -952,8 +954,8 @@ bool straight_plan_exists(const Scene& s) {
 }  // namespace
 
 // The issue's oracle on small arrays (at most 6 atoms): whenever brute force over assignments
-// and orders of straight pushes finds a valid plan, nanoplan (default options) plans ok, and
-// every plan verifies.
+// and orders of straight pushes finds a valid plan, nanoplan (default options, and the general
+// pipeline without the trap-grid stage) plans ok, and every plan verifies.
 TEST(Planner, SmallArraysPlanOkWheneverBruteForceFindsAPlan) {
   int feasible = 0, infeasible = 0;
   for (double factor : {0.5, 0.75, 1.0})
@@ -963,18 +965,135 @@ TEST(Planner, SmallArraysPlanOkWheneverBruteForceFindsAPlan) {
       g.interference = factor * 4 * g.radius;
       const Scene s = generate_scene(g);
       if (s.objects.size() > 6 || s.objects.size() < s.destinations.size()) continue;
-      const Plan p = plan_scene(s);
-      const std::string what = "factor " + std::to_string(factor) + " seed " + std::to_string(seed);
-      expect_valid(s, p, what);
-      if (straight_plan_exists(s)) {
-        ++feasible;
-        EXPECT_EQ(p.status, PlanStatus::Ok) << what << ": " << p.message;
-      } else {
-        ++infeasible;
+      const bool exists = straight_plan_exists(s);
+      feasible += exists, infeasible += !exists;
+      for (bool lattice : {true, false}) {  // the trap-grid stage, and the general pipeline
+        PlannerOptions o = s.options;
+        o.lattice = lattice;
+        const Plan p = plan_scene(s, o);
+        const std::string what = "factor " + std::to_string(factor) + " seed " +
+                                 std::to_string(seed) + (lattice ? "" : " without the lattice");
+        expect_valid(s, p, what);
+        if (exists) {
+          EXPECT_EQ(p.status, PlanStatus::Ok) << what << ": " << p.message;
+        }
       }
     }
   EXPECT_GT(feasible, 60);
   RecordProperty("brute_force_infeasible", infeasible);
+}
+
+namespace {
+
+// The scene turned by a quarter (x, y) -> (-y, x), or mirrored (x, y) -> (-x, y): exact on
+// these coordinates (integers times a power of two).
+Scene turned(Scene s, bool mirror) {
+  auto map = [&](Point& p) { p = mirror ? Point{-p.x, p.y} : Point{-p.y, p.x}; };
+  for (Object& o : s.objects) map(o.at);
+  for (Destination& d : s.destinations) map(d.at);
+  return s;
+}
+
+// Pushes per object, and how many of them start on a destination (of the one type).
+std::pair<std::map<std::string, int>, long> pushes_per_object(const Scene& s, const Plan& p) {
+  std::set<std::pair<double, double>> sites;
+  for (const Destination& d : s.destinations) sites.insert({d.at.x, d.at.y});
+  std::map<std::string, Point> start;
+  for (const Object& o : s.objects) start[o.id] = o.at;
+  std::map<std::string, int> per;
+  long placed = 0;
+  for (const Step& st : p.steps) {
+    const Point a = start.at(st.object);
+    placed += sites.count({a.x, a.y}) > 0;
+    ++per[st.object];
+  }
+  return {per, placed};
+}
+
+}  // namespace
+
+// Issue 13's family with the defaults: the trap-grid stage plans every array. At half the
+// spacing each empty site takes one free atom along the ways between the rows (one push per
+// hole, none of a placed atom); up to the spacing, columns then rows are compacted (an atom is
+// pushed at most three times: into a row, once more in its column, along the row). Every plan
+// ok and verified, turned by a quarter and mirrored too, where the general pipeline's plans
+// are ok as well (the differential check: both fill every site).
+TEST(Planner, TrapArraysPlanOkByMovesAlongTheGrid) {
+  int cases = 0;
+  for (std::uint64_t seed = 1; seed <= 2; ++seed)
+    for (int grid : {10, 20, 30})
+      for (double load : {0.5, 0.7})
+        for (double spacings : {0.5, 0.75, 1.0}) {
+          GenerateOptions g = default_generate_options();
+          g.layout = "array", g.grid = grid, g.load = load, g.seed = seed;
+          g.interference = spacings * 4 * g.radius;
+          const Scene base = generate_scene(g);
+          for (int variant = 0; variant < 3; ++variant) {
+            const Scene s = variant == 0 ? base : turned(base, variant == 2);
+            const std::string what = "grid " + std::to_string(grid) + " seed " +
+                                     std::to_string(seed) + " load " + std::to_string(load) +
+                                     " interference " + std::to_string(spacings) + " variant " +
+                                     std::to_string(variant);
+            const Plan p = plan_scene(s);
+            ASSERT_EQ(p.status, PlanStatus::Ok) << what << ": " << p.message;
+            expect_valid(s, p, what);
+            EXPECT_GT(p.stats.lattice_pushes, 0) << what;
+            const auto [per, placed] = pushes_per_object(s, p);
+            EXPECT_EQ(p.stats.moved_in_place, placed) << what;
+            size_t holes = s.destinations.size();
+            for (const Object& o : s.objects)
+              for (const Destination& d : s.destinations) holes -= o.at == d.at;
+            if (spacings == 0.5) {
+              EXPECT_EQ(placed, 0) << what;
+              EXPECT_EQ(p.steps.size(), holes) << what;
+            }
+            for (const auto& [id, n] : per) EXPECT_LE(n, spacings == 0.5 ? 1 : 3) << what << id;
+            ++cases;
+          }
+          if (grid <= 20) {  // the general pipeline on the same scene, as the differential
+            PlannerOptions general = base.options;
+            general.lattice = false;
+            const Plan q = plan_scene(base, general);
+            EXPECT_EQ(q.status, PlanStatus::Ok);
+            EXPECT_EQ(q.stats.lattice_pushes, 0);
+          }
+        }
+  EXPECT_EQ(cases, 108);
+}
+
+// The stage plans only exact grids: one atom a hair off its trap, a destination off the block,
+// obstacles, or an interference distance above the spacing, and the plan is the general
+// pipeline's, byte for byte (the same steps as with the stage off).
+TEST(Planner, TheTrapGridStageStepsAsideForAnythingButAnExactGrid) {
+  GenerateOptions g = default_generate_options();
+  g.layout = "array", g.grid = 12, g.load = 0.6, g.seed = 3, g.interference = 6;
+  const Scene base = generate_scene(g);
+  ASSERT_GT(plan_scene(base).stats.lattice_pushes, 0);
+  std::vector<std::pair<std::string, Scene>> cases;
+  Scene off = base;
+  off.objects.front().at.x = std::nextafter(off.objects.front().at.x, 1e9);
+  cases.push_back({"an atom off its trap", off});
+  Scene gap = base;
+  gap.destinations.pop_back();  // the block no longer full
+  cases.push_back({"a block with a site missing", gap});
+  Scene wide = base;
+  wide.interference = 8 * (1 + 1e-15);
+  cases.push_back({"interference above the spacing", wide});
+  Scene walled = base;
+  walled.obstacles.push_back({"wall", 1.0, {{-100, -100}, {-90, -100}, {-90, -90}}});
+  cases.push_back({"an obstacle", walled});
+  for (const auto& [what, s] : cases) {
+    const Plan p = plan_scene(s);
+    expect_valid(s, p, what);
+    EXPECT_EQ(p.stats.lattice_pushes, 0) << what;
+    PlannerOptions general = s.options;
+    general.lattice = false;
+    const Plan q = plan_scene(s, general);
+    EXPECT_EQ(p.steps.size(), q.steps.size()) << what;
+    for (size_t k = 0; k < std::min(p.steps.size(), q.steps.size()); ++k)
+      EXPECT_TRUE(p.steps[k].path == q.steps[k].path && p.steps[k].object == q.steps[k].object)
+          << what << " step " << k;
+  }
 }
 
 // `generate --layout discs --density 0.4`, seeds 1 to 10: at least 9 plan ok (the issue's

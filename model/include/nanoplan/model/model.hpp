@@ -72,6 +72,8 @@ struct PlannerOptions {
   FallbackKind fallback =
       FallbackKind::Chains;  ///< replan a blocked plan, then complete it by chains
   double margin = 0;  ///< >= 0: detours keep this much more than the clearance where there is room
+  bool lattice =
+      true;  ///< plan a trap grid (objects and a full block of sites on one grid) by grid moves
 
   /// Throws std::invalid_argument naming the first field out of its range.
   void validate() const;
@@ -211,6 +213,7 @@ struct PlanStats {
   long fallback_runs = 0;      ///< fallbacks run (squared, chains)
   long fallback_kept = 0;      ///< 1 when the plan is a fallback's (it filled more)
   long clearing_moves = 0;     ///< chains' moves of crowding objects to a free spot (buffer steps)
+  long lattice_pushes = 0;     ///< pushes of the trap-grid stage (moves along the grid)
   double cspace_ms = 0;        ///< building the C-space
   double direct_graph_ms = 0;  ///< testing straight pushes
   double assignment_ms = 0;    ///< solving assignments
