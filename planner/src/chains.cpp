@@ -172,6 +172,9 @@ class Filler {
     }
   }
 
+  // Open destinations that no object holds.
+  long empty_destinations() const { return static_cast<long>(holes_in_order().size()); }
+
   /// Runs pushes already planned (valid in their order) on the state.
   void replay(const std::vector<Push>& done) {
     for (const Push& p : done) move(p.object, p.path.back(), p.destination);
@@ -543,6 +546,7 @@ ChainFill fill_by_chains(Context& ctx, const Eligibility& eligibility, bool move
   Filler filler(ctx, eligibility, move_placed);
   filler.replay(done);
   ChainFill out = filler.run();
+  out.empty = filler.empty_destinations();
   out.pushes.insert(out.pushes.begin(), done.begin(), done.end());
   return out;
 }

@@ -20,6 +20,7 @@ struct ChainFill {
   long searches = 0;                          ///< chain searches run (one per empty destination)
   long chain_pushes = 0;                      ///< pushes of objects off a destination
   long buffer_moves = 0;                      ///< clearing moves to a buffer spot
+  long empty = 0;                             ///< open destinations still empty at the end
 };
 
 /// Fills the open destinations that no object rests on (nearest the pattern's centre first) by

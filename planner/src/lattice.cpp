@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <queue>
 #include <tuple>
 
 namespace nanoplan::pipeline {
@@ -57,7 +58,7 @@ std::vector<LineMove> line_moves(const std::vector<int>& objects, const std::vec
 class Lattice {
  public:
   // The grid of the scene, or nothing (see plan_lattice).
-  static std::optional<Lattice> of(Context& ctx, const Eligibility& e) {
+  static std::optional<Lattice> of(Context& ctx, const Eligibility& e, bool transposed) {
     const Scene& s = ctx.scene();
     if (s.destinations.empty() || s.objects.size() < s.destinations.size() ||
         !s.obstacles.empty() || !e.kept.empty())
@@ -69,7 +70,7 @@ class Lattice {
       if (s.destinations[d].type != type || e.ruled_out[d]) return std::nullopt;
     if (std::any_of(e.stuck.begin(), e.stuck.end(), [](char c) { return c != 0; }))
       return std::nullopt;
-    Lattice g(ctx);
+    Lattice g(ctx, transposed);
     if (!g.find_block() || !g.place_objects()) return std::nullopt;
     g.interference_ = ctx.interference(type, type);
     if (!(g.interference_ >= 0 && g.interference_ <= g.s_)) return std::nullopt;
@@ -103,22 +104,15 @@ class Lattice {
       pushes.push_back({occ_[idx(ai, aj)], dest_[idx(hi, hj)], corridor_path(ai, aj, hi, hj)});
     }
     for (const Push& p : nearest_next(pushes))
-      if (!apply(p)) return false;
+      if (!apply(p, true)) return false;
     return true;
   }
 
-  // Compacts every column towards the block's rows so that each of them holds at least the
-  // block's width of objects where it can, then every row of the block towards the block.
+  // Brings objects from above and below the block into its rows, along their columns, until
+  // every block row holds at least the block's width of objects where it can (columns_into_rows),
+  // then compacts every block row towards the block.
   bool by_compaction() {
-    std::vector<long> count(b_, 0);  // objects per block row, over the whole grid row
-    for (long j = bj0_; j < bj0_ + b_; ++j)
-      for (long i = imin_; i < imin_ + nx_; ++i) count[j - bj0_] += occ_[idx(i, j)] >= 0;
-    // Beside the block columns shift freely; the block's own keep their placed objects where
-    // they can, and shift them only where rows still lack objects after that.
-    for (long i : column_order())
-      if (!compact_column(i, count, !in_block_columns(i))) return false;
-    for (long i : column_order())
-      if (in_block_columns(i) && short_rows(count) && !compact_column(i, count, true)) return false;
+    if (!columns_into_rows()) return false;
     for (long j = bj0_; j < bj0_ + b_; ++j)
       if (!compact_row(j)) return false;
     return sweep();
@@ -126,8 +120,15 @@ class Lattice {
 
   std::vector<Push> take_pushes() { return std::move(pushes_); }
 
+  // How many of `pushes` push an object that started in place.
+  long placed_pushes(const std::vector<Push>& pushes) const {
+    return std::count_if(pushes.begin(), pushes.end(),
+                         [&](const Push& p) { return in_place_[p.object] != 0; });
+  }
+
  private:
-  explicit Lattice(Context& ctx) : ctx_(ctx), s_scene_(ctx.scene()) {}
+  Lattice(Context& ctx, bool transposed)
+      : ctx_(ctx), s_scene_(ctx.scene()), transposed_(transposed) {}
 
   size_t idx(long i, long j) const {
     return static_cast<size_t>(j - jmin_) * static_cast<size_t>(nx_) +
@@ -140,24 +141,28 @@ class Lattice {
   // The exact point of a site: the destination's own coordinates, else the grid's.
   Point site(long i, long j) const {
     const int d = inside(i, j) ? dest_[idx(i, j)] : -1;
-    return d >= 0 ? s_scene_.destinations[d].at : Point{x0_ + double(i) * s_, y0_ + double(j) * s_};
+    return d >= 0 ? s_scene_.destinations[d].at
+                  : view({x0_ + double(i) * s_, y0_ + double(j) * s_});
   }
   // A corner of four sites, in half spacings from the origin.
   Point corner(long u, long v) const {
-    return {x0_ + double(u) * (s_ / 2), y0_ + double(v) * (s_ / 2)};
+    return view({x0_ + double(u) * (s_ / 2), y0_ + double(v) * (s_ / 2)});
   }
+  // A scene point in the grid's frame and back (x and y swapped when transposed).
+  Point view(const Point& p) const { return transposed_ ? Point{p.y, p.x} : p; }
 
   // The spacing from the destinations, which must be a full rectangular block of the grid.
   bool find_block() {
     std::vector<double> xs, ys;
-    for (const Destination& d : s_scene_.destinations) xs.push_back(d.at.x), ys.push_back(d.at.y);
+    for (const Destination& d : s_scene_.destinations)
+      xs.push_back(view(d.at).x), ys.push_back(view(d.at).y);
     const double gx = smallest_gap(xs), gy = smallest_gap(ys);
     s_ = gx > 0 ? gx : gy;
     if (!(s_ > 0) || !std::isfinite(s_) || (gx > 0 && gy > 0 && gx != gy)) return false;
     x0_ = *std::min_element(xs.begin(), xs.end()), y0_ = *std::min_element(ys.begin(), ys.end());
     std::vector<std::pair<long, long>> at;
     for (const Destination& d : s_scene_.destinations) {
-      const auto i = on_axis(d.at.x, x0_, s_), j = on_axis(d.at.y, y0_, s_);
+      const auto i = on_axis(view(d.at).x, x0_, s_), j = on_axis(view(d.at).y, y0_, s_);
       if (!i || !j) return false;
       at.push_back({*i, *j});
     }
@@ -179,7 +184,7 @@ class Lattice {
     long i0 = bi0_, i1 = bi0_ + w_ - 1, j0 = bj0_, j1 = bj0_ + b_ - 1;
     std::vector<std::pair<long, long>> at;
     for (const Object& o : s_scene_.objects) {
-      const auto i = on_axis(o.at.x, x0_, s_), j = on_axis(o.at.y, y0_, s_);
+      const auto i = on_axis(view(o.at).x, x0_, s_), j = on_axis(view(o.at).y, y0_, s_);
       if (!i || !j) return false;
       at.push_back({*i, *j});
       i0 = std::min(i0, *i), i1 = std::max(i1, *i), j0 = std::min(j0, *j), j1 = std::max(j1, *j);
@@ -249,37 +254,45 @@ class Lattice {
     return out;
   }
 
-  // Carries out one push on the grid after checking it exactly: every segment safe, no resting
-  // object disturbed (rule 3) where the objects rest now.
-  bool apply(const Push& p) {
-    const auto [fi, fj] = where_[p.object];
-    occ_[idx(fi, fj)] = -1;
+  // Exactly: does push p, its object lifted, keep every segment safe and disturb no resting
+  // object (rule 3)? Only the sites near its path are looked at.
+  bool clear(const Push& p) {
     Box box = empty_box();
-    for (const Point& q : p.path) grow(box, q);
+    for (const Point& q : p.path) grow(box, view(q));
     const long i0 = static_cast<long>(std::floor((box.min.x - interference_ - x0_) / s_)) - 1;
     const long i1 = static_cast<long>(std::ceil((box.max.x + interference_ - x0_) / s_)) + 1;
     const long j0 = static_cast<long>(std::floor((box.min.y - interference_ - y0_) / s_)) - 1;
     const long j1 = static_cast<long>(std::ceil((box.max.y + interference_ - y0_) / s_)) + 1;
     for (long j = std::max(j0, jmin_); j <= std::min(j1, jmin_ + ny_ - 1); ++j)
-      for (long i = std::max(i0, imin_); i <= std::min(i1, imin_ + nx_ - 1); ++i) {
-        const int o = occ_[idx(i, j)];
-        if (o >= 0 && geometry::disturbs(site(i, j), p.path, interference_)) return false;
-      }
+      for (long i = std::max(i0, imin_); i <= std::min(i1, imin_ + nx_ - 1); ++i)
+        if (occ_[idx(i, j)] >= 0 && geometry::disturbs(site(i, j), p.path, interference_))
+          return false;
     for (size_t k = 1; k < p.path.size(); ++k)
       if (!ctx_.safe(p.path[k - 1], p.path[k])) return false;
-    const auto i = on_axis(p.path.back().x, x0_, s_), j = on_axis(p.path.back().y, y0_, s_);
+    return true;
+  }
+
+  // Carries out one push on the grid (its end a free site); with `check` only when it is
+  // clear where the objects rest now.
+  bool apply(const Push& p, bool check) {
+    const auto [fi, fj] = where_[p.object];
+    occ_[idx(fi, fj)] = -1;
+    if (check && !clear(p)) return false;
+    const Point end = view(p.path.back());
+    const auto i = on_axis(end.x, x0_, s_), j = on_axis(end.y, y0_, s_);
     if (!i || !j || !inside(*i, *j) || occ_[idx(*i, *j)] >= 0) return false;
     occ_[idx(*i, *j)] = p.object, where_[p.object] = {*i, *j};
     pushes_.push_back(p);
     return true;
   }
 
-  // Moves along column i (vertical) or row j (horizontal) as pushes, applied in order.
+  // Moves along column i (vertical) or row j (horizontal) as pushes, carried out in order
+  // (checked by the sweep).
   bool apply_line(const std::vector<LineMove>& moves, bool vertical, long line) {
     for (const LineMove& m : moves) {
       const long ti = vertical ? line : m.to, tj = vertical ? m.to : line;
       const long fi = vertical ? line : m.from, fj = vertical ? m.from : line;
-      if (!apply({m.object, dest_[idx(ti, tj)], Polyline{site(fi, fj), site(ti, tj)}}))
+      if (!apply({m.object, dest_[idx(ti, tj)], Polyline{site(fi, fj), site(ti, tj)}}, false))
         return false;
       line_.push_back({vertical ? 0 : 1, line});
     }
@@ -289,8 +302,8 @@ class Lattice {
   // The compaction's pushes in the order the tip sweeps them: the columns from left to right,
   // then the rows from bottom to top, each line's pushes in the order they were made. The
   // columns' pushes do not reach one another (a spacing apart, at most the interference
-  // distance), nor do the rows', so this order is as valid as the one they were made in; it is
-  // checked again all the same, from the start.
+  // distance), nor do the rows', so this order is as valid as the one they were made in; each
+  // push is checked exactly here, replayed from the start.
   bool sweep() {
     std::vector<size_t> order(pushes_.size());
     std::iota(order.begin(), order.end(), size_t{0});
@@ -300,99 +313,104 @@ class Lattice {
     made.swap(pushes_);
     occ_ = start_occ_, where_ = start_;
     for (size_t k : order)
-      if (!apply(made[k])) return false;
+      if (!apply(made[k], true)) return false;
     return true;
   }
 
-  // Columns beside the block first (nearest first: their objects shift freely), then the
-  // block's own columns from its centre out.
-  std::vector<long> column_order() const {
-    std::vector<long> cols(static_cast<size_t>(nx_));
-    std::iota(cols.begin(), cols.end(), imin_);
-    const double centre = double(bi0_) + double(w_ - 1) / 2;
-    auto key = [&](long i) {
-      return std::make_tuple(in_block_columns(i), std::abs(double(i) - centre), i);
-    };
-    std::sort(cols.begin(), cols.end(), [&](long a, long c) { return key(a) < key(c); });
-    return cols;
-  }
+  // One column as the column phase sees it: which block rows hold an object (and whether it
+  // started in place and has not moved), and the objects above and below the block's rows,
+  // nearest first, with how many of them are taken.
+  struct Column {
+    std::vector<char> held, placed;  // per block row
+    std::vector<long> above, below;  // rows of the objects outside, nearest the block first
+    size_t from_above = 0, from_below = 0;
+    std::vector<long> added;  // block rows it fills, in the order chosen
+  };
 
-  // The block rows that still need objects most, `k` of them, among rows [lo, hi] of the band
-  // (largest need first, then rows the column already fills, then nearest `near`).
-  std::vector<long> neediest_rows(const std::vector<long>& count, long lo, long hi, size_t k,
-                                  const std::vector<char>& mine, long near) const {
-    std::vector<long> rows;
-    for (long j = lo; j <= hi; ++j) rows.push_back(j);
-    auto key = [&](long j) {
-      return std::make_tuple(count[j - bj0_] - w_, !mine[j - bj0_], std::labs(j - near), j);
-    };
-    std::sort(rows.begin(), rows.end(), [&](long a, long c) { return key(a) < key(c); });
-    rows.resize(std::min(rows.size(), k));
-    std::sort(rows.begin(), rows.end());
-    return rows;
-  }
-
-  // Whether a block row still lacks objects.
-  bool short_rows(const std::vector<long>& count) const {
-    return std::any_of(count.begin(), count.end(), [&](long c) { return c < w_; });
-  }
-
-  // One column's objects into the block's rows that need them. With `shift` every object of
-  // the column in the block's rows may shift; without, they stay, and those above and below
-  // only fill the gaps at its ends (so no placed object moves).
-  bool compact_column(long i, std::vector<long>& count, bool shift) {
-    std::vector<long> above, band, below;  // rows of the column's objects, outward from the band
-    for (long j = jmin_; j < jmin_ + ny_; ++j) {
-      if (occ_[idx(i, j)] < 0) continue;
-      (j < bj0_ ? above : j < bj0_ + b_ ? band : below).push_back(j);
+  Column column(long i) const {
+    Column c;
+    c.held.assign(static_cast<size_t>(b_), 0), c.placed = c.held;
+    for (long j = jmin_ + ny_ - 1; j >= jmin_; --j) {
+      const int o = occ_[idx(i, j)];
+      if (o < 0) continue;
+      if (j < bj0_)
+        c.above.push_back(j);
+      else if (j >= bj0_ + b_)
+        c.below.insert(c.below.begin(), j);
+      else
+        c.held[j - bj0_] = 1, c.placed[j - bj0_] = in_place_[o];
     }
-    std::reverse(above.begin(), above.end());  // nearest the band first
-    std::vector<char> mine(static_cast<size_t>(b_), 0);
-    for (long j : band) mine[j - bj0_] = 1, --count[j - bj0_];
-    long needy = 0;
-    for (long j = bj0_; j < bj0_ + b_; ++j) needy += count[j - bj0_] < w_;
-    std::vector<long> chosen_above, chosen_below, targets;
-    if (shift) {
-      const size_t want =
-          static_cast<size_t>(std::min<long>(b_, std::max<long>(long(band.size()), needy)));
-      size_t extra = want > band.size() ? want - band.size() : 0, a = 0, c = 0;
-      while (extra > 0 && (a < above.size() || c < below.size())) {
-        const bool up = c >= below.size() ||
-                        (a < above.size() && bj0_ - above[a] <= below[c] - (bj0_ + b_ - 1));
-        (up ? chosen_above : chosen_below).push_back(up ? above[a++] : below[c++]);
-        --extra;
+    return c;
+  }
+
+  // What filling block row j of column c from one side costs: the placed objects that shift
+  // (every object between the block's edge on that side and row j shifts by one row), then the
+  // pushes. Nothing when the row is held or no object is left on that side.
+  std::optional<std::pair<long, long>> fill_cost(const Column& c, long j, bool from_above) const {
+    const long r = j - bj0_;
+    if (c.held[r]) return std::nullopt;
+    if (from_above ? c.from_above >= c.above.size() : c.from_below >= c.below.size())
+      return std::nullopt;
+    long placed = 0, shifted = 0;
+    for (long k = from_above ? 0 : r + 1; k < (from_above ? r : b_); ++k)
+      shifted += c.held[k], placed += c.placed[k];
+    return std::make_pair(shifted + 1, placed);
+  }
+
+  // The column phase: while a block row lacks objects, the cheapest way to give it one (fewest
+  // placed objects shifted, then fewest pushes; a lazy queue, costs re-checked when popped),
+  // then each column's objects moved once, order kept, onto the rows it fills.
+  bool columns_into_rows() {
+    std::vector<long> need(static_cast<size_t>(b_), w_);
+    for (long j = bj0_; j < bj0_ + b_; ++j)
+      for (long i = imin_; i < imin_ + nx_; ++i) need[j - bj0_] -= occ_[idx(i, j)] >= 0;
+    std::vector<Column> cols;
+    for (long i = imin_; i < imin_ + nx_; ++i) cols.push_back(column(i));
+    using Option = std::tuple<long, long, long, long, int>;  // placed, pushes, column, row, side
+    std::priority_queue<Option, std::vector<Option>, std::greater<Option>> queue;
+    auto offer = [&](long i, long j, int side) {
+      if (const auto cost = fill_cost(cols[i - imin_], j, side == 0))
+        queue.push({cost->first, cost->second, i, j, side});
+    };
+    for (long j = bj0_; j < bj0_ + b_; ++j)
+      if (need[j - bj0_] > 0)
+        for (long i = imin_; i < imin_ + nx_; ++i) offer(i, j, 0), offer(i, j, 1);
+    while (!queue.empty()) {
+      const auto [placed, pushes, i, j, side] = queue.top();
+      queue.pop();
+      Column& c = cols[i - imin_];
+      if (need[j - bj0_] <= 0) continue;
+      const auto now = fill_cost(c, j, side == 0);
+      if (!now) continue;
+      if (*now != std::make_pair(placed, pushes)) {
+        queue.push({now->first, now->second, i, j, side});
+        continue;
       }
-      const size_t k = band.size() + chosen_above.size() + chosen_below.size();
-      targets = neediest_rows(count, bj0_, bj0_ + b_ - 1, k, mine, bj0_ + b_ / 2);
-    } else {
-      const long first = band.empty() ? bj0_ + b_ : band.front();
-      const long last = band.empty() ? bj0_ - 1 : band.back();
-      const long top_gap = first - bj0_;
-      const size_t up = std::min<size_t>(above.size(), static_cast<size_t>(std::max(0L, top_gap)));
-      std::vector<long> top = neediest_rows(count, bj0_, first - 1, up, mine, bj0_);
-      top.erase(
-          std::remove_if(top.begin(), top.end(), [&](long j) { return count[j - bj0_] >= w_; }),
-          top.end());
-      const long bottom_lo = band.empty() ? (top.empty() ? bj0_ : top.back() + 1) : last + 1;
-      const size_t room = static_cast<size_t>(std::max(0L, bj0_ + b_ - bottom_lo));
-      std::vector<long> bottom = neediest_rows(count, bottom_lo, bj0_ + b_ - 1,
-                                               std::min(below.size(), room), mine, bj0_ + b_ - 1);
-      bottom.erase(std::remove_if(bottom.begin(), bottom.end(),
-                                  [&](long j) { return count[j - bj0_] >= w_; }),
-                   bottom.end());
-      chosen_above.assign(above.begin(), above.begin() + long(top.size()));
-      chosen_below.assign(below.begin(), below.begin() + long(bottom.size()));
-      targets = top;
-      targets.insert(targets.end(), band.begin(), band.end());
-      targets.insert(targets.end(), bottom.begin(), bottom.end());
+      --need[j - bj0_];
+      c.held[j - bj0_] = 1, c.added.push_back(j);
+      ++(side == 0 ? c.from_above : c.from_below);
+      // A shifted object leaves its row held but no longer placed where it started.
+      for (long k = side == 0 ? 0 : j - bj0_ + 1; k < (side == 0 ? j - bj0_ : b_); ++k)
+        c.placed[k] = 0;
     }
-    std::vector<long> from(chosen_above.rbegin(), chosen_above.rend());
-    from.insert(from.end(), band.begin(), band.end());
-    from.insert(from.end(), chosen_below.begin(), chosen_below.end());
-    for (long j : targets) ++count[j - bj0_];
+    for (long i = imin_; i < imin_ + nx_; ++i)
+      if (!move_column(i, cols[i - imin_])) return false;
+    return true;
+  }
+
+  // One column's chosen objects (the nearest taken from above and below, and those in the
+  // block's rows) onto its held rows, order kept.
+  bool move_column(long i, const Column& c) {
+    if (c.added.empty()) return true;
+    std::vector<long> from(c.above.rend() - long(c.from_above), c.above.rend()), to;
+    for (long j = bj0_; j < bj0_ + b_; ++j) {
+      if (c.held[j - bj0_]) to.push_back(j);
+      if (occ_[idx(i, j)] >= 0) from.push_back(j);
+    }
+    from.insert(from.end(), c.below.begin(), c.below.begin() + long(c.from_below));
     std::vector<int> objects;
     for (long j : from) objects.push_back(occ_[idx(i, j)]);
-    return apply_line(line_moves(objects, from, targets), true, i);
+    return apply_line(line_moves(objects, from, to), true, i);
   }
 
   // One block row: the run of the row's objects that covers the block's columns with the fewest
@@ -436,6 +454,7 @@ class Lattice {
 
   Context& ctx_;
   const Scene& s_scene_;
+  bool transposed_ = false;  // columns are the scene's rows (the column phase runs along x)
   double x0_ = 0, y0_ = 0, s_ = 0, interference_ = 0;
   long imin_ = 0, jmin_ = 0, nx_ = 0, ny_ = 0;  // the grid's sites
   long bi0_ = 0, bj0_ = 0, w_ = 0, b_ = 0;      // the block: columns and rows
@@ -452,17 +471,29 @@ class Lattice {
 }  // namespace
 
 std::optional<LatticePlan> plan_lattice(Context& ctx, const Eligibility& eligibility) {
-  std::optional<Lattice> grid = Lattice::of(ctx, eligibility);
+  std::optional<Lattice> grid = Lattice::of(ctx, eligibility, false);
   if (!grid) return std::nullopt;
   LatticePlan plan;
-  plan.moves = grid->corridors() ? LatticeMoves::Corridors : LatticeMoves::Compaction;
+  if (grid->corridors()) {
+    plan.moves = LatticeMoves::Corridors;
+    if (!grid->by_corridors()) return std::nullopt;
+    plan.pushes = grid->take_pushes();
+    return plan;
+  }
   // Compaction moves placed objects, which a placement tolerance declares done.
-  if (plan.moves == LatticeMoves::Compaction && ctx.scene().placement_tolerance > 0)
-    return std::nullopt;
-  const bool valid =
-      plan.moves == LatticeMoves::Corridors ? grid->by_corridors() : grid->by_compaction();
-  if (!valid) return std::nullopt;
-  plan.pushes = grid->take_pushes();
+  if (ctx.scene().placement_tolerance > 0) return std::nullopt;
+  // Columns then rows, and rows then columns (the grid transposed): the fewer pushes, then
+  // the fewer pushes of placed objects (either is valid).
+  plan.moves = LatticeMoves::Compaction;
+  std::optional<std::pair<size_t, long>> best;
+  for (bool transposed : {false, true}) {
+    std::optional<Lattice> g = Lattice::of(ctx, eligibility, transposed);
+    if (!g || !g->by_compaction()) continue;
+    std::vector<Push> pushes = g->take_pushes();
+    const std::pair<size_t, long> cost{pushes.size(), g->placed_pushes(pushes)};
+    if (!best || cost < *best) best = cost, plan.pushes = std::move(pushes);
+  }
+  if (!best) return std::nullopt;
   return plan;
 }
 

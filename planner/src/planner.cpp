@@ -184,8 +184,10 @@ PlanStages complete_by_chains(Context& ctx, const Eligibility& eligibility,
   for (int& o : at_end.placed)
     if (o >= 0 && pushed[o]) o = -1;
   out.plan = stage(said, "report", [&] {
-    // The type problems only name why a destination stays empty (too few objects, ...).
-    const std::vector<TypeProblem> problems = type_problems(ctx, at_end);
+    // The type problems only name why a destination stays empty (too few objects, ...); built
+    // only when one does (their cost bounds fill a matrix of every pair).
+    const std::vector<TypeProblem> problems =
+        fill.empty > 0 ? type_problems(ctx, at_end) : std::vector<TypeProblem>{};
     return report(ctx, {at_end, problems, repaired, sequence, push_length, chains_ms}, start);
   });
   out.plan.stats.moved_in_place = moved_in_place(sequence.pushes, eligibility);
