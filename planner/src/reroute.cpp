@@ -23,7 +23,10 @@ std::vector<geometry::ObstacleShape> resting_discs(const Context& ctx,
     const bool inside = !window || i == farthest ||
                         (at.x >= window->min.x && at.x <= window->max.x && at.y >= window->min.y &&
                          at.y <= window->max.y);
-    if (!moved[i] && inside) discs.push_back({{at}, ctx.interference(type, s.objects[i].type)});
+    // At an interference distance of 0 nothing is disturbed: no disc (nor could a point
+    // obstacle have clearance 0).
+    const double limit = ctx.interference(type, s.objects[i].type);
+    if (!moved[i] && inside && limit > 0) discs.push_back({{at}, limit});
   }
   return discs;
 }

@@ -19,6 +19,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <random>
 #include <set>
 #include <sstream>
 
@@ -1094,6 +1095,92 @@ TEST(Planner, TheTrapGridStageStepsAsideForAnythingButAnExactGrid) {
       EXPECT_TRUE(p.steps[k].path == q.steps[k].path && p.steps[k].object == q.steps[k].object)
           << what << " step " << k;
   }
+}
+
+namespace {
+
+// A trap grid of its own: `g` x `g` sites of spacing `s` from (x0, y0), each loaded with
+// probability `load`, the block `w` x `h` from site (i0, j0) as destinations.
+Scene odd_grid(std::mt19937_64& rng, double s, double x0, double y0, int g, double load) {
+  std::uniform_int_distribution<int> side(1, g), any(0, g - 1);
+  std::uniform_real_distribution<double> unit(0, 1);
+  const int w = side(rng), h = side(rng);
+  const int i0 = std::uniform_int_distribution<int>(0, g - w)(rng);
+  const int j0 = std::uniform_int_distribution<int>(0, g - h)(rng);
+  Scene sc;
+  sc.object_radius = s / 4;
+  for (int j = 0; j < g; ++j)
+    for (int i = 0; i < g; ++i) {
+      const Point at{x0 + i * s, y0 + j * s};
+      if (unit(rng) < load) sc.objects.push_back({"a" + std::to_string(sc.objects.size()), at});
+      if (i >= i0 && i < i0 + w && j >= j0 && j < j0 + h)
+        sc.destinations.push_back({"s" + std::to_string(sc.destinations.size()), at});
+    }
+  if (unit(rng) < 0.3) sc.robot_start = Point{x0 + any(rng) * s, y0 - s};
+  return sc;
+}
+
+}  // namespace
+
+// The trap-grid stage on grids of every kind the reader accepts: spacings that are not binary
+// fractions (1/3, 0.1), tiny and huge ones, far offsets, blocks of one row or one site, too few
+// atoms, interference distances at and a hair beyond s/2 and s, a workspace that ends at the
+// outer sites (the ways around the rim leave it). Every plan verifies; most scenes are planned
+// by the stage (so this tests it), and where it steps aside the plan is the general pipeline's.
+TEST(Planner, TheTrapGridStageOnOddGridsAlwaysGivesValidPlans) {
+  std::mt19937_64 rng(20261220);
+  const double spacings[] = {1, 8, 0.5, 0.1, 1.0 / 3, 3, 1e-7, 1e7};
+  const double offsets[] = {0, -12.5, 1e6 + 0.25, 1e12};
+  const double factors[] = {0, 0.25, 0.5, 0.5 + 1e-12, 0.6, 0.999, 1.0, 1.0 + 1e-12};
+  int by_grid = 0, trials = 0;
+  for (int trial = 0; trial < 240; ++trial) {
+    const double sp = spacings[trial % 8], x0 = offsets[(trial / 8) % 4];
+    const int g = 3 + trial % 7;
+    Scene sc = odd_grid(rng, sp, x0, -x0 / 2, g, 0.35 + 0.1 * (trial % 6));
+    if (sc.destinations.empty()) continue;
+    sc.interference = factors[(trial / 32) % 8] * sp;
+    if (trial % 5 == 4)
+      sc.workspace = Workspace{{x0, -x0 / 2}, {x0 + (g - 1) * sp, -x0 / 2 + (g - 1) * sp}};
+    const Plan p = plan_scene(sc);
+    const std::string what = "trial " + std::to_string(trial);
+    expect_valid(sc, p, what);
+    by_grid += p.stats.lattice_pushes > 0;
+    ++trials;
+  }
+  EXPECT_GT(by_grid, trials / 3);
+}
+
+// Translating a trap grid by whole spacings (exact on a binary-fraction grid) translates its
+// plan: the same objects to the same sites in the same order, every path moved by the offset.
+TEST(Planner, TheTrapGridStagesPlanMovesWithTheGrid) {
+  std::mt19937_64 rng(7);
+  for (double factor : {0.5, 1.0})
+    for (int trial = 0; trial < 6; ++trial) {
+      const double sp = trial % 2 ? 0.5 : 8;
+      Scene a = odd_grid(rng, sp, 0, 0, 8, 0.6);
+      a.interference = factor * sp;
+      Scene b = a;
+      const Point shift{64 * sp, -32 * sp};
+      for (Object& o : b.objects) o.at = {o.at.x + shift.x, o.at.y + shift.y};
+      for (Destination& d : b.destinations) d.at = {d.at.x + shift.x, d.at.y + shift.y};
+      if (b.robot_start)
+        b.robot_start = Point{b.robot_start->x + shift.x, b.robot_start->y + shift.y};
+      const Plan pa = plan_scene(a), pb = plan_scene(b);
+      const std::string what =
+          "factor " + std::to_string(factor) + " trial " + std::to_string(trial);
+      expect_valid(a, pa, what), expect_valid(b, pb, what + " moved");
+      ASSERT_EQ(pa.steps.size(), pb.steps.size()) << what;
+      EXPECT_EQ(pa.stats.lattice_pushes, pb.stats.lattice_pushes) << what;
+      for (size_t k = 0; k < pa.steps.size(); ++k) {
+        EXPECT_EQ(pa.steps[k].object, pb.steps[k].object) << what;
+        EXPECT_EQ(pa.steps[k].destination, pb.steps[k].destination) << what;
+        ASSERT_EQ(pa.steps[k].path.size(), pb.steps[k].path.size()) << what;
+        for (size_t q = 0; q < pa.steps[k].path.size(); ++q)
+          EXPECT_TRUE(pb.steps[k].path[q] ==
+                      (Point{pa.steps[k].path[q].x + shift.x, pa.steps[k].path[q].y + shift.y}))
+              << what << " step " << k;
+      }
+    }
 }
 
 // `generate --layout discs --density 0.4`, seeds 1 to 10: at least 9 plan ok (the issue's
