@@ -12,6 +12,7 @@ nanoplan_library(planner SOURCES
   src/sequence.cpp
   src/chains.cpp
   src/lattice.cpp
+  src/clearing.cpp
   src/report.cpp
   src/moves.cpp)
 target_link_libraries(nanoplan_planner PUBLIC nanoplan_model nanoplan_geometry nanoplan_matching

@@ -4,6 +4,7 @@
 // FAILURE, are resolved where a change of destinations, paths or a buffer move allows (cycles.cpp).
 #include "assignment.hpp"
 #include "chains.hpp"
+#include "clearing.hpp"
 #include "context.hpp"
 #include "eligibility.hpp"
 #include "lattice.hpp"
@@ -275,7 +276,52 @@ PlanStages finish(PlanStages out, const Context& ctx, Clock::time_point start) {
 }
 
 PlanStages run(const Scene& scene, const PlannerOptions& options, const ProgressFn& progress,
-               const std::vector<KeptPush>& kept = {}) {
+               const std::vector<KeptPush>& kept = {}, bool clear = true);
+
+// Clearing moves (clearing.cpp) for a plan that is not ok, or whose pushes detour around objects
+// that never move: the scene is planned again (with `options`, before any fallback changed the
+// cost) with those objects pushed aside first, and that plan, the clearing steps first, is kept
+// when it fills more, or as much at a cost (push + travel) at least 10 % lower.
+void clear_and_replan(Context& ctx, const Eligibility& eligibility, const PlannerOptions& options,
+                      const ProgressFn& progress, Progress& said, PlanStages& out) {
+  const Scene& scene = ctx.scene();
+  const bool ok = out.plan.status == PlanStatus::Ok;
+  if (options.fallback != FallbackKind::Chains || (ok && out.plan.stats.reroutes == 0)) return;
+  const std::optional<Clearing> c = stage(said, "clearing", [&] {
+    std::map<std::string, int> destination_of;
+    for (size_t d = 0; d < scene.destinations.size(); ++d)
+      destination_of[scene.destinations[d].id] = int(d);
+    // Where an object in the way could be why (not too few, ...; cycles are the sequencing's,
+    // see resolve_cycles).
+    std::vector<int> empty;
+    for (const auto& [id, why] : out.plan.reasons)
+      if (why == Reason::GaveUp || why == Reason::Disconnected)
+        empty.push_back(destination_of.at(id));
+    return clearing_moves(ctx, eligibility, pushes_of(scene, out.plan), empty);
+  });
+  said.end(c ? std::to_string(c->pushes.size()) + " pushed aside; planning again"
+             : std::string("nothing to push aside"));
+  if (!c) return;
+  PlanStages again = run(c->cleared, options, progress, {}, false);
+  Plan& p = again.plan;
+  std::vector<Step> steps = steps_of(scene, c->pushes);
+  steps.insert(steps.end(), p.steps.begin(), p.steps.end());
+  p.steps = std::move(steps);
+  p.cost = compute_cost(scene, p.steps);
+  p.stats.pushes = static_cast<long>(p.steps.size());
+  p.stats.clearing_moves += static_cast<long>(c->pushes.size());
+  // The bound was of the second plan's steps alone.
+  p.stats.travel_lower_bound.reset(), p.stats.travel_gap.reset();
+  if (scene.tip.timed()) p.stats.execution_s = execution_time(scene, p.steps).total_s;
+  const bool keep = fills_more(scene, p, out.plan) ||
+                    (!fills_more(scene, out.plan, p) && p.cost.total <= 0.9 * out.plan.cost.total);
+  said.note(std::string("clearing: ") + (keep ? "kept" : "not kept") + ", cost " +
+            std::to_string(p.cost.total) + " against " + std::to_string(out.plan.cost.total));
+  if (keep) out = std::move(again);
+}
+
+PlanStages run(const Scene& scene, const PlannerOptions& options, const ProgressFn& progress,
+               const std::vector<KeptPush>& kept, bool clear) {
   const auto start = Clock::now();
   options.validate();
   Progress said(progress);
@@ -326,6 +372,7 @@ PlanStages run(const Scene& scene, const PlannerOptions& options, const Progress
     completed = false;
   if (chains && !completed) fall_back(FallbackKind::Chains, ctx, eligibility, out, said, start);
   if (on_grid && fills_more(scene, on_grid->plan, out.plan)) out = std::move(*on_grid);
+  if (clear && kept.empty()) clear_and_replan(ctx, eligibility, options, progress, said, out);
   return finish(std::move(out), ctx, start);
 }
 

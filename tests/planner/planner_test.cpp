@@ -1183,6 +1183,129 @@ TEST(Planner, TheTrapGridStagesPlanMovesWithTheGrid) {
     }
 }
 
+namespace {
+
+// Five gold particles left of a wall, their five sites right of it, one silver particle (no site
+// of its type) in the wall's only gap, which it blocks: its interference disc fills the gap.
+// With `closed`, the wall reaches past a workspace, so the gap is the only way across.
+Scene blocked_gap(bool closed) {
+  Scene s;
+  s.object_radius = 2, s.interference = 6;
+  s.types = {{"au", 2}, {"ag", 2}};
+  for (int k = 0; k < 5; ++k) {
+    const double y = 10.0 * (k % 2 ? (k + 1) / 2 : -(k / 2));
+    s.objects.push_back({"a" + std::to_string(k), {0, y}, "au"});
+    s.destinations.push_back({"d" + std::to_string(k), {100, y}, "au"});
+  }
+  s.objects.push_back({"x", {50, 0}, "ag"});
+  const double reach = closed ? 60 : 100;
+  s.obstacles.push_back({"top", 1, {{48, 6}, {52, 6}, {52, reach}, {48, reach}}});
+  s.obstacles.push_back({"bottom", 1, {{48, -reach}, {52, -reach}, {52, -6}, {48, -6}}});
+  if (closed) s.workspace = Workspace{{-10, -50}, {110, 50}};
+  return s;
+}
+
+// The progress line "clearing: kept, cost A against B" (or "not kept"), as (kept, A, B).
+std::optional<std::tuple<bool, double, double>> clearing_line(const Scene& s) {
+  std::optional<std::tuple<bool, double, double>> found;
+  plan_scene(s, s.options, [&](const std::string& line) {
+    const std::string head = "clearing: ";
+    if (line.rfind(head, 0) != 0 || line.find(" against ") == std::string::npos) return;
+    const bool kept = line.compare(head.size(), 5, "kept,") == 0;
+    const size_t a = line.find("cost ") + 5, b = line.find(" against ") + 9;
+    found = std::make_tuple(kept, std::stod(line.substr(a)), std::stod(line.substr(b)));
+  });
+  return found;
+}
+
+}  // namespace
+
+// Issue 13's clearing moves: an object that keeps pushes off their way (here one of another
+// type, in the wall's only gap) is pushed aside first when that shortens push + travel by at
+// least 10 % (the detours around the wall: 1,444 against 998), or makes the plan feasible (the
+// wall closed by the workspace: infeasible otherwise, as the squared fallback, which does not
+// clear, shows). The clearing step is the plan's first, a buffer step of the blocker; every
+// push after it is straight through the gap.
+TEST(Planner, ClearingMovesPushAsideAnObjectThatBlocksTheOnlyGap) {
+  for (bool closed : {false, true}) {
+    const Scene s = blocked_gap(closed);
+    const std::string what = closed ? "closed" : "open";
+    const Plan p = plan_scene(s);
+    ASSERT_EQ(p.status, PlanStatus::Ok) << what << ": " << p.message;
+    expect_valid(s, p, what);
+    EXPECT_EQ(p.stats.clearing_moves, 1) << what;
+    ASSERT_EQ(p.steps.size(), 6u) << what;
+    EXPECT_EQ(p.steps[0].object, "x");
+    EXPECT_EQ(p.steps[0].kind, StepKind::Buffer);
+    for (size_t k = 1; k < p.steps.size(); ++k) EXPECT_EQ(p.steps[k].path.size(), 2u) << what;
+    const auto line = clearing_line(s);
+    ASSERT_TRUE(line.has_value()) << what;
+    EXPECT_TRUE(std::get<0>(*line)) << what;
+    EXPECT_NEAR(std::get<1>(*line), p.cost.total, 1e-5) << what;  // printed to 6 decimals
+    if (!closed) {
+      EXPECT_LE(std::get<1>(*line), 0.9 * std::get<2>(*line)) << what;
+    }
+    PlannerOptions squared = s.options;
+    squared.fallback = FallbackKind::Squared;
+    const Plan q = plan_scene(s, squared);
+    expect_valid(s, q, what + " squared");
+    EXPECT_EQ(q.stats.clearing_moves, 0);
+    if (closed) {
+      EXPECT_EQ(q.status, PlanStatus::Infeasible);
+    }
+  }
+}
+
+// Gaps of random widths with random blockers beside or in them (surplus gold or silver), walls
+// open or closed by the workspace, interference from 3 to 8: every plan verifies, clearing
+// steps first where they were kept, and a kept clearing plan that is ok costs at most 0.9 times
+// the other (when the other was ok too).
+TEST(Planner, ClearingMovesAroundRandomGapsAlwaysGiveValidPlans) {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(0, 1);
+  int kept = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    Scene s = blocked_gap(trial % 2 == 1);
+    s.interference = 3 + 5 * u(rng);
+    const double half = 4 + 6 * u(rng);
+    s.obstacles[0].polygon[0].y = s.obstacles[0].polygon[1].y = half;
+    s.obstacles[1].polygon[2].y = s.obstacles[1].polygon[3].y = -half;
+    s.objects.back().at = {46 + 8 * u(rng), -8 + 16 * u(rng)};
+    if (trial % 3 == 0) s.objects.back().type = "au";  // a surplus gold particle instead
+    if (trial % 4 == 0) s.objects.push_back({"y", {60 + 10 * u(rng), -5 + 10 * u(rng)}, "ag"});
+    const std::string what = "trial " + std::to_string(trial);
+    const Plan p = plan_scene(s);
+    expect_valid(s, p, what);
+    if (const auto line = clearing_line(s); line && std::get<0>(*line)) {
+      ++kept;
+      if (p.status == PlanStatus::Ok && std::get<2>(*line) > 0) {
+        EXPECT_LE(std::get<1>(*line), 0.9 * std::get<2>(*line) + 1e-5) << what;
+      }
+    }
+  }
+  EXPECT_GT(kept, 0);  // most blockers here leave room for a detour that costs less
+}
+
+// Clearing that would save less than 10 % is not kept: one long push passing a silver particle
+// that a short detour avoids; pushing the particle aside and travelling back costs more.
+TEST(Planner, ClearingMovesThatSaveLittleAreNotKept) {
+  Scene s;
+  s.object_radius = 2, s.interference = 6;
+  s.types = {{"au", 2}, {"ag", 2}};
+  s.objects = {{"a", {0, 0}, "au"}, {"x", {100, 1}, "ag"}};
+  s.destinations = {{"d", {200, 0}, "au"}};
+  const Plan p = plan_scene(s);
+  ASSERT_EQ(p.status, PlanStatus::Ok) << p.message;
+  expect_valid(s, p, "a long push past a particle");
+  EXPECT_EQ(p.stats.clearing_moves, 0);
+  ASSERT_EQ(p.steps.size(), 1u);
+  EXPECT_GT(p.steps[0].path.size(), 2u);  // the detour around x
+  const auto line = clearing_line(s);
+  ASSERT_TRUE(line.has_value());
+  EXPECT_FALSE(std::get<0>(*line));
+  EXPECT_GT(std::get<1>(*line), 0.9 * std::get<2>(*line));
+}
+
 // `generate --layout discs --density 0.4`, seeds 1 to 10: at least 9 plan ok (the issue's
 // target; 3 of 10 before the chains fallback), every plan verified.
 TEST(Planner, DenseDiscPackingsPlanOkByChainsAndClearingMoves) {
