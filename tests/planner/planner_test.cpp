@@ -1039,6 +1039,7 @@ TEST(Planner, TrapArraysPlanOkByMovesAlongTheGrid) {
             ASSERT_EQ(p.status, PlanStatus::Ok) << what << ": " << p.message;
             expect_valid(s, p, what);
             EXPECT_GT(p.stats.lattice_pushes, 0) << what;
+            for (const Step& st : p.steps) EXPECT_GT(path_length(st.path), 0) << what;
             const auto [per, placed] = pushes_per_object(s, p);
             EXPECT_EQ(p.stats.moved_in_place, placed) << what;
             size_t holes = s.destinations.size();
@@ -1060,6 +1061,20 @@ TEST(Planner, TrapArraysPlanOkByMovesAlongTheGrid) {
           }
         }
   EXPECT_EQ(cases, 108);
+}
+
+// A block whose every site already holds an atom has no steps, at either strategy.
+TEST(Planner, AFullTrapBlockHasNoSteps) {
+  for (double factor : {0.5, 1.0}) {
+    GenerateOptions g = default_generate_options();
+    g.layout = "array", g.grid = 12, g.load = 1.0, g.seed = 5;
+    g.interference = factor * 4 * g.radius;
+    const Scene s = generate_scene(g);
+    const Plan p = plan_scene(s);
+    EXPECT_EQ(p.status, PlanStatus::Ok);
+    EXPECT_TRUE(p.steps.empty()) << factor;
+    expect_valid(s, p, "full block");
+  }
 }
 
 // The stage plans only exact grids: one atom a hair off its trap, a destination off the block,
