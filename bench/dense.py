@@ -7,7 +7,7 @@ interference distance a fraction of the spacing. For each: status, steps, how ma
 an atom that started on a site (`stats.moved_in_place`), the clearing moves, `planning_ms` and
 the whole process; with the defaults (the trap-grid stage) and, up to 30 x 30, with `--lattice
 false` (the general pipeline) beside it; then the 100 x 100 grid at load 0.55 (the issue's
-target). Then `--layout discs --density 0.4`, seeds 1 to 10. Every plan is checked with
+target) and the 200 x 200 one. Then `--layout discs --density 0.4`, seeds 1 to 10. Every plan is checked with
 `nanoplan verify`. Writes a markdown table to the path given; NANOPLAN_BENCH_QUICK=1 runs the
 small sizes only.
 
@@ -70,11 +70,13 @@ for grid in grids:
                 s, p, wall = plan(args, name + "-general", ["--lattice", "false"])
                 row(what, s, p, wall, "`--lattice false`")
 if not quick:
-    for factor in (0.5, 1.0):
-        args = ["--layout", "array", "--grid", "100", "--load", "0.55", "--interference",
-                str(factor * 8.0), "--seed", "1"]
-        s, p, wall = plan(args, f"array-100-{factor}")
-        row(f"array 100x100, load 0.55, interference {factor} spacing", s, p, wall, "defaults")
+    for grid in (100, 200):
+        for factor in (0.5, 1.0):
+            args = ["--layout", "array", "--grid", str(grid), "--load", "0.55", "--interference",
+                    str(factor * 8.0), "--seed", "1"]
+            s, p, wall = plan(args, f"array-{grid}-{factor}")
+            row(f"array {grid}x{grid}, load 0.55, interference {factor} spacing", s, p, wall,
+                "defaults")
 ok = 0
 for seed in range(1, 11):
     s, p, wall = plan(["--layout", "discs", "--density", "0.4", "--seed", str(seed)], f"discs-{seed}")

@@ -4,12 +4,12 @@
 // binary fraction) is refused rather than trusted.
 #include "lattice.hpp"
 
-#include <nanoplan/sequencing/precedence.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <numeric>
 #include <queue>
+#include <set>
 #include <tuple>
 
 namespace nanoplan::pipeline {
@@ -55,6 +55,42 @@ std::vector<LineMove> line_moves(const std::vector<int>& objects, const std::vec
   return out;
 }
 
+// Sites of a grid (rows jmin .. jmin + rows - 1), each row's columns in a sorted set, for
+// "the site nearest (i, j)": rows outward from j, a binary search in each, until the rows left
+// are farther than the best found. Ties go to the lower row, then the lower column.
+class SiteSet {
+ public:
+  SiteSet(long jmin, long rows) : jmin_(jmin), rows_(static_cast<size_t>(rows)) {}
+  void insert(long i, long j) { rows_[static_cast<size_t>(j - jmin_)].insert(i), ++size_; }
+  void erase(long i, long j) { size_ -= rows_[static_cast<size_t>(j - jmin_)].erase(i); }
+  std::optional<std::pair<long, long>> nearest(long i, long j) const {
+    if (size_ == 0) return std::nullopt;
+    std::optional<std::tuple<long, long, long>> best;  // squared distance, row, column
+    const long last = jmin_ + static_cast<long>(rows_.size()) - 1;
+    for (long dj = 0;; ++dj) {
+      if (best && dj * dj > std::get<0>(*best)) break;
+      if (j - dj < jmin_ && j + dj > last) break;
+      for (long row : {j - dj, j + dj}) {
+        if (row < jmin_ || row > last || (dj == 0 && row != j - dj)) continue;
+        const std::set<long>& cols = rows_[static_cast<size_t>(row - jmin_)];
+        auto consider = [&](long col) {
+          const std::tuple<long, long, long> c{(col - i) * (col - i) + dj * dj, row, col};
+          if (!best || c < *best) best = c;
+        };
+        const auto it = cols.lower_bound(i);
+        if (it != cols.end()) consider(*it);
+        if (it != cols.begin()) consider(*std::prev(it));
+      }
+    }
+    return std::make_pair(std::get<2>(*best), std::get<1>(*best));
+  }
+
+ private:
+  long jmin_;
+  std::vector<std::set<long>> rows_;
+  size_t size_ = 0;
+};
+
 class Lattice {
  public:
   // The grid of the scene, or nothing (see plan_lattice).
@@ -93,18 +129,22 @@ class Lattice {
     };
     std::stable_sort(holes.begin(), holes.end(),
                      [&](const auto& a, const auto& c) { return rim(a) < rim(c); });
-    std::vector<char> available(occ_.size(), 0);
-    for (size_t k = 0; k < occ_.size(); ++k) available[k] = occ_[k] >= 0 && dest_[k] < 0;
+    SiteSet available(jmin_, ny_);  // the free objects (on no destination)
+    for (long j = jmin_; j < jmin_ + ny_; ++j)
+      for (long i = imin_; i < imin_ + nx_; ++i)
+        if (occ_[idx(i, j)] >= 0 && dest_[idx(i, j)] < 0) available.insert(i, j);
     std::vector<Push> pushes;
+    std::vector<std::pair<long, long>> starts, ends;
     for (const auto& [hi, hj] : holes) {
-      const auto found = nearest_available(available, hi, hj);
+      const auto found = available.nearest(hi, hj);
       if (!found) break;
       const auto [ai, aj] = *found;
-      available[idx(ai, aj)] = 0;
+      available.erase(ai, aj);
       pushes.push_back({occ_[idx(ai, aj)], dest_[idx(hi, hj)], corridor_path(ai, aj, hi, hj)});
+      starts.push_back({ai, aj}), ends.push_back({hi, hj});
     }
-    for (const Push& p : nearest_next(pushes))
-      if (!apply(p, true)) return false;
+    for (size_t k : nearest_next(starts, ends))
+      if (!apply(pushes[k], true)) return false;
     return true;
   }
 
@@ -207,25 +247,6 @@ class Lattice {
     return true;
   }
 
-  // The available object nearest site (hi, hj), ties to the lower row, then column.
-  std::optional<std::pair<long, long>> nearest_available(const std::vector<char>& available,
-                                                         long hi, long hj) const {
-    std::optional<std::tuple<long, long, long>> best;  // squared distance, j, i
-    const long reach = std::max(nx_, ny_) + std::max(std::labs(hi - imin_), std::labs(hj - jmin_));
-    for (long r = 0; r <= reach; ++r) {
-      if (best && r * r > std::get<0>(*best)) break;  // every site of ring r is r or more away
-      for (long j = hj - r; j <= hj + r; ++j)
-        for (long i = hi - r; i <= hi + r; i += (j == hj - r || j == hj + r) ? 1 : 2 * r) {
-          if (!inside(i, j) || !available[idx(i, j)]) continue;
-          const std::tuple<long, long, long> c{(i - hi) * (i - hi) + (j - hj) * (j - hj), j, i};
-          if (!best || c < *best) best = c;
-          if (r == 0) break;
-        }
-    }
-    if (!best) return std::nullopt;
-    return std::make_pair(std::get<2>(*best), std::get<1>(*best));
-  }
-
   // From site a to site h: half a spacing diagonally onto the ways between the rows, along one
   // of them and then one crossing it, and half a spacing diagonally onto h.
   Polyline corridor_path(long ai, long aj, long hi, long hj) const {
@@ -238,37 +259,54 @@ class Lattice {
     return p;
   }
 
-  // The paper's nearest-next order of pushes that do not depend on each other.
-  std::vector<Push> nearest_next(std::vector<Push> pushes) const {
-    sequencing::PrecedenceGraph none;
-    none.nodes = static_cast<int>(pushes.size());
-    std::vector<int> rank(pushes.size());
-    std::iota(rank.begin(), rank.end(), 0);
-    const auto& start = s_scene_.robot_start;
-    auto travel = [&](int from, int to) {
-      return distance(from < 0 ? *start : pushes[from].path.back(), pushes[to].path.front());
-    };
-    std::vector<Push> out;
-    for (int k : sequencing::order_nearest_next(none, travel, rank, start.has_value()).order)
-      out.push_back(std::move(pushes[k]));
-    return out;
+  // The paper's nearest-next order of pushes that do not depend on each other, from sites
+  // `starts` to sites `ends` (each start a different site): from where the tip lifts, the push
+  // whose start is nearest, found by rings on the grid (ties to the lower row, then column);
+  // the first nearest the robot start, or the first push without one.
+  std::vector<size_t> nearest_next(const std::vector<std::pair<long, long>>& starts,
+                                   const std::vector<std::pair<long, long>>& ends) const {
+    std::vector<size_t> order;
+    if (starts.empty()) return order;
+    SiteSet pending(jmin_, ny_);
+    std::vector<size_t> push_at(occ_.size(), 0);
+    for (size_t k = 0; k < starts.size(); ++k)
+      pending.insert(starts[k].first, starts[k].second),
+          push_at[idx(starts[k].first, starts[k].second)] = k;
+    size_t next = 0;
+    if (const auto& tip = s_scene_.robot_start) {
+      double gap = INFINITY;
+      for (size_t k = 0; k < starts.size(); ++k) {
+        const double g = distance(*tip, site(starts[k].first, starts[k].second));
+        if (g < gap) gap = g, next = k;
+      }
+    }
+    while (true) {
+      order.push_back(next);
+      pending.erase(starts[next].first, starts[next].second);
+      const auto found = pending.nearest(ends[next].first, ends[next].second);
+      if (!found) break;
+      next = push_at[idx(found->first, found->second)];
+    }
+    return order;
   }
 
   // Exactly: does push p, its object lifted, keep every segment safe and disturb no resting
-  // object (rule 3)? Only the sites near its path are looked at.
+  // object (rule 3)? Only the sites near each segment are looked at (an object the path
+  // disturbs lies within the interference distance of one of its segments).
   bool clear(const Push& p) {
-    Box box = empty_box();
-    for (const Point& q : p.path) grow(box, view(q));
-    const long i0 = static_cast<long>(std::floor((box.min.x - interference_ - x0_) / s_)) - 1;
-    const long i1 = static_cast<long>(std::ceil((box.max.x + interference_ - x0_) / s_)) + 1;
-    const long j0 = static_cast<long>(std::floor((box.min.y - interference_ - y0_) / s_)) - 1;
-    const long j1 = static_cast<long>(std::ceil((box.max.y + interference_ - y0_) / s_)) + 1;
-    for (long j = std::max(j0, jmin_); j <= std::min(j1, jmin_ + ny_ - 1); ++j)
-      for (long i = std::max(i0, imin_); i <= std::min(i1, imin_ + nx_ - 1); ++i)
-        if (occ_[idx(i, j)] >= 0 && geometry::disturbs(site(i, j), p.path, interference_))
-          return false;
-    for (size_t k = 1; k < p.path.size(); ++k)
+    for (size_t k = 1; k < p.path.size(); ++k) {
+      Box box = empty_box();
+      grow(box, view(p.path[k - 1])), grow(box, view(p.path[k]));
+      const long i0 = static_cast<long>(std::floor((box.min.x - interference_ - x0_) / s_)) - 1;
+      const long i1 = static_cast<long>(std::ceil((box.max.x + interference_ - x0_) / s_)) + 1;
+      const long j0 = static_cast<long>(std::floor((box.min.y - interference_ - y0_) / s_)) - 1;
+      const long j1 = static_cast<long>(std::ceil((box.max.y + interference_ - y0_) / s_)) + 1;
+      for (long j = std::max(j0, jmin_); j <= std::min(j1, jmin_ + ny_ - 1); ++j)
+        for (long i = std::max(i0, imin_); i <= std::min(i1, imin_ + nx_ - 1); ++i)
+          if (occ_[idx(i, j)] >= 0 && geometry::disturbs(site(i, j), p.path, interference_))
+            return false;
       if (!ctx_.safe(p.path[k - 1], p.path[k])) return false;
+    }
     return true;
   }
 
