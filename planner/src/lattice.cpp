@@ -332,26 +332,44 @@ class Lattice {
       const long fi = vertical ? line : m.from, fj = vertical ? m.from : line;
       if (!apply({m.object, dest_[idx(ti, tj)], Polyline{site(fi, fj), site(ti, tj)}}, false))
         return false;
-      line_.push_back({vertical ? 0 : 1, line});
+      line_.push_back({vertical ? 0 : 1, line, m.to > m.from ? 1 : 0});
     }
     return true;
   }
 
-  // The compaction's pushes in the order the tip sweeps them: the columns from left to right,
-  // then the rows from bottom to top, each line's pushes in the order they were made. The
-  // columns' pushes do not reach one another (a spacing apart, at most the interference
-  // distance), nor do the rows', so this order is as valid as the one they were made in; each
-  // push is checked exactly here, replayed from the start.
+  // The compaction's pushes in the order the tip takes them: the column phase, then the row
+  // phase; within each, runs of one line's pushes in one direction, each run in the order it
+  // was made, the run whose first push starts nearest the tip next. Pushes along different
+  // lines do not reach one another's objects (a spacing apart, at most the interference
+  // distance), and on one line those moving up and those moving down keep to disjoint
+  // stretches, so any such order is as valid as the one the pushes were made in; each push is
+  // checked exactly here all the same, replayed from the start.
   bool sweep() {
-    std::vector<size_t> order(pushes_.size());
-    std::iota(order.begin(), order.end(), size_t{0});
-    std::stable_sort(order.begin(), order.end(),
-                     [&](size_t a, size_t c) { return line_[a] < line_[c]; });
+    std::vector<std::pair<size_t, size_t>> runs;  // [first, last) of pushes_
+    for (size_t k = 0; k < pushes_.size(); ++k)
+      if (k == 0 || line_[k] != line_[k - 1])
+        runs.push_back({k, k + 1});
+      else
+        runs.back().second = k + 1;
     std::vector<Push> made;
     made.swap(pushes_);
     occ_ = start_occ_, where_ = start_;
-    for (size_t k : order)
-      if (!apply(made[k], true)) return false;
+    std::optional<Point> tip = s_scene_.robot_start;
+    std::vector<char> done(runs.size(), 0);
+    for (int phase = 0; phase < 2; ++phase)
+      while (true) {
+        std::optional<std::pair<double, size_t>> best;  // distance from the tip, run
+        for (size_t r = 0; r < runs.size(); ++r) {
+          if (done[r] || std::get<0>(line_[runs[r].first]) != phase) continue;
+          const double d = tip ? distance(*tip, made[runs[r].first].path.front()) : 0;
+          if (!best || d < best->first) best = std::make_pair(d, r);
+        }
+        if (!best) break;
+        done[best->second] = 1;
+        for (size_t k = runs[best->second].first; k < runs[best->second].second; ++k)
+          if (!apply(made[k], true)) return false;
+        tip = made[runs[best->second].second - 1].path.back();
+      }
     return true;
   }
 
@@ -494,16 +512,16 @@ class Lattice {
   const Scene& s_scene_;
   bool transposed_ = false;  // columns are the scene's rows (the column phase runs along x)
   double x0_ = 0, y0_ = 0, s_ = 0, interference_ = 0;
-  long imin_ = 0, jmin_ = 0, nx_ = 0, ny_ = 0;  // the grid's sites
-  long bi0_ = 0, bj0_ = 0, w_ = 0, b_ = 0;      // the block: columns and rows
-  std::vector<int> block_dest_;                 // per block site (row-major): its destination
-  std::vector<int> occ_, dest_;                 // per grid site: object on it, destination
-  std::vector<int> start_occ_;                  // per grid site: object on it in the scene
-  std::vector<std::pair<int, long>> line_;      // per push made: phase (0 columns), line
-  std::vector<std::pair<long, long>> where_;    // per object: its site now
-  std::vector<std::pair<long, long>> start_;    // per object: its site in the scene
-  std::vector<char> in_place_;                  // per object: started on a destination
-  std::vector<Push> pushes_;                    // applied, in order
+  long imin_ = 0, jmin_ = 0, nx_ = 0, ny_ = 0;    // the grid's sites
+  long bi0_ = 0, bj0_ = 0, w_ = 0, b_ = 0;        // the block: columns and rows
+  std::vector<int> block_dest_;                   // per block site (row-major): its destination
+  std::vector<int> occ_, dest_;                   // per grid site: object on it, destination
+  std::vector<int> start_occ_;                    // per grid site: object on it in the scene
+  std::vector<std::tuple<int, long, int>> line_;  // per push made: phase (0 columns), line, up
+  std::vector<std::pair<long, long>> where_;      // per object: its site now
+  std::vector<std::pair<long, long>> start_;      // per object: its site in the scene
+  std::vector<char> in_place_;                    // per object: started on a destination
+  std::vector<Push> pushes_;                      // applied, in order
 };
 
 }  // namespace
