@@ -111,6 +111,24 @@ def test_priorities_choose_which_destination_one_object_fills():
         nanoplan.scene([[0, 0]], [[3, 0]], priorities=[1, 2])
 
 
+def test_a_tweezer_array_is_planned_along_its_grid_unless_asked_not_to():
+    # 12 x 12 traps, spacing 4, the centred 8 x 8 block; interference half the spacing: each
+    # empty site takes one atom between the rows, and no atom already on a site moves.
+    rng = np.random.default_rng(3)
+    traps = np.array([[4.0 * i, 4.0 * j] for j in range(12) for i in range(12)])
+    atoms = traps[rng.random(len(traps)) < 0.7]
+    sites = np.array([[4.0 * i, 4.0 * j] for j in range(2, 10) for i in range(2, 10)])
+    s = nanoplan.scene(atoms, sites, radius=1.0, interference=2.0)
+    p = nanoplan.plan(s)
+    assert p.status == "ok" and nanoplan.verify(s, p)[0]
+    on_site = {tuple(a) for a in sites} & {tuple(a) for a in atoms}
+    assert p.stats["lattice_pushes"] == len(p.steps) == len(sites) - len(on_site)
+    assert p.stats["moved_in_place"] == 0
+    general = nanoplan.plan(s, lattice=False)
+    assert general.status == "ok" and nanoplan.verify(s, general)[0]
+    assert general.stats["lattice_pushes"] == 0
+
+
 def test_progress_lines_arrive_and_a_raising_callback_propagates():
     s = nanoplan.generate("uniform", objects=30, seed=2)
     lines = []
