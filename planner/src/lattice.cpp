@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
-#include <numeric>
 #include <queue>
 #include <set>
 #include <tuple>
@@ -70,8 +69,9 @@ class SiteSet {
     for (long dj = 0;; ++dj) {
       if (best && dj * dj > std::get<0>(*best)) break;
       if (j - dj < jmin_ && j + dj > last) break;
-      for (long row : {j - dj, j + dj}) {
-        if (row < jmin_ || row > last || (dj == 0 && row != j - dj)) continue;
+      for (int side = 0; side < (dj == 0 ? 1 : 2); ++side) {
+        const long row = side == 0 ? j - dj : j + dj;
+        if (row < jmin_ || row > last) continue;
         const std::set<long>& cols = rows_[static_cast<size_t>(row - jmin_)];
         auto consider = [&](long col) {
           const std::tuple<long, long, long> c{(col - i) * (col - i) + dj * dj, row, col};
@@ -261,7 +261,7 @@ class Lattice {
 
   // The paper's nearest-next order of pushes that do not depend on each other, from sites
   // `starts` to sites `ends` (each start a different site): from where the tip lifts, the push
-  // whose start is nearest, found by rings on the grid (ties to the lower row, then column);
+  // whose start is nearest, found in the rows' sorted sets (ties to the lower row, then column);
   // the first nearest the robot start, or the first push without one.
   std::vector<size_t> nearest_next(const std::vector<std::pair<long, long>>& starts,
                                    const std::vector<std::pair<long, long>>& ends) const {
@@ -399,9 +399,10 @@ class Lattice {
     return c;
   }
 
-  // What filling block row j of column c from one side costs: the placed objects that shift
-  // (every object between the block's edge on that side and row j shifts by one row), then the
-  // pushes. Nothing when the row is held or no object is left on that side.
+  // What filling block row j of column c from one side costs: the pushes (the object brought
+  // in, and every object between the block's edge on that side and row j, which shifts by one
+  // row), then how many of those are placed objects. Nothing when the row is held or no object
+  // is left on that side.
   std::optional<std::pair<long, long>> fill_cost(const Column& c, long j, bool from_above) const {
     const long r = j - bj0_;
     if (c.held[r]) return std::nullopt;
@@ -414,7 +415,7 @@ class Lattice {
   }
 
   // The column phase: while a block row lacks objects, the cheapest way to give it one (fewest
-  // placed objects shifted, then fewest pushes; a lazy queue, costs re-checked when popped),
+  // pushes, then fewest placed objects shifted; a lazy queue, costs re-checked when popped),
   // then each column's objects moved once, order kept, onto the rows it fills.
   bool columns_into_rows() {
     std::vector<long> need(static_cast<size_t>(b_), w_);
@@ -422,7 +423,7 @@ class Lattice {
       for (long i = imin_; i < imin_ + nx_; ++i) need[j - bj0_] -= occ_[idx(i, j)] >= 0;
     std::vector<Column> cols;
     for (long i = imin_; i < imin_ + nx_; ++i) cols.push_back(column(i));
-    using Option = std::tuple<long, long, long, long, int>;  // placed, pushes, column, row, side
+    using Option = std::tuple<long, long, long, long, int>;  // pushes, placed, column, row, side
     std::priority_queue<Option, std::vector<Option>, std::greater<Option>> queue;
     auto offer = [&](long i, long j, int side) {
       if (const auto cost = fill_cost(cols[i - imin_], j, side == 0))
@@ -432,13 +433,13 @@ class Lattice {
       if (need[j - bj0_] > 0)
         for (long i = imin_; i < imin_ + nx_; ++i) offer(i, j, 0), offer(i, j, 1);
     while (!queue.empty()) {
-      const auto [placed, pushes, i, j, side] = queue.top();
+      const auto [pushes, placed, i, j, side] = queue.top();
       queue.pop();
       Column& c = cols[i - imin_];
       if (need[j - bj0_] <= 0) continue;
       const auto now = fill_cost(c, j, side == 0);
       if (!now) continue;
-      if (*now != std::make_pair(placed, pushes)) {
+      if (*now != std::make_pair(pushes, placed)) {
         queue.push({now->first, now->second, i, j, side});
         continue;
       }
