@@ -269,6 +269,7 @@ PlanStages plan_keeping(Context& ctx, const Eligibility& eligibility, Progress& 
   return out;
 }
 
+// The plan as `run` returns it: the whole call's time, and the C-space it worked on.
 PlanStages finish(PlanStages out, const Context& ctx, Clock::time_point start) {
   out.plan.stats.planning_ms = ms_since(start);
   out.cspace = ctx.cspace().regions();
