@@ -544,7 +544,8 @@ std::optional<LatticePlan> plan_lattice(Context& ctx, const Eligibility& eligibi
   plan.moves = LatticeMoves::Compaction;
   std::optional<std::pair<size_t, long>> best;
   for (bool transposed : {false, true}) {
-    std::optional<Lattice> g = Lattice::of(ctx, eligibility, transposed);
+    // The grid as found is the first orientation; only the transposed one is built again.
+    std::optional<Lattice> g = transposed ? Lattice::of(ctx, eligibility, true) : std::move(grid);
     if (!g || !g->by_compaction()) continue;
     std::vector<Push> pushes = g->take_pushes();
     const std::pair<size_t, long> cost{pushes.size(), g->placed_pushes(pushes)};
