@@ -70,10 +70,17 @@ struct CSpace::Impl {
   void build_index();
   bool point_strictly_inside(const Point& p, int region) const;
   bool edge_blocks(std::uint32_t g, const Point& p, const Point& q) const;
+  // What decides segment_is_safe: kNoBlocker when pq is safe, kNotFree when an endpoint is not
+  // free, otherwise a boundary edge that pq enters the interior through.
+  static constexpr std::uint32_t kNoBlocker = UINT32_MAX, kNotFree = UINT32_MAX - 1;
+  std::uint32_t segment_blocker(const Point& p, const Point& q) const;
+  // point_is_free without the workspace test.
+  bool point_free(const Point& p) const;
   bool inside_workspace(const Point& p) const {
     return !workspace || (p.x >= workspace->min.x && p.x <= workspace->max.x &&
                           p.y >= workspace->min.y && p.y <= workspace->max.y);
   }
+  // Calls f(cell) for every grid cell the segment may touch, row by row, until f returns false.
   template <class F>
   void for_each_cell_on_segment(const Point& p, const Point& q, F&& f) const;
 };

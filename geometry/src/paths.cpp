@@ -8,10 +8,13 @@
 #include <nanoplan/geometry/paths.hpp>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <queue>
 #include <random>
+#include <tuple>
+#include <unordered_map>
 
 namespace nanoplan::geometry {
 namespace {
@@ -26,10 +29,43 @@ using MinQueue = std::priority_queue<QueueItem, std::vector<QueueItem>, std::gre
 // On an inexact mesh a path can bend at a rounded crossing vertex where the exact free space
 // lets it run straight. Each bend whose neighbours see each other by an exactly safe segment is
 // dropped, in one pass (every vertex is dropped or kept once, so at most two checks a vertex).
-void pull_taut(const CSpace& cs, FoundPath& found) {
+// segment_is_safe with its answers kept: the paths of one search share the segments of its
+// tree, which would otherwise be walked once per target.
+class SegmentMemo {
+ public:
+  explicit SegmentMemo(const CSpace& cs) : cs_(cs) {}
+  bool safe(const Point& a, const Point& b) {
+    const bool ab = std::tie(a.x, a.y) < std::tie(b.x, b.y);  // one key for either direction
+    const Key key{ab ? a.x : b.x, ab ? a.y : b.y, ab ? b.x : a.x, ab ? b.y : a.y};
+    const auto [it, fresh] = known_.try_emplace(key, false);
+    if (fresh) it->second = cs_.segment_is_safe(a, b);
+    return it->second;
+  }
+  bool path_is_safe(const Polyline& path) {
+    if (path.size() == 1) return cs_.point_is_free(path[0]);
+    for (size_t i = 1; i < path.size(); ++i)
+      if (!safe(path[i - 1], path[i])) return false;
+    return !path.empty();
+  }
+  const CSpace& cspace() const { return cs_; }
+
+ private:
+  using Key = std::array<double, 4>;
+  struct Hash {
+    size_t operator()(const Key& k) const {
+      size_t h = 0;
+      for (double d : k) h = h * 1000003u ^ std::hash<double>()(d);
+      return h;
+    }
+  };
+  const CSpace& cs_;
+  std::unordered_map<Key, bool, Hash> known_;
+};
+
+void pull_taut(SegmentMemo& memo, FoundPath& found) {
   Polyline taut;
   for (const Point& v : found.path) {
-    while (taut.size() >= 2 && cs.segment_is_safe(taut[taut.size() - 2], v)) taut.pop_back();
+    while (taut.size() >= 2 && memo.safe(taut[taut.size() - 2], v)) taut.pop_back();
     taut.push_back(v);
   }
   if (taut.size() == found.path.size()) return;
@@ -96,6 +132,7 @@ std::vector<std::optional<FoundPath>> VisibilityGraph::shortest_paths(
   const Impl& g = *impl_;
   if (g.mesh.usable && g.cspace->point_is_free(source)) {
     MeshAnswer a = mesh_shortest_paths(g.mesh, source, targets, max_targets);
+    SegmentMemo memo(*g.cspace);
     // Where crossing constraints added rounded vertices, every path is checked exactly, and
     // unless those crossings are isolated (then they cannot have closed a way), a free target
     // not reached is searched again.
@@ -103,7 +140,7 @@ std::vector<std::optional<FoundPath>> VisibilityGraph::shortest_paths(
     std::size_t reached = 0, free_unreached = 0;
     for (size_t k = 0; certified && !g.mesh.exact && k < a.paths.size(); ++k) {
       if (a.paths[k]) {
-        certified = g.cspace->path_is_safe(a.paths[k]->path);
+        certified = memo.path_is_safe(a.paths[k]->path);
         ++reached;
       } else {
         free_unreached += g.cspace->point_is_free(targets[k]);
@@ -119,7 +156,7 @@ std::vector<std::optional<FoundPath>> VisibilityGraph::shortest_paths(
                     g.proves_apart(targets[k], source);
     if (certified && !g.mesh.exact)
       for (auto& p : a.paths)
-        if (p) pull_taut(*g.cspace, *p);
+        if (p) pull_taut(memo, *p);
     if (certified) return std::move(a.paths);
     ++g.fallbacks;
   }

@@ -141,7 +141,8 @@ void CSpace::Impl::for_each_cell_on_segment(const Point& p, const Point& q, F&& 
       xb = std::min(xb + slack, std::max(p.x, q.x) + hair);
     }
     int c0 = cell_x(xa - hair), c1 = cell_x(xb + hair);
-    for (int c = c0; c <= c1; ++c) f(static_cast<size_t>(r) * nx + c);
+    for (int c = c0; c <= c1; ++c)
+      if (!f(static_cast<size_t>(r) * nx + c)) return;
   }
 }
 
@@ -223,39 +224,67 @@ std::size_t CSpace::edge_count() const {
 }
 
 bool CSpace::point_is_free(const Point& p) const {
-  const Impl& m = *impl_;
-  if (!m.inside_workspace(p)) return false;
-  if (m.nx == 0) return true;
+  return impl_->inside_workspace(p) && impl_->point_free(p);
+}
+
+bool CSpace::Impl::point_free(const Point& p) const {
+  if (nx == 0) return true;
   // Region boxes were binned with the same monotone cell function, so the one cell that holds p
   // lists every region whose box contains p; outside the grid there is no region at all.
-  if (p.x < m.gx0 || p.y < m.gy0 || p.x > m.gx0 + m.nx * m.cell || p.y > m.gy0 + m.ny * m.cell)
-    return true;
-  size_t c = static_cast<size_t>(m.cell_y(p.y)) * m.nx + m.cell_x(p.x);
-  for (std::uint32_t k = m.region_cell_start[c]; k < m.region_cell_start[c + 1]; ++k)
-    if (m.point_strictly_inside(p, static_cast<int>(m.region_cell_items[k]))) return false;
+  if (p.x < gx0 || p.y < gy0 || p.x > gx0 + nx * cell || p.y > gy0 + ny * cell) return true;
+  size_t c = static_cast<size_t>(cell_y(p.y)) * nx + cell_x(p.x);
+  for (std::uint32_t k = region_cell_start[c]; k < region_cell_start[c + 1]; ++k)
+    if (point_strictly_inside(p, static_cast<int>(region_cell_items[k]))) return false;
   return true;
 }
 
 bool CSpace::segment_is_safe(const Point& p, const Point& q) const {
+  return impl_->segment_blocker(p, q) == Impl::kNoBlocker;
+}
+
+bool CSpace::segment_is_safe(const Point& p, const Point& q, BlockingHint& hint) const {
   const Impl& m = *impl_;
-  if (!m.inside_workspace(p) || !m.inside_workspace(q)) return false;
-  if (!point_is_free(p) || !point_is_free(q)) return false;
-  if (p == q || m.nx == 0) return true;
+  // An edge that blocks pq decides it whatever else holds: the full query would meet it too (it
+  // shares a point with pq, so it is binned in a cell the walk visits).
+  for (int k = 0; k < hint.count; ++k) {
+    const std::uint32_t g = hint.edges[k];
+    if (g < m.pts.size() && m.edge_blocks(g, p, q)) {
+      std::rotate(hint.edges, hint.edges + k, hint.edges + k + 1);  // to the front
+      return false;
+    }
+  }
+  const std::uint32_t g = m.segment_blocker(p, q);
+  if (g == Impl::kNoBlocker) return true;
+  if (g != Impl::kNotFree) {
+    hint.count = std::min(hint.count + 1, BlockingHint::kEdges);
+    std::copy_backward(hint.edges, hint.edges + hint.count - 1, hint.edges + hint.count);
+    hint.edges[0] = g;
+  }
+  return false;
+}
+
+std::uint32_t CSpace::Impl::segment_blocker(const Point& p, const Point& q) const {
+  if (!inside_workspace(p) || !inside_workspace(q)) return kNotFree;
+  if (!point_free(p) || !point_free(q)) return kNotFree;
+  if (p == q || nx == 0) return kNoBlocker;
   thread_local std::vector<std::uint32_t> stamp;
   thread_local std::uint32_t epoch = 0;
-  if (stamp.size() < m.pts.size()) stamp.assign(m.pts.size(), 0), epoch = 0;
+  if (stamp.size() < pts.size()) stamp.assign(pts.size(), 0), epoch = 0;
   if (++epoch == 0) std::fill(stamp.begin(), stamp.end(), 0), epoch = 1;
-  bool blocked = false;
-  m.for_each_cell_on_segment(p, q, [&](size_t c) {
-    if (blocked) return;
-    for (std::uint32_t k = m.edge_cell_start[c]; k < m.edge_cell_start[c + 1] && !blocked; ++k) {
-      std::uint32_t g = m.edge_cell_items[k];
+  std::uint32_t blocker = kNoBlocker;
+  for_each_cell_on_segment(p, q, [&](size_t c) {
+    for (std::uint32_t k = edge_cell_start[c]; k < edge_cell_start[c + 1]; ++k) {
+      const std::uint32_t g = edge_cell_items[k];
       if (stamp[g] == epoch) continue;
       stamp[g] = epoch;
-      blocked = m.edge_blocks(g, p, q);
+      if (edge_blocks(g, p, q)) {
+        blocker = g;
+        return false;
+      }
     }
+    return true;
   });
-  return !blocked;
+  return blocker;
 }
 
 bool CSpace::segment_is_safe_brute_force(const Point& p, const Point& q) const {

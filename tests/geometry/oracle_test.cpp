@@ -49,6 +49,37 @@ TEST(Oracle, IndexedQueryAgreesWithBruteForceOnRandomSegments) {
   EXPECT_LT(blocked, 95000);
 }
 
+// The hinted query gives the plain query's answer: many segments from a few points (where the
+// hint's edges decide most blocked ones), and a hint carried over from another C-space.
+TEST(Oracle, HintedQueryAgreesWithThePlainOne) {
+  Scene s = scene("uniform", 40, 60, 9);
+  CSpace cs(obstacle_shapes(s), default_cspace_options());
+  CSpace other(obstacle_shapes(scene("uniform", 40, 60, 10)), default_cspace_options());
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> u(-50, 1200);
+  int blocked = 0, remembered = 0;
+  for (int source = 0; source < 40; ++source) {
+    const Point p{u(rng), u(rng)};
+    BlockingHint hint, foreign;
+    for (int i = 0; i < 500; ++i) {
+      const Point q{u(rng), u(rng)};
+      const bool plain = cs.segment_is_safe(p, q);
+      ASSERT_EQ(plain, cs.segment_is_safe(p, q, hint))
+          << p.x << "," << p.y << " " << q.x << "," << q.y;
+      ASSERT_EQ(other.segment_is_safe(p, q), other.segment_is_safe(p, q, foreign));
+      ASSERT_EQ(plain, cs.segment_is_safe(q, p, foreign));  // cs with other's edges in the hint
+      if (i % 50 == 0) {
+        ASSERT_EQ(plain, cs.segment_is_safe_brute_force(p, q));
+      }
+      blocked += !plain;
+    }
+    remembered += hint.count;
+  }
+  EXPECT_GT(blocked, 2000);
+  EXPECT_LT(blocked, 18000);
+  EXPECT_GT(remembered, 40);  // blocked segments left their edges in the hints
+}
+
 // A C-space cut to a window answers like the whole one for segments inside the window (the
 // planner's local reroutes rely on it), never blocks what the whole one lets through, and holds
 // fewer regions than the whole one.

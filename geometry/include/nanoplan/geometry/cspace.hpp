@@ -5,6 +5,7 @@
 #include <nanoplan/geometry/types.hpp>
 #include <nanoplan/model/measure.hpp>
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -40,6 +41,14 @@ struct Region {
   bool hull = false;
 };
 
+/// The boundary edges that blocked a caller's recent segments, tried first by the hinted
+/// segment_is_safe: many segments from one point end in the same few shadows.
+struct BlockingHint {
+  static constexpr int kEdges = 8;   ///< edges remembered, most recent first
+  std::uint32_t edges[kEdges] = {};  ///< their indices in the C-space's boundary
+  int count = 0;                     ///< how many are set
+};
+
 /// Builds and queries the C-space of a set of obstacles. Immutable once built; queries are
 /// const and may run from several threads.
 class CSpace {
@@ -61,6 +70,9 @@ class CSpace {
   /// True when no point of the closed segment pq enters the interior of a region or leaves the
   /// workspace: exact orientation predicates, candidate edges from a uniform grid.
   bool segment_is_safe(const Point& p, const Point& q) const;
+  /// segment_is_safe(p, q), the same answer whatever the hint holds, faster when it holds an
+  /// edge that blocks pq (tried first); remembers the edge that blocked pq.
+  bool segment_is_safe(const Point& p, const Point& q, BlockingHint& hint) const;
   /// The same answer from every edge of every region, without the index (the test oracle).
   bool segment_is_safe_brute_force(const Point& p, const Point& q) const;
   /// True when every segment of the polyline is safe.
