@@ -235,6 +235,20 @@ Assignment BipartiteGraph::solve() {
   return solver_->solve();
 }
 
+Assignment BipartiteGraph::solve(const std::function<bool(int, int)>& is_open) {
+  if (!sparse_ || !is_open) return solve();
+  solved_ = true;
+  return sparse_->solve([this](int o, int d) { return state(o, d) == EdgeState::Untested; },
+                        [&](int o, int d) {
+                          if (!is_open(o, d)) {
+                            forbid(o, d);
+                            return false;
+                          }
+                          slot_for(o, d).state = EdgeState::Open;  // at its bound, as added
+                          return true;
+                        });
+}
+
 std::vector<Match> BipartiteGraph::assign(AssignmentStatus* status) {
   Assignment a = solve();
   if (status) *status = a.status;

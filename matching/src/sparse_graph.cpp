@@ -91,6 +91,7 @@ double SparseGraph::reach(double cost) const {
 bool SparseGraph::violations_of_row(int r, const Assignment& a,
                                     const std::vector<double>& cell_max_v, double max_v,
                                     const std::function<bool(int, int)>& untested,
+                                    const std::function<bool(int, int)>& admit,
                                     std::vector<std::pair<double, int>>& out) const {
   out.clear();
   const double u = a.row_potential[static_cast<std::size_t>(r)];
@@ -110,13 +111,29 @@ bool SparseGraph::violations_of_row(int r, const Assignment& a,
       out.push_back({reduced, c});
     }
   });
-  if (out.size() <= kAddPerRow) return false;
-  std::partial_sort(out.begin(), out.begin() + kAddPerRow, out.end());
-  out.resize(kAddPerRow);
-  return true;
+  if (!admit) {
+    if (out.size() <= kAddPerRow) return false;
+    std::partial_sort(out.begin(), out.begin() + kAddPerRow, out.end());
+    out.resize(kAddPerRow);
+    return true;
+  }
+  // Most violated first; a refused pair does not count against the row's share, so that a row
+  // whose near pairs are mostly blocked does not come back round after round for a few more.
+  std::sort(out.begin(), out.end());
+  std::size_t kept = 0, next = 0;
+  for (; next < out.size() && kept < kAddPerRow; ++next)
+    if (admit(out[next].second, r)) out[kept++] = out[next];
+  const bool more = next < out.size();
+  out.resize(kept);
+  return more;
 }
 
 Assignment SparseGraph::solve(const std::function<bool(int, int)>& untested) {
+  return solve(untested, {});
+}
+
+Assignment SparseGraph::solve(const std::function<bool(int, int)>& untested,
+                              const std::function<bool(int, int)>& admit) {
   std::vector<std::pair<double, int>> violated;
   std::vector<double> cell_max_v(objects_grid_.cells());
   std::vector<std::size_t> truncated;  // rows that had more violations than they took
@@ -140,13 +157,14 @@ Assignment SparseGraph::solve(const std::function<bool(int, int)>& untested) {
     std::size_t added = 0;
     for (std::size_t r : rows) {
       const int row = static_cast<int>(r);
-      if (violations_of_row(row, a, cell_max_v, max_v, untested, violated)) truncated.push_back(r);
+      if (violations_of_row(row, a, cell_max_v, max_v, untested, admit, violated))
+        truncated.push_back(r);
       for (const auto& [reduced, c] : violated)
         solver_.set_cost(r, static_cast<std::size_t>(c), bound_(c, row));
       added += violated.size();
     }
     added_ += added;
-    if (added == 0) return a;
+    if (added == 0 && truncated.empty()) return a;  // (refused pairs leave the solver as it was)
   }
 }
 

@@ -31,6 +31,9 @@ class SparseGraph {
   /// The optimum over every pair: solves, adds the untested pairs (`untested(object,
   /// destination)`) whose bound violates the duals, and repeats until the duals hold everywhere.
   Assignment solve(const std::function<bool(int, int)>& untested);
+  /// solve(), where a pair to add is first offered to `admit`, and left out when it says false.
+  Assignment solve(const std::function<bool(int, int)>& untested,
+                   const std::function<bool(int, int)>& admit);
 
   /// Adds the `count` objects nearest to `destination` whose pair is `untested` to its
   /// candidates.
@@ -42,9 +45,10 @@ class SparseGraph {
 
  private:
   // Untested pairs of row `r` whose bound undercuts the duals, most violated first (at most
-  // kAddPerRow of them); true when there were more.
+  // kAddPerRow of them, each `admit`ted when given); true when there were more.
   bool violations_of_row(int r, const Assignment& a, const std::vector<double>& cell_max_v,
                          double max_v, const std::function<bool(int, int)>& untested,
+                         const std::function<bool(int, int)>& admit,
                          std::vector<std::pair<double, int>>& out) const;
 
   // A distance (in normalised units) beyond which every pair's bound is at least `cost`.

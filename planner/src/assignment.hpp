@@ -23,6 +23,8 @@ struct TypeProblem {
   std::vector<char> searched;      ///< per destination: FindPaths ran for it
   std::vector<char> gave_up;       ///< per destination: the PRM hit its sample cap
   std::vector<int> match;          ///< per destination: the matched object (graph index) or -1
+  /// per destination: the edges that blocked its straight pushes so far (empty: none yet)
+  std::vector<geometry::BlockingHint> hints = {};
 };
 
 /// A push the assignment chose, with the type problem and destination row that chose it.

@@ -16,11 +16,19 @@ constexpr size_t kLookahead = 128;  // cheapest alternatives tested when a used 
 // 256 -> 0.79 s; the tests trade re-solves for cheap safe-segment queries)
 constexpr size_t kNearTight = 32;  // sparse graphs: per destination, after a round with changes
 
+// The straight push of object column `c` to destination row `r` is safe (many pushes to one
+// destination are blocked by the same few edges, which its hint keeps).
+bool straight_push_is_safe(Context& ctx, TypeProblem& tp, int c, int r) {
+  if (tp.hints.empty()) tp.hints.resize(tp.dests.size());
+  const Scene& s = ctx.scene();
+  return ctx.safe(s.objects[tp.objs[c]].at, s.destinations[tp.dests[r]].at,
+                  tp.hints[static_cast<size_t>(r)]);
+}
+
 // Tests the straight push of object column `c` to destination row `r`; blocked edges are
 // forbidden unless `keep_blocked` (geodesic mode searches them instead).
 bool test_edge(Context& ctx, TypeProblem& tp, int c, int r, bool keep_blocked) {
-  const Scene& s = ctx.scene();
-  if (ctx.safe(s.objects[tp.objs[c]].at, s.destinations[tp.dests[r]].at)) {
+  if (straight_push_is_safe(ctx, tp, c, r)) {
     tp.graph.confirm(c, r);
     return true;
   }
@@ -187,9 +195,15 @@ void assign_with_lazy_edges(Context& ctx, TypeProblem& tp, bool geodesic) {
   // A sparse graph solves over its candidates until the edges used are all tested, then once
   // with the certificate; only a certified solve that changes nothing ends the loop.
   bool certify = !tp.graph.sparse();
+  // The certificate's pairs are tested as it brings them in: a blocked one found only after the
+  // certified solve would cost another round of solves and certificates, each reaching a little
+  // further out (10,000 + 10,000 + 1,000 obstacles: 285 solves without this).
+  const auto is_open = [&](int c, int r) { return straight_push_is_safe(ctx, tp, c, r); };
   while (true) {
     auto t = Clock::now();
-    const matching::Assignment a = certify ? tp.graph.solve() : tp.graph.solve_over_candidates();
+    const matching::Assignment a = !certify   ? tp.graph.solve_over_candidates()
+                                   : geodesic ? tp.graph.solve()
+                                              : tp.graph.solve(is_open);
     ++n.assignment_solves;
     n.assign_ms += ms_since(t);
     if (ctx.progress().wanted())

@@ -260,3 +260,54 @@ TEST(SparseGraph, FallsBackToDenseWithoutAFiniteExtent) {
   EXPECT_FALSE(g.sparse.sparse());
   expect_same_optimum(g.dense, g.sparse);
 }
+
+// The planner's loop with the certificate's pairs tested as it brings them in: a pair is blocked
+// by a fixed pseudo-random rule; the dense oracle knows every blocked pair from the start.
+TEST(SparseGraph, CertificateThatTestsItsPairsReachesTheOptimumOverTheOpenPairs) {
+  std::mt19937_64 rng(33);
+  std::size_t refused = 0, admitted = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const auto shape = static_cast<Shape>(trial % 7);
+    const std::size_t no = 5 + rng() % 150, nd = 5 + rng() % 150;
+    Layout layout{sites_of(shape, no, rng), sites_of(shape, nd, rng), BoundGrowth::Linear,
+                  1 + static_cast<int>(rng() % 4)};
+    const std::uint64_t salt = rng();
+    auto blocked = [salt](int o, int d) {
+      std::uint64_t h = salt ^ (static_cast<std::uint64_t>(o) * 0x9E3779B97F4A7C15ull) ^
+                        (static_cast<std::uint64_t>(d) * 0xC2B2AE3D27D4EB4Full);
+      h ^= h >> 29, h *= 0xBF58476D1CE4E5B9ull, h ^= h >> 32;
+      return h % 5 < 2;  // two pairs in five
+    };
+    GraphPair g = graphs(layout, false);
+    for (int d = 0; d < static_cast<int>(nd); ++d)
+      for (int o = 0; o < static_cast<int>(no); ++o)
+        if (blocked(o, d)) g.dense.forbid(o, d);
+    auto is_open = [&](int o, int d) {
+      ++(blocked(o, d) ? refused : admitted);
+      return !blocked(o, d);
+    };
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    Assignment b;
+    for (bool changed = true; changed;) {  // test the used edges; forbid the blocked ones
+      b = g.sparse.solve(is_open);
+      changed = false;
+      for (std::size_t r = 0; r < b.col_of_row.size(); ++r) {
+        const int c = b.col_of_row[r], d = static_cast<int>(r);
+        if (c < 0 || g.sparse.state(c, d) != EdgeState::Untested) continue;
+        if (is_open(c, d)) {
+          g.sparse.confirm(c, d);
+        } else {
+          g.sparse.forbid(c, d);
+          changed = true;
+        }
+      }
+    }
+    const Assignment a = g.dense.solve();
+    ASSERT_EQ(a.matched, b.matched);
+    ASSERT_NEAR(a.cost, b.cost, 1e-9 * std::fabs(a.cost) + 1e-300);
+    for (std::size_t r = 0; r < b.col_of_row.size(); ++r)
+      ASSERT_FALSE(b.col_of_row[r] >= 0 && blocked(b.col_of_row[r], static_cast<int>(r)));
+  }
+  EXPECT_GT(refused, 1000u);  // the certificate met blocked pairs and left them out
+  EXPECT_GT(admitted, 100u);
+}

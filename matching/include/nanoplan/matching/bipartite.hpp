@@ -145,6 +145,11 @@ class BipartiteGraph {
   /// destinations as possible at least cost; Full covers all or reports Infeasible (always so
   /// with fewer objects than destinations).
   Assignment solve();
+  /// solve(), where a sparse graph first passes every untested pair its certificate would add to
+  /// `is_open` and admits it tested: open at its bound when true, forbidden when false (so that
+  /// the certified optimum uses no pair still to test that the certificate brought in).
+  /// A dense graph ignores `is_open`.
+  Assignment solve(const std::function<bool(int object, int destination)>& is_open);
   /// A sparse graph's optimum over its candidate edges only, without the certificate: cheaper,
   /// for rounds whose edges are tested before the answer counts. solve() for a dense graph.
   Assignment solve_over_candidates();
