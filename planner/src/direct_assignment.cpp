@@ -60,6 +60,8 @@ bool use_sparse(const PlannerOptions& o, size_t pairs) {
          (o.solver == SolverKind::Auto && pairs >= kSparseFromPairs);
 }
 
+constexpr int kCandidatesAmongObstacles = 48;
+
 // Where the problem's members are, and how far apart a pair must be for its straight cost, the
 // lower bound of every push between them, to reach a given cost.
 matching::Layout layout_of(const Context& ctx, const std::vector<int>& objs,
@@ -71,6 +73,11 @@ matching::Layout layout_of(const Context& ctx, const std::vector<int>& objs,
     layout.destinations.push_back({s.destinations[d].at.x, s.destinations[d].at.y});
   layout.growth = ctx.options().cost == CostKind::SquaredLength ? matching::BoundGrowth::Quadratic
                                                                 : matching::BoundGrowth::Linear;
+  // Among obstacles many near candidates are blocked, and each row short of open ones costs the
+  // certificate a round of tests and a warm re-solve: more candidates to start with pay for
+  // themselves (10,000 + 10,000 + 1,000 obstacles: assignment 5.4 s with 32, 4.1 s with 48,
+  // 4.0 s with 64; without obstacles 32 stays the fastest).
+  if (!s.obstacles.empty()) layout.candidates = kCandidatesAmongObstacles;
   return layout;
 }
 
