@@ -16,4 +16,4 @@ nanoplan_library(planner SOURCES
   src/report.cpp
   src/moves.cpp)
 target_link_libraries(nanoplan_planner PUBLIC nanoplan_model nanoplan_geometry nanoplan_matching
-                                              nanoplan_sequencing)
+                                              nanoplan_sequencing PRIVATE Threads::Threads)

@@ -9,6 +9,7 @@
 #include <nanoplan/sequencing/improve.hpp>
 
 #include <algorithm>
+#include <future>
 #include <tuple>
 
 namespace nanoplan::pipeline {
@@ -65,6 +66,12 @@ std::vector<int> improved(Context& ctx, const std::vector<Push>& pushes, std::ve
   const PlannerOptions& o = ctx.options();
   const Scene& s = ctx.scene();
   const sequencing::TravelProblem tp = travel_problem(s, pushes, order, pg, false);
+  // The bound does not depend on the order: a second core finds it while this one improves the
+  // order (10,000 pushes: 1.5 s and 0.45 s); both only read `tp`. A few pushes are not worth a
+  // thread.
+  constexpr size_t kThreadFrom = 256;
+  auto bound = std::async(pushes.size() >= kThreadFrom ? std::launch::async : std::launch::deferred,
+                          [&tp] { return sequencing::travel_lower_bound(tp); });
   if (o.order == OrderKind::Improved && o.order_work > 0) {
     const sequencing::TravelProblem timed =
         s.tip.timed() ? travel_problem(s, pushes, order, pg, true) : sequencing::TravelProblem{};
@@ -80,7 +87,7 @@ std::vector<int> improved(Context& ctx, const std::vector<Push>& pushes, std::ve
     order.swap(better);
   }
   res.order_ms = ms_since(t);
-  res.travel_bound = sequencing::travel_lower_bound(tp);
+  res.travel_bound = bound.get();
   return order;
 }
 
