@@ -27,6 +27,7 @@ nanoplan_test(geometry/clearance_test.cpp nanoplan::geometry PkgConfig::GMPXX)
 target_include_directories(clearance_test PRIVATE ${PROJECT_SOURCE_DIR}/geometry/src)  # private predicate
 nanoplan_test(matching/hungarian_test.cpp nanoplan::matching)
 nanoplan_test(matching/sparse_test.cpp nanoplan::matching)
+target_include_directories(sparse_test PRIVATE ${PROJECT_SOURCE_DIR}/matching/src)  # its grid
 nanoplan_test(sequencing/precedence_test.cpp nanoplan::sequencing)
 nanoplan_test(sequencing/improve_test.cpp nanoplan::sequencing)
 nanoplan_test(io/json_test.cpp nanoplan::io)

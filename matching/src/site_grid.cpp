@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <queue>
 #include <utility>
 
 namespace nanoplan::matching {
@@ -74,7 +73,10 @@ double SiteGrid::distance_to_cell(Site q, long cx, long cy) const {
 std::vector<int> SiteGrid::nearest(Site q, std::size_t k) const {
   const std::vector<Site>& sites = *sites_;
   k = std::min(k, sites.size());
-  std::priority_queue<std::pair<double, int>> best;  // the k best so far, worst on top
+  // Ring by ring around q's cell, every site met, until the k-th nearest of them is no farther
+  // than any cell not visited yet; then the k least (squared distance, index) pairs, in order.
+  thread_local std::vector<std::pair<double, int>> met;
+  met.clear();
   const long qx = clamp_x((q.x - x0_) / cell_), qy = clamp_y((q.y - y0_) / cell_);
   auto visit = [&](long cx, long cy) {
     if (cx < 0 || cy < 0 || cx >= nx_ || cy >= ny_) return;
@@ -82,13 +84,7 @@ std::vector<int> SiteGrid::nearest(Site q, std::size_t k) const {
     for (const int* it = begin(c); it != end(c); ++it) {
       const Site& s = sites[static_cast<std::size_t>(*it)];
       const double dx = s.x - q.x, dy = s.y - q.y;
-      const std::pair<double, int> entry{dx * dx + dy * dy, *it};
-      if (best.size() < k) {
-        best.push(entry);
-      } else if (entry < best.top()) {
-        best.pop();
-        best.push(entry);
-      }
+      met.push_back({dx * dx + dy * dy, *it});
     }
   };
   const long rings = std::max(nx_, ny_);
@@ -101,12 +97,17 @@ std::vector<int> SiteGrid::nearest(Site q, std::size_t k) const {
       visit(qx - s, cy);
       visit(qx + s, cy);
     }
+    if (met.size() < k) continue;
     // Every cell not visited yet is at least s cells away from q's (clamped) cell.
     const double gap = static_cast<double>(s) * cell_;
-    if (best.size() == k && best.top().first <= gap * gap) break;
+    const auto kth = met.begin() + static_cast<std::ptrdiff_t>(k - 1);
+    std::nth_element(met.begin(), kth, met.end());
+    if (kth->first <= gap * gap) break;
   }
-  std::vector<int> out(best.size());
-  for (std::size_t i = out.size(); i-- > 0;) out[i] = best.top().second, best.pop();
+  const std::size_t keep = std::min(k, met.size());
+  std::partial_sort(met.begin(), met.begin() + static_cast<std::ptrdiff_t>(keep), met.end());
+  std::vector<int> out(keep);
+  for (std::size_t i = 0; i < keep; ++i) out[i] = met[i].second;
   return out;
 }
 

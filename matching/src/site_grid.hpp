@@ -17,6 +17,8 @@ class SiteGrid {
   static bool usable(const std::vector<Site>& sites);
 
   /// The k sites nearest to q (fewer when there are fewer), nearest first, ties by index.
+  /// Distances are compared squared: exact only while those neither overflow nor underflow
+  /// (the sparse graph normalises its sites to the unit box for that).
   std::vector<int> nearest(Site q, std::size_t k) const;
 
   /// Number of cells.

@@ -311,3 +311,36 @@ TEST(SparseGraph, CertificateThatTestsItsPairsReachesTheOptimumOverTheOpenPairs)
   EXPECT_GT(refused, 1000u);  // the certificate met blocked pairs and left them out
   EXPECT_GT(admitted, 100u);
 }
+
+// --- The grid's nearest sites against brute force (the sparse graph's candidates) ---
+
+#include "site_grid.hpp"
+
+TEST(SiteGrid, NearestSitesAreTheBruteForceOnesOnEveryShape) {
+  std::mt19937_64 rng(44);
+  std::size_t queries = 0;
+  for (int trial = 0; trial < 70; ++trial) {
+    // Not Tiny or Huge: their squared distances underflow or overflow, which is why the sparse
+    // graph gives the grid normalised sites.
+    const Shape shapes[] = {Shape::Uniform, Shape::Clustered, Shape::Duplicates, Shape::Collinear,
+                            Shape::FarOffset};
+    const Shape shape = shapes[trial % 5];
+    const std::vector<Site> sites = sites_of(shape, 1 + rng() % 400, rng);
+    const std::vector<Site> probes = sites_of(shape, 30, rng);
+    const SiteGrid grid(sites);
+    for (const Site& q : probes) {
+      const std::size_t k = rng() % 70;
+      std::vector<std::pair<double, int>> all;  // (squared distance, index): ties by index
+      for (std::size_t i = 0; i < sites.size(); ++i) {
+        const double dx = sites[i].x - q.x, dy = sites[i].y - q.y;
+        all.push_back({dx * dx + dy * dy, static_cast<int>(i)});
+      }
+      std::sort(all.begin(), all.end());
+      std::vector<int> expected;
+      for (std::size_t i = 0; i < std::min(k, all.size()); ++i) expected.push_back(all[i].second);
+      ASSERT_EQ(grid.nearest(q, k), expected) << "trial " << trial << ", k " << k;
+      ++queries;
+    }
+  }
+  EXPECT_EQ(queries, 70u * 30u);
+}
