@@ -308,6 +308,27 @@ void SparseAssignment::set_cost(std::size_t r, std::size_t c, double value) {
   s.change_cost(r, c, value);
 }
 
+void SparseAssignment::set_row(std::size_t r, std::vector<std::pair<int, double>> edges) {
+  State& s = *state_;
+  if (r >= s.n || !s.adj[r].empty() || s.started)
+    throw std::invalid_argument("SparseAssignment::set_row: not an empty row before solving");
+  std::stable_sort(edges.begin(), edges.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  double largest = 0;
+  auto& row = s.adj[r];
+  row.reserve(edges.size());
+  for (const auto& [c, cost] : edges) {
+    if (c < 0 || static_cast<std::size_t>(c) >= s.m || std::isnan(cost) || cost == -kForbidden)
+      throw std::invalid_argument(
+          "SparseAssignment::set_row: column out of range, cost NaN or -inf");
+    if (cost == kForbidden || (!row.empty() && row.back().col == c)) continue;  // as set_cost
+    row.push_back(RowEdge{c, cost});
+    largest = std::max(largest, std::fabs(cost));
+  }
+  s.edge_count += row.size();
+  reserve_cost(largest);
+}
+
 Assignment SparseAssignment::solve() {
   State& s = *state_;
   if (!s.started) {

@@ -127,9 +127,20 @@ TEST(Sparse, PreconditionsAreChecked) {
   EXPECT_EQ(s.cost(0, 1), 5);
   s.set_cost(0, 1, kForbidden);
   EXPECT_EQ(s.edges(), 0u);
+  // A whole row at once: as set_cost per edge (the first of a repeated column, no kForbidden).
+  EXPECT_THROW(s.set_row(2, {}), std::invalid_argument);
+  EXPECT_THROW(s.set_row(1, {{2, 1.0}}), std::invalid_argument);
+  EXPECT_THROW(s.set_row(1, {{0, std::nan("")}}), std::invalid_argument);
+  s.set_row(1, {{1, 3.0}, {0, kForbidden}, {1, 4.0}});
+  EXPECT_EQ(s.edges(), 1u);
+  EXPECT_EQ(s.cost(1, 1), 3);
+  EXPECT_EQ(s.cost(1, 0), kForbidden);
+  EXPECT_THROW(s.set_row(1, {{0, 1.0}}), std::invalid_argument);  // not an empty row
+  s.set_cost(1, 1, kForbidden);
   const Assignment a = s.solve();  // no edges: nothing covered, still a valid result
   EXPECT_EQ(a.status, AssignmentStatus::Ok);
   EXPECT_EQ(a.matched, 0u);
+  EXPECT_THROW(s.set_row(0, {{0, 1.0}}), std::invalid_argument);  // after solving
 }
 
 // --- The certified sparse graph against the dense graph (the oracle) ---

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <utility>
 #include <vector>
 
 namespace nanoplan::matching {
@@ -32,6 +33,11 @@ class SparseAssignment {
   /// optimum, searching again only the rows the change freed.
   /// \pre r < rows(), c < cols(), value is not NaN or -inf (std::invalid_argument otherwise).
   void set_cost(std::size_t r, std::size_t c, double value);
+  /// Gives an empty row its edges at once, as set_cost of each would (kForbidden: no edge; the
+  /// first of equal columns kept), without set_cost's search of the row per edge.
+  /// \pre r < rows(), row r has no edge, the solver has not solved yet; every column < cols(),
+  /// no cost NaN or -inf (std::invalid_argument otherwise).
+  void set_row(std::size_t r, std::vector<std::pair<int, double>> edges);
   /// Costs up to `largest` in absolute value may come (Maximum mode): the 'uncovered' cost is
   /// kept above any saving they could make, so that the assignment stays maximum.
   void reserve_cost(double largest);
