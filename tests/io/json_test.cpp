@@ -106,6 +106,12 @@ TEST(Json, BadInputNamesTheFieldPath) {
             "s.json: obstacles[0].clearence: unknown field \"clearence\"");
   EXPECT_EQ(error_of(scene_with(R"([{"id":"w","clearance":1,"polygon":[[0,0]],"clearance":2}])")),
             "s.json: obstacles[0].clearance: duplicate key \"clearance\"");
+  // An object of many keys (checked through a set past the first few), repeated at its end.
+  std::string many = R"({"objects":[],"destinations":[],"extra":{)";
+  for (int k = 0; k < 300; ++k) many += "\"k" + std::to_string(k) + "\":" + std::to_string(k) + ",";
+  EXPECT_NO_THROW(io::parse_scene(many + R"("end":1}})"));
+  EXPECT_EQ(error_of(many + R"("k7":1}})"), "s.json: extra.k7: duplicate key \"k7\"");
+  EXPECT_EQ(error_of(many + R"("k299":1}})"), "s.json: extra.k299: duplicate key \"k299\"");
   EXPECT_EQ(
       error_of(R"({"objects":[],"destinations":[{"id":"a","at":[0,0]},{"id":"a","at":[1,0]}]})"),
       "s.json: destinations[1].id: duplicate id \"a\"");
