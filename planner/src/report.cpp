@@ -43,14 +43,18 @@ std::vector<Point> final_positions(const Scene& s, const std::vector<Push>& push
 // of another type, rests on it) is occupied: listed as such, never claimed as filled.
 void occupied(const Scene& s, const std::vector<Push>& pushes,
               std::vector<std::optional<Reason>>& reason) {
+  // Keyed by the destinations' points only: a million objects are looked up, not inserted.
   std::map<std::pair<double, double>, std::vector<int>> objects_at;
+  for (const auto& d : s.destinations) objects_at[{d.at.x, d.at.y}];
   const std::vector<Point> at = final_positions(s, pushes);
-  for (size_t i = 0; i < at.size(); ++i)
-    objects_at[{at[i].x, at[i].y}].push_back(static_cast<int>(i));
+  for (size_t i = 0; i < at.size(); ++i) {
+    auto it = objects_at.find({at[i].x, at[i].y});
+    if (it != objects_at.end()) it->second.push_back(static_cast<int>(i));
+  }
   for (size_t d = 0; d < s.destinations.size(); ++d) {
     if (reason[d]) continue;
     auto it = objects_at.find({s.destinations[d].at.x, s.destinations[d].at.y});
-    if (it == objects_at.end()) continue;  // empty: the other rules give the reason
+    if (it->second.empty()) continue;  // empty: the other rules give the reason
     if (it->second.size() > 1 || s.objects[it->second.front()].type != s.destinations[d].type)
       reason[d] = Reason::Occupied;
   }
