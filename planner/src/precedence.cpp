@@ -46,9 +46,14 @@ PushGraph PrecedenceBuilder::build(const std::vector<Push>& pushes) const {
   for (size_t r = 0; r < rs.size(); ++r) index.add(rs[r].at, static_cast<int>(r));
   index.finish();
   std::vector<char> conflict(pushes.size(), 0);
-  for (size_t i = 0; i < pushes.size(); ++i)
+  Progress& progress = ctx_.progress();
+  for (size_t i = 0; i < pushes.size(); ++i) {
     index.near(bounding_box(pushes[i].path), max_i_,
                [&](int r) { relate(pushes, static_cast<int>(i), rs[r], g, conflict); });
+    if (progress.wanted() && i % 256 == 255)
+      progress.tick("precedence of " + std::to_string(i + 1) + " of " +
+                    std::to_string(pushes.size()) + " pushes");
+  }
   for (const Rest& r : rs)
     if (r.after >= 0 && r.before >= 0) g.pg.arcs.push_back({r.after, r.before});  // own order
   for (size_t i = 0; i < pushes.size(); ++i)
