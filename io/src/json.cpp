@@ -221,7 +221,16 @@ class Reader {
 
   Point point(const json& v, const std::string& path) const {
     if (!v.is_array() || v.size() != 2) fail(path, "expected a point [x, y]");
-    return Point{number(v[0], index(path, 0)), number(v[1], index(path, 1))};
+    return Point{coordinate(v[0], path, 0), coordinate(v[1], path, 1)};
+  }
+
+  // number(v[k]), the element's path built only to name a problem (a million points are read).
+  double coordinate(const json& v, const std::string& path, size_t k) const {
+    if (v.is_number()) {
+      const double d = v.get<double>();
+      if (std::isfinite(d) && std::fabs(d) <= max_magnitude_) return d == 0 ? 0.0 : d;
+    }
+    return number(v, index(path, k));
   }
 
   const json& array(const json& v, const std::string& path) const {
