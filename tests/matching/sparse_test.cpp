@@ -186,6 +186,16 @@ std::vector<Site> sites_of(Shape shape, std::size_t n, std::mt19937_64& rng) {
   return out;
 }
 
+// Trial `trial`'s layout: the shapes by turns, 5 to 4 + `most` sites a side, 1 to 4 candidates.
+Layout random_layout(int trial, std::size_t most, BoundGrowth growth, std::mt19937_64& rng) {
+  const auto shape = static_cast<Shape>(trial % 7);
+  const std::size_t no = 5 + rng() % most, nd = 5 + rng() % most;
+  std::vector<Site> objects = sites_of(shape, no, rng);
+  std::vector<Site> destinations = sites_of(shape, nd, rng);
+  return Layout{std::move(objects), std::move(destinations), growth,
+                1 + static_cast<int>(rng() % 4)};
+}
+
 struct GraphPair {
   BipartiteGraph dense, sparse;
 };
@@ -225,11 +235,9 @@ TEST(SparseGraph, CertifiedOptimumEqualsTheDenseOneOnEveryShapeAndAfterEdits) {
   std::mt19937_64 rng(21);
   std::size_t added = 0, sparse_graphs = 0;
   for (int trial = 0; trial < 140; ++trial) {
-    const auto shape = static_cast<Shape>(trial % 7);
-    const std::size_t no = 5 + rng() % 120, nd = 5 + rng() % 120;
-    Layout layout{sites_of(shape, no, rng), sites_of(shape, nd, rng),
-                  trial % 3 == 1 ? BoundGrowth::Quadratic : BoundGrowth::Linear,
-                  1 + static_cast<int>(rng() % 4)};
+    const Layout layout = random_layout(
+        trial, 120, trial % 3 == 1 ? BoundGrowth::Quadratic : BoundGrowth::Linear, rng);
+    const std::size_t no = layout.objects.size(), nd = layout.destinations.size();
     const bool squared = layout.growth == BoundGrowth::Quadratic;
     GraphPair g = graphs(layout, squared);
     sparse_graphs += g.sparse.sparse();
@@ -278,10 +286,8 @@ TEST(SparseGraph, CertificateThatTestsItsPairsReachesTheOptimumOverTheOpenPairs)
   std::mt19937_64 rng(33);
   std::size_t refused = 0, admitted = 0;
   for (int trial = 0; trial < 60; ++trial) {
-    const auto shape = static_cast<Shape>(trial % 7);
-    const std::size_t no = 5 + rng() % 150, nd = 5 + rng() % 150;
-    Layout layout{sites_of(shape, no, rng), sites_of(shape, nd, rng), BoundGrowth::Linear,
-                  1 + static_cast<int>(rng() % 4)};
+    const Layout layout = random_layout(trial, 150, BoundGrowth::Linear, rng);
+    const std::size_t no = layout.objects.size(), nd = layout.destinations.size();
     const std::uint64_t salt = rng();
     auto blocked = [salt](int o, int d) {
       std::uint64_t h = salt ^ (static_cast<std::uint64_t>(o) * 0x9E3779B97F4A7C15ull) ^
