@@ -2,6 +2,8 @@
 # planner, no geometry kernel.
 nanoplan_library(io SOURCES
   src/json.cpp
+  src/json_writer.cpp
+  src/strict_json.cpp
   src/matrix.cpp
   src/tables.cpp
   src/moves.cpp)

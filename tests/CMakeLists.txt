@@ -30,7 +30,7 @@ nanoplan_test(matching/sparse_test.cpp nanoplan::matching)
 target_include_directories(sparse_test PRIVATE ${PROJECT_SOURCE_DIR}/matching/src)  # its grid
 nanoplan_test(sequencing/precedence_test.cpp nanoplan::sequencing)
 nanoplan_test(sequencing/improve_test.cpp nanoplan::sequencing)
-nanoplan_test(io/json_test.cpp nanoplan::io)
+nanoplan_test(io/json_test.cpp nanoplan::io nlohmann_json::nlohmann_json)
 nanoplan_test(io/tables_test.cpp nanoplan::io)
 nanoplan_test(verify/verify_test.cpp nanoplan::verify PkgConfig::GMPXX)
 set(planner_tools nanoplan::planner nanoplan::scenes nanoplan::io nanoplan::verify)

@@ -1,17 +1,22 @@
 #include <nanoplan/io/json.hpp>
+
 #include <nanoplan/model/names.hpp>
 #include <nanoplan/model/options.hpp>
 #include <nanoplan/model/polygon.hpp>
+#include "json_writer.hpp"
+#include "strict_json.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <string_view>
 #include <type_traits>
@@ -22,119 +27,6 @@ namespace {
 
 using json = nlohmann::json;
 constexpr double kMaxMagnitude = 1e15;
-constexpr int kMaxDepth = 64;
-
-// Tracks where the parser is so that a duplicate key can be reported with its JSON path.
-struct Frame {
-  bool is_array = false;
-  long index = -1;
-  std::string key;
-  std::vector<std::string> keys;         // the object's keys so far (few: searched, not hashed)
-  std::unordered_set<std::string> many;  // all of them, once there are more than a few
-  // True when `k` is new to this object (and remembers it).
-  bool add_key(const std::string& k) {
-    constexpr std::size_t kFew = 16;
-    if (many.empty() && keys.size() < kFew) {
-      if (std::find(keys.begin(), keys.end(), k) != keys.end()) return false;
-      keys.push_back(k);
-      return true;
-    }
-    if (many.empty()) many.insert(keys.begin(), keys.end());
-    return many.insert(k).second;
-  }
-};
-
-std::string frames_path(const std::vector<Frame>& frames) {
-  std::string p;
-  for (size_t i = 1; i < frames.size(); ++i) {  // frame 0 is the root, it has no name
-    const Frame& parent = frames[i - 1];
-    if (parent.is_array)
-      p += "[" + std::to_string(parent.index) + "]";
-    else
-      p += (p.empty() ? "" : ".") + parent.key;
-  }
-  return p;
-}
-
-// One SAX pass over the text that builds the document (through nlohmann's own DOM builder, as
-// json::parse does) and checks what nlohmann lets through: duplicate keys (it keeps the last; the
-// contract calls them bad input), each checked against its object's earlier keys with the JSON
-// path at hand for the message; also the nesting depth and numbers a double cannot hold. Linear,
-// where nlohmann's parser callback rescans the parent at every value, and one lexing of the text
-// instead of a checking pass and a parse (a million objects: 0.5 s less).
-class StrictSax {
- public:
-  StrictSax(const std::string& file, json& root) : file_(file), dom_(root) {}
-
-  bool null() { return value() && dom_.null(); }
-  bool boolean(bool b) { return value() && dom_.boolean(b); }
-  bool number_integer(json::number_integer_t n) { return value() && dom_.number_integer(n); }
-  bool number_unsigned(json::number_unsigned_t n) { return value() && dom_.number_unsigned(n); }
-  bool number_float(json::number_float_t x, const std::string& s) {
-    return value() && dom_.number_float(x, s);
-  }
-  bool string(std::string& s) { return value() && dom_.string(s); }
-  bool binary(json::binary_t& b) { return value() && dom_.binary(b); }
-  bool start_object(std::size_t n) { return open(false) && dom_.start_object(n); }
-  bool start_array(std::size_t n) { return open(true) && dom_.start_array(n); }
-  bool end_object() { return close() && dom_.end_object(); }
-  bool end_array() { return close() && dom_.end_array(); }
-  bool key(std::string& k) {
-    Frame& f = frames_.back();
-    if (!f.add_key(k)) {
-      const std::string where = frames_path(frames_);
-      throw InputError(file_, where.empty() ? k : where + "." + k, "duplicate key \"" + k + "\"");
-    }
-    f.key = k;
-    return dom_.key(k);
-  }
-  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) {
-    if (e.id == 406) {  // a number JSON cannot hold as a double (1e400): name the value read
-      std::string where = frames_path(frames_);
-      if (!frames_.empty() && frames_.back().is_array)
-        where += "[" + std::to_string(frames_.back().index + 1) + "]";
-      else if (!frames_.empty())
-        where += (where.empty() ? "" : ".") + frames_.back().key;
-      throw InputError(file_, where, "number out of range");
-    }
-    std::string what = e.what();
-    const auto pos = what.find("] ");
-    if (pos != std::string::npos) what = what.substr(pos + 2);
-    throw InputError(file_, "", "malformed JSON: " + what);
-  }
-
- private:
-  bool value() {
-    if (!frames_.empty() && frames_.back().is_array) ++frames_.back().index;
-    return true;
-  }
-  bool open(bool is_array) {
-    value();
-    if (static_cast<int>(frames_.size()) >= kMaxDepth)
-      throw InputError(file_, frames_path(frames_),
-                       "nesting deeper than " + std::to_string(kMaxDepth));
-    frames_.push_back(Frame{is_array, -1, {}, {}, {}});
-    return true;
-  }
-  bool close() {
-    frames_.pop_back();
-    return true;
-  }
-  const std::string& file_;
-  std::vector<Frame> frames_;
-  nlohmann::detail::json_sax_dom_parser<json> dom_;
-};
-
-json parse_strict(const std::string& text, const std::string& file) {
-  if (text.size() >= 3 && static_cast<unsigned char>(text[0]) == 0xEF &&
-      static_cast<unsigned char>(text[1]) == 0xBB && static_cast<unsigned char>(text[2]) == 0xBF)
-    throw InputError(file, "", "starts with a UTF-8 byte order mark; save the file without it");
-  json doc;
-  StrictSax reader(file, doc);
-  json::sax_parse(text, &reader, nlohmann::detail::input_format_t::json, /*strict=*/true,
-                  /*ignore_comments=*/false);
-  return doc;
-}
 
 // Walks a parsed document with the JSON path of every value at hand for error messages.
 class Reader {
@@ -249,13 +141,41 @@ std::string format_number(double v) {
   return buf;
 }
 
+// The first item whose id an earlier item has, or items.size(). An open-addressing table of item
+// indices with a tag of each id's hash: a million ids in one flat array, where a node-based set
+// costs an allocation and a cache miss or two per id.
+template <class Item>
+size_t first_repeated_id(const std::vector<Item>& items) {
+  struct Slot {
+    std::uint32_t tag = 0;  // 0: empty; else the hash's upper bits with the lowest bit set
+    std::uint32_t item = 0;
+  };
+  size_t capacity = 16;
+  while (capacity < 2 * items.size()) capacity *= 2;
+  std::vector<Slot> table(capacity);
+  const std::hash<std::string_view> hash;
+  for (size_t i = 0; i < items.size(); ++i) {
+    const size_t h = hash(items[i].id);
+    const auto tag = static_cast<std::uint32_t>(h >> 32) | 1u;
+    for (size_t k = h & (capacity - 1);; k = (k + 1) & (capacity - 1)) {
+      Slot& slot = table[k];
+      if (slot.tag == 0) {
+        slot = Slot{tag, static_cast<std::uint32_t>(i)};
+        break;
+      }
+      if (slot.tag == tag && items[slot.item].id == items[i].id) return i;
+    }
+  }
+  return items.size();
+}
+
 template <class Item>
 void check_unique_ids(const Reader& r, const std::vector<Item>& items, const std::string& field) {
-  std::unordered_set<std::string_view> seen;  // views of the items' own ids: no copies
-  seen.reserve(items.size());
-  for (size_t i = 0; i < items.size(); ++i)
-    if (!seen.insert(items[i].id).second)
-      r.fail(Reader::index(field, i) + ".id", "duplicate id \"" + items[i].id + "\"");
+  if (items.size() > std::numeric_limits<std::uint32_t>::max())
+    r.fail(field, "more than 4294967295 entries");
+  const size_t i = first_repeated_id(items);
+  if (i < items.size())
+    r.fail(Reader::index(field, i) + ".id", "duplicate id \"" + items[i].id + "\"");
 }
 
 }  // namespace
@@ -288,16 +208,25 @@ void read_types(const Reader& r, const json& doc, Scene& s) {
       if (!(*it)[i].contains("radius")) s.types[i].radius = s.object_radius;
 }
 
-// `objects` and `destinations`, with declared types.
-void read_objects_and_destinations(const Reader& r, const json& doc, Scene& s) {
+// `objects` and `destinations`, with declared types; those the strict parse read straight
+// (`placed`) have their fields checked already.
+void read_objects_and_destinations(const Reader& r, StrictDocument& placed, Scene& s) {
+  const json& doc = placed.doc;
   auto type_known = [&](const std::string& t) {
     if (t == "default") return true;
     for (const auto& d : s.types)
       if (d.name == t) return true;
     return false;
   };
-  auto read_placed = [&](const char* field, auto& out) {
+  auto read_placed = [&](const char* field, auto& out, auto& captured) {
     const json& a = r.array(r.require(doc, "", field), field);
+    if (captured) {
+      out = std::move(*captured);
+      for (size_t i = 0; i < out.size(); ++i)
+        if (!type_known(out[i].type))
+          r.fail(Reader::index(field, i) + ".type", "type \"" + out[i].type + "\" is not declared");
+      return;
+    }
     out.reserve(a.size());
     // Field paths are built in reused buffers: a million objects must not cost four million
     // string allocations for messages that are almost never printed.
@@ -325,8 +254,8 @@ void read_objects_and_destinations(const Reader& r, const json& doc, Scene& s) {
       out.push_back(std::move(item));
     }
   };
-  read_placed("objects", s.objects);
-  read_placed("destinations", s.destinations);
+  read_placed("objects", s.objects, placed.objects);
+  read_placed("destinations", s.destinations, placed.destinations);
   check_unique_ids(r, s.objects, "objects");
   check_unique_ids(r, s.destinations, "destinations");
 }
@@ -463,7 +392,8 @@ void check_destination_spacing(const Reader& r, const Scene& s) {
 
 Scene parse_scene(const std::string& text, const std::string& file) {
   Reader r(file);
-  json doc = parse_strict(text, file);
+  StrictDocument parsed = parse_strict(text, file, /*capture_placed=*/true, kMaxMagnitude);
+  const json& doc = parsed.doc;
   r.expect_object(
       doc, "",
       {"format", "units", "object_radius", "interference", "placement_tolerance", "types",
@@ -488,7 +418,7 @@ Scene parse_scene(const std::string& text, const std::string& file) {
     if (s.placement_tolerance < 0) r.fail("placement_tolerance", "must be >= 0");
   }
   read_types(r, doc, s);
-  read_objects_and_destinations(r, doc, s);
+  read_objects_and_destinations(r, parsed, s);
   read_obstacles(r, doc, s);
   read_robot_and_workspace(r, doc, s);
   read_options(r, doc, s, file);
@@ -552,43 +482,52 @@ void write_text_file_atomically(const std::string& path, const std::string& cont
 }
 
 namespace {
-json point_json(const Point& p) {
-  return json::array({p.x, p.y});
-}
-}  // namespace
 
-std::string write_scene(const Scene& s) {
-  json doc = json::object();
-  doc["format"] = "nanoplan-scene/1";
-  doc["units"] = s.units;
-  doc["object_radius"] = s.object_radius;
-  if (s.interference) doc["interference"] = *s.interference;
-  if (s.placement_tolerance > 0) doc["placement_tolerance"] = s.placement_tolerance;
-  if (!s.types.empty()) {
-    json t = json::array();
-    for (const auto& ty : s.types) t.push_back({{"name", ty.name}, {"radius", ty.radius}});
-    doc["types"] = t;
-  }
-  auto placed = [](const auto& items) {
-    json a = json::array();
-    for (const auto& it : items) {
-      json o = {{"id", it.id}, {"at", point_json(it.at)}};
-      if (it.type != "default") o["type"] = it.type;
-      if constexpr (std::is_same_v<std::decay_t<decltype(it)>, Destination>)
-        if (it.priority != 0) o["priority"] = it.priority;
-      a.push_back(o);
+// `objects` or `destinations`: fields left out where they hold their defaults.
+template <class Item>
+void write_placed(JsonWriter& w, const std::vector<Item>& items) {
+  w.begin_array();
+  for (const Item& it : items) {
+    w.begin_object();
+    w.key("at");
+    w.point(it.at.x, it.at.y);
+    w.key("id");
+    w.value(it.id);
+    if constexpr (std::is_same_v<Item, Destination>) {
+      if (it.priority != 0) {
+        w.key("priority");
+        w.value(static_cast<long long>(it.priority));
+      }
     }
-    return a;
-  };
-  doc["objects"] = placed(s.objects);
-  doc["destinations"] = placed(s.destinations);
-  json obs = json::array();
-  for (const auto& o : s.obstacles) {
-    json poly = json::array();
-    for (const auto& q : o.polygon) poly.push_back(point_json(q));
-    obs.push_back({{"id", o.id}, {"clearance", o.clearance}, {"polygon", poly}});
+    if (it.type != "default") {
+      w.key("type");
+      w.value(it.type);
+    }
+    w.end_object();
   }
-  doc["obstacles"] = obs;
+  w.end_array();
+}
+
+void write_obstacles(JsonWriter& w, const std::vector<Obstacle>& obstacles) {
+  w.begin_array();
+  for (const Obstacle& o : obstacles) {
+    w.begin_object();
+    w.key("clearance");
+    w.value(o.clearance);
+    w.key("id");
+    w.value(o.id);
+    w.key("polygon");
+    w.begin_array();
+    for (const Point& q : o.polygon) w.point(q.x, q.y);
+    w.end_array();
+    w.end_object();
+  }
+  w.end_array();
+}
+
+// `robot`: only what differs from the defaults (an empty object is left out).
+json robot_json(const Scene& s) {
+  auto point_json = [](const Point& p) { return json::array({p.x, p.y}); };
   json robot = json::object();
   if (s.robot_start) robot["start"] = point_json(*s.robot_start);
   const TipModel none;
@@ -598,10 +537,11 @@ std::string write_scene(const Scene& s) {
   if (s.tip.land_s != none.land_s) robot["land_s"] = s.tip.land_s;
   if (s.tip.lift_s != none.lift_s) robot["lift_s"] = s.tip.lift_s;
   if (s.tip.reapproach_deg != none.reapproach_deg) robot["reapproach_deg"] = s.tip.reapproach_deg;
-  if (!robot.empty()) doc["robot"] = robot;
-  if (s.workspace)
-    doc["workspace"] = {{"min", point_json(s.workspace->min)},
-                        {"max", point_json(s.workspace->max)}};
+  return robot;
+}
+
+// `options`: the changed ones, each as the JSON type its text reads as.
+json options_json(const Scene& s) {
   json options = json::object();
   for (const auto& [name, text] : changed_planner_options(s.options)) {
     char* end = nullptr;
@@ -615,46 +555,172 @@ std::string write_scene(const Scene& s) {
     else
       options[name] = text;
   }
-  if (!options.empty()) doc["options"] = options;
-  if (!s.extra_json.empty()) doc["extra"] = json::parse(s.extra_json);
-  return doc.dump(1) + "\n";
+  return options;
 }
 
-std::string write_plan(const Plan& p) {
-  json doc = json::object();
-  doc["format"] = "nanoplan-plan/1";
-  doc["status"] = to_string(p.status);
-  doc["message"] = p.message;
-  doc["unreachable"] = p.unreachable;
-  json reasons = json::object();
-  for (const auto& [d, why] : p.reasons) reasons[d] = to_string(why);
-  doc["reasons"] = reasons;
-  doc["stuck"] = p.stuck;
-  json steps = json::array();
-  for (const auto& st : p.steps) {
-    json path = json::array();
-    for (const auto& q : st.path) path.push_back(point_json(q));
-    steps.push_back({{"object", st.object},
-                     {"destination", st.destination ? json(*st.destination) : json(nullptr)},
-                     {"kind", to_string(st.kind)},
-                     {"path", path}});
+void write_strings(JsonWriter& w, const std::vector<std::string>& items) {
+  w.begin_array();
+  for (const std::string& item : items) w.value(item);
+  w.end_array();
+}
+
+}  // namespace
+
+// Keys in byte order, as the writer requires (and as a document would print them).
+std::string write_scene(const Scene& s) {
+  JsonWriter w;
+  w.begin_object();
+  w.key("destinations");
+  write_placed(w, s.destinations);
+  if (!s.extra_json.empty()) {
+    w.key("extra");
+    w.value(json::parse(s.extra_json));
   }
-  doc["steps"] = steps;
-  doc["cost"] = {{"push", p.cost.push}, {"travel", p.cost.travel}, {"total", p.cost.total}};
-  json stats = json::object();
-  for_each_stat(p.stats, [&stats](const char* name, double value, bool is_count) {
-    if (is_count)
-      stats[name] = static_cast<long>(value);
+  w.key("format");
+  w.value("nanoplan-scene/1");
+  if (s.interference) {
+    w.key("interference");
+    w.value(*s.interference);
+  }
+  w.key("object_radius");
+  w.value(s.object_radius);
+  w.key("objects");
+  write_placed(w, s.objects);
+  w.key("obstacles");
+  write_obstacles(w, s.obstacles);
+  if (const json options = options_json(s); !options.empty()) {
+    w.key("options");
+    w.value(options);
+  }
+  if (s.placement_tolerance > 0) {
+    w.key("placement_tolerance");
+    w.value(s.placement_tolerance);
+  }
+  if (const json robot = robot_json(s); !robot.empty()) {
+    w.key("robot");
+    w.value(robot);
+  }
+  if (!s.types.empty()) {
+    w.key("types");
+    w.begin_array();
+    for (const auto& ty : s.types) {
+      w.begin_object();
+      w.key("name");
+      w.value(ty.name);
+      w.key("radius");
+      w.value(ty.radius);
+      w.end_object();
+    }
+    w.end_array();
+  }
+  w.key("units");
+  w.value(s.units);
+  if (s.workspace) {
+    w.key("workspace");
+    w.begin_object();
+    w.key("max");
+    w.point(s.workspace->max.x, s.workspace->max.y);
+    w.key("min");
+    w.point(s.workspace->min.x, s.workspace->min.y);
+    w.end_object();
+  }
+  w.end_object();
+  return w.finish();
+}
+
+namespace {
+
+void write_steps(JsonWriter& w, const std::vector<Step>& steps) {
+  w.begin_array();
+  for (const Step& st : steps) {
+    w.begin_object();
+    w.key("destination");
+    if (st.destination)
+      w.value(*st.destination);
     else
-      stats[name] = value;
+      w.null();
+    w.key("kind");
+    w.value(to_string(st.kind));
+    w.key("object");
+    w.value(st.object);
+    w.key("path");
+    w.begin_array();
+    for (const Point& q : st.path) w.point(q.x, q.y);
+    w.end_array();
+    w.end_object();
+  }
+  w.end_array();
+}
+
+// Counts as integers, times and lengths as doubles, by name.
+void write_stats(JsonWriter& w, const PlanStats& stats) {
+  struct Entry {
+    std::string_view name;
+    double value;
+    bool is_count;
+  };
+  std::vector<Entry> entries;
+  for_each_stat(stats, [&entries](const char* name, double value, bool is_count) {
+    entries.push_back(Entry{name, value, is_count});
   });
-  doc["stats"] = stats;
-  return doc.dump(1) + "\n";
+  std::sort(entries.begin(), entries.end(),
+            [](const Entry& a, const Entry& b) { return a.name < b.name; });
+  w.begin_object();
+  for (const Entry& e : entries) {
+    w.key(e.name);
+    if (e.is_count)
+      w.value(static_cast<long long>(static_cast<long>(e.value)));
+    else
+      w.value(e.value);
+  }
+  w.end_object();
+}
+
+}  // namespace
+
+// Keys in byte order, as the writer requires (and as a document would print them).
+std::string write_plan(const Plan& p) {
+  JsonWriter w;
+  w.begin_object();
+  w.key("cost");
+  w.begin_object();
+  w.key("push");
+  w.value(p.cost.push);
+  w.key("total");
+  w.value(p.cost.total);
+  w.key("travel");
+  w.value(p.cost.travel);
+  w.end_object();
+  w.key("format");
+  w.value("nanoplan-plan/1");
+  w.key("message");
+  w.value(p.message);
+  w.key("reasons");
+  std::map<std::string_view, Reason> reasons;  // by id; a repeated one keeps its last reason
+  for (const auto& [d, why] : p.reasons) reasons[d] = why;
+  w.begin_object();
+  for (const auto& [d, why] : reasons) {
+    w.key(d);
+    w.value(to_string(why));
+  }
+  w.end_object();
+  w.key("stats");
+  write_stats(w, p.stats);
+  w.key("status");
+  w.value(to_string(p.status));
+  w.key("steps");
+  write_steps(w, p.steps);
+  w.key("stuck");
+  write_strings(w, p.stuck);
+  w.key("unreachable");
+  write_strings(w, p.unreachable);
+  w.end_object();
+  return w.finish();
 }
 
 Plan parse_plan(const std::string& text, const std::string& file) {
   Reader r(file, std::numeric_limits<double>::max());
-  json doc = parse_strict(text, file);
+  const json doc = parse_strict(text, file).doc;
   if (!doc.is_object()) r.fail("", "not a plan: expected a JSON object");
   if (auto it = doc.find("format"); it != doc.end())
     if (!it->is_string() || it->get<std::string>() != "nanoplan-plan/1")

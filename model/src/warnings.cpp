@@ -19,29 +19,39 @@ struct Extent {
 };
 
 // Objects closer than the sum of their radii: two detections of one particle, or particles that
-// cannot both be where the image says.
+// cannot both be where the image says. The sweep runs over a compact copy sorted along x (a
+// million objects: the objects themselves are too large to sort or to scan in cache).
 void overlaps(const Scene& s, std::vector<std::string>& out) {
-  std::vector<size_t> order(s.objects.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(),
-            [&](size_t a, size_t b) { return s.objects[a].at.x < s.objects[b].at.x; });
+  struct Disc {
+    double x, y, r;
+    size_t object;
+  };
+  std::vector<Disc> discs(s.objects.size());
   double widest = 0;
-  for (const Object& o : s.objects) widest = std::max(widest, type_radius(s, o.type));
+  for (size_t i = 0; i < discs.size(); ++i) {
+    const Object& o = s.objects[i];
+    discs[i] = Disc{o.at.x, o.at.y, type_radius(s, o.type), i};
+    widest = std::max(widest, discs[i].r);
+  }
+  std::sort(discs.begin(), discs.end(), [](const Disc& a, const Disc& b) {
+    return a.x < b.x || (a.x == b.x && a.object < b.object);  // ties as the stable index order
+  });
   size_t count = 0;
   std::string first;
-  for (size_t k = 0; k < order.size(); ++k) {
-    const Object& a = s.objects[order[k]];
-    const double ra = type_radius(s, a.type);
-    for (size_t l = k + 1; l < order.size(); ++l) {
-      const Object& b = s.objects[order[l]];
-      if (b.at.x - a.at.x >= ra + widest) break;
-      const double gap = std::hypot(b.at.x - a.at.x, b.at.y - a.at.y);
-      const double limit = ra + type_radius(s, b.type);
+  for (size_t k = 0; k < discs.size(); ++k) {
+    const Disc& a = discs[k];
+    for (size_t l = k + 1; l < discs.size(); ++l) {
+      const Disc& b = discs[l];
+      if (b.x - a.x >= a.r + widest) break;
+      const double limit = a.r + b.r;
+      const double dx = b.x - a.x, dy = b.y - a.y;
+      if (!(dx * dx + dy * dy < 4 * limit * limit)) continue;  // far beyond: no square root
+      const double gap = std::hypot(dx, dy);
       if (!(gap < limit)) continue;
       if (count++ == 0) {
         std::ostringstream m;
-        m << "objects " << a.id << " and " << b.id << " overlap (" << gap
-          << " apart, radii adding to " << limit << ")";
+        m << "objects " << s.objects[a.object].id << " and " << s.objects[b.object].id
+          << " overlap (" << gap << " apart, radii adding to " << limit << ")";
         first = m.str();
       }
     }

@@ -2,6 +2,7 @@
 #include <nanoplan/io/json.hpp>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cstring>
 #include <random>
@@ -199,4 +200,135 @@ TEST(Json, DestinationPrioritiesAreReadCheckedAndWrittenBack) {
       "s.json: destinations[0].priority: priority out of [-1e9, 1e9]");
   EXPECT_EQ(error_of(R"({"objects":[{"id":"o","at":[0,0],"priority":1}],"destinations":[]})"),
             "s.json: objects[0].priority: unknown field \"priority\"");
+}
+
+namespace {
+// A scene of `n` objects and destinations with every field a plain element may hold: types,
+// priorities, integer and negative-zero coordinates.
+std::string plain_scene_text(std::mt19937_64& rng, int n) {
+  std::uniform_real_distribution<double> coordinate(-1e6, 1e6);
+  std::string text = R"({"types":[{"name":"big","radius":2}],"objects":[)";
+  for (int i = 0; i < n; ++i) {
+    const double x = i % 7 == 0 ? -0.0 : coordinate(rng);
+    const std::string at = i % 5 == 0 ? "[" + std::to_string(i) + "," + std::to_string(-i) + "]"
+                                      : "[" + std::to_string(x) + "," + std::to_string(x / 3) + "]";
+    text += std::string(i ? "," : "") + R"({"at":)" + at + R"(,"id":"o)" + std::to_string(i) +
+            "\"" + (i % 3 == 0 ? R"(,"type":"big")" : "") + "}";
+  }
+  text += R"(],"destinations":[)";
+  for (int i = 0; i < n; ++i)
+    text += std::string(i ? "," : "") + R"({"id":"d)" + std::to_string(i) + R"(","at":[)" +
+            std::to_string(coordinate(rng)) + "," + std::to_string(i) + "]" +
+            (i % 4 == 0 ? R"(,"priority":)" + std::to_string(i % 8 - 4) : "") +
+            (i % 6 == 0 ? R"(,"type":"big")" : "") + "}";
+  return text + "]}";
+}
+}  // namespace
+
+// The reader takes plain `objects` and `destinations` straight from the parser's events and
+// builds a document for any other array: both ways must read the same scene and name the same
+// problems.
+TEST(Json, PlainArraysReadStraightGiveTheDocumentsScene) {
+  std::mt19937_64 rng(11);
+  const std::string plain = plain_scene_text(rng, 300);
+  // An empty "extra" in the last element: the same scene, read through the document.
+  std::string through_document = plain;
+  through_document.insert(through_document.rfind('}', through_document.size() - 3),
+                          R"(,"extra":{})");
+  ASSERT_NE(plain, through_document);
+  const Scene a = io::parse_scene(plain, "a.json"), b = io::parse_scene(through_document, "b.json");
+  ASSERT_EQ(a.objects.size(), 300u);
+  ASSERT_EQ(a.destinations.size(), b.destinations.size());
+  ASSERT_EQ(a.objects.size(), b.objects.size());
+  for (size_t i = 0; i < a.objects.size(); ++i) {
+    EXPECT_EQ(a.objects[i].id, b.objects[i].id);
+    EXPECT_EQ(a.objects[i].type, b.objects[i].type);
+    EXPECT_EQ(a.objects[i].at, b.objects[i].at);
+    if (a.objects[i].at.x == 0) {
+      EXPECT_FALSE(std::signbit(a.objects[i].at.x));  // -0 read as 0
+    }
+  }
+  for (size_t i = 0; i < a.destinations.size(); ++i) {
+    EXPECT_EQ(a.destinations[i].id, b.destinations[i].id);
+    EXPECT_EQ(a.destinations[i].type, b.destinations[i].type);
+    EXPECT_EQ(a.destinations[i].priority, b.destinations[i].priority);
+    EXPECT_EQ(a.destinations[i].at, b.destinations[i].at);
+  }
+  EXPECT_EQ(a.destinations[4].priority, 0);  // 4 % 8 - 4
+  EXPECT_EQ(a.destinations[8].priority, -4);
+  // A problem deep in an otherwise plain array is named as the document's reader names it.
+  const std::string head = R"({"objects":[{"id":"o0","at":[0,0]},{"id":"o1","at":[1,1]},)";
+  const std::string tail = R"(],"destinations":[]})";
+  const std::pair<const char*, const char*> cases[] = {
+      {R"({"id":"o2","at":[2,2],"at":[3,3]})", "s.json: objects[2].at: duplicate key \"at\""},
+      {R"({"id":"o2","at":[2,2,2]})", "s.json: objects[2].at: expected a point [x, y]"},
+      {R"({"id":"o2","at":[2]})", "s.json: objects[2].at: expected a point [x, y]"},
+      {R"({"id":2,"at":[2,2]})", "s.json: objects[2].id: expected a string, got a number"},
+      {R"({"at":[2,2]})", "s.json: objects[2].id: missing required field \"id\""},
+      {R"({"id":"o2","at":[2,null]})", "s.json: objects[2].at[1]: expected a number, got null"},
+      {R"({"id":"o2","at":[2,"2"]})", "s.json: objects[2].at[1]: expected a number, got a string"},
+      {R"({"id":"o2","at":[2,[2]]})", "s.json: objects[2].at[1]: expected a number, got an array"},
+      {R"({"id":"o2","at":[2e15,0]})", "s.json: objects[2].at[0]: magnitude above 1e15"},
+      {R"({"id":"o2","at":[2,2],"type":true})",
+       "s.json: objects[2].type: expected a string, got a boolean"},
+      {R"({"id":"o2","at":[2,2],"colour":"red"})",
+       "s.json: objects[2].colour: unknown field \"colour\""},
+      {R"({"id":"o1","at":[2,2]})", "s.json: objects[2].id: duplicate id \"o1\""},
+      {R"([2,2])", "s.json: objects[2]: expected an object, got an array"},
+      {R"({"id":"o2","at":[2,2],"extra":[]})", "s.json: objects[2].extra: expected an object"},
+  };
+  for (const auto& [element, message] : cases) EXPECT_EQ(error_of(head + element + tail), message);
+  // A plain element beside one that is not: both read.
+  const Scene mixed = io::parse_scene(head + R"({"id":"o2","at":[2,2],"extra":{"k":1}})" + tail);
+  ASSERT_EQ(mixed.objects.size(), 3u);
+  EXPECT_EQ(mixed.objects[1].at, (Point{1, 1}));
+}
+
+// Plans and scenes are written as they are produced; the text must be exactly the layout a
+// document of the same values prints (the layout every plan has had, so digests stay put).
+TEST(Json, WrittenTextIsTheDocumentsOwnLayout) {
+  const auto layout = [](const std::string& text) {
+    return nlohmann::json::parse(text).dump(1) + "\n";
+  };
+  Plan empty;
+  EXPECT_EQ(io::write_plan(empty), layout(io::write_plan(empty)));
+  Plan p;
+  p.status = PlanStatus::Infeasible;
+  p.message = "tab\there, quote \" backslash \\ newline\n \x01 caf\xc3\xa9 \x7f";
+  p.unreachable = {"d\xc3\xa9", "d2"};
+  p.reasons = {{"dz", Reason::Crowded}, {"d\xc3\xa9", Reason::Cycle}, {"d2", Reason::Forbidden}};
+  p.stuck = {"o9"};
+  p.cost = {-0.0, 1e-300, 1e300};
+  p.stats.assignment_ms = 0.1 + 0.2;
+  p.stats.pushes = 12345;
+  const double numbers[] = {0.0,     -0.0,  1.0,           -1.5,   1e15,
+                            1e16,    1e-5,  123456789.123, 5e-324, 1.7976931348623157e308,
+                            1.0 / 3, 100.0, 1e21,          0.1};
+  for (size_t i = 0; i < std::size(numbers); ++i)
+    p.steps.push_back(
+        Step{"o" + std::to_string(i),
+             i % 2 ? std::optional<std::string>("d\"" + std::to_string(i)) : std::nullopt,
+             i % 3 == 0 ? StepKind::Direct : StepKind::Buffer,
+             {{numbers[i], -numbers[i]}, {numbers[(i + 1) % std::size(numbers)], 2}}});
+  const std::string plan_text = io::write_plan(p);
+  EXPECT_EQ(plan_text, layout(plan_text));
+  EXPECT_NE(plan_text.find("\"dz\": \"crowded\""), std::string::npos);
+  // Scenes: every optional field, an `extra` of every JSON kind, options of every type.
+  std::mt19937_64 rng(5);
+  Scene s = io::parse_scene(plain_scene_text(rng, 40));
+  s.units = "nm \xe2\x80\x94 traced";
+  s.interference = 2.5;
+  s.placement_tolerance = 0.25;
+  s.robot_start = Point{-1, 2};
+  s.tip.tip_radius = 3;
+  s.workspace = Workspace{{-1e6, -1e6}, {1e6, 1e6}};
+  s.obstacles.push_back(Obstacle{"w\n", 0.5, {{0, 0}, {4, 0}, {4, 4}}});
+  s.extra_json =
+      R"({"z":[],"a":{},"n":null,"b":[true,false,{"x":-0.0,"u":18446744073709551615,"i":-7}],"s":"\u00e9\t"})";
+  s.options.seed = 9;
+  const std::string scene_text = io::write_scene(s);
+  EXPECT_EQ(scene_text, layout(scene_text));
+  EXPECT_NE(scene_text.find("18446744073709551615"), std::string::npos);
+  const Scene bare = io::parse_scene(R"({"objects":[],"destinations":[]})");
+  EXPECT_EQ(io::write_scene(bare), layout(io::write_scene(bare)));
 }
