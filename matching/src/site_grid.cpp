@@ -59,12 +59,12 @@ long SiteGrid::clamp_y(double t) const {
   return t >= static_cast<double>(ny_ - 1) ? ny_ - 1 : static_cast<long>(t);
 }
 
-double SiteGrid::distance_to_cell(Site q, long cx, long cy) const {
+double SiteGrid::distance_to_cells(Site q, long cx0, long cx1, long cy0, long cy1) const {
   // The outer cells reach to infinity on their open sides (sites are clamped into them).
-  const double lx = cx == 0 ? -HUGE_VAL : x0_ + static_cast<double>(cx) * cell_;
-  const double hx = cx == nx_ - 1 ? HUGE_VAL : x0_ + static_cast<double>(cx + 1) * cell_;
-  const double ly = cy == 0 ? -HUGE_VAL : y0_ + static_cast<double>(cy) * cell_;
-  const double hy = cy == ny_ - 1 ? HUGE_VAL : y0_ + static_cast<double>(cy + 1) * cell_;
+  const double lx = cx0 == 0 ? -HUGE_VAL : x0_ + static_cast<double>(cx0) * cell_;
+  const double hx = cx1 == nx_ - 1 ? HUGE_VAL : x0_ + static_cast<double>(cx1 + 1) * cell_;
+  const double ly = cy0 == 0 ? -HUGE_VAL : y0_ + static_cast<double>(cy0) * cell_;
+  const double hy = cy1 == ny_ - 1 ? HUGE_VAL : y0_ + static_cast<double>(cy1 + 1) * cell_;
   const double dx = q.x < lx ? lx - q.x : (q.x > hx ? q.x - hx : 0);
   const double dy = q.y < ly ? ly - q.y : (q.y > hy ? q.y - hy : 0);
   return std::sqrt(dx * dx + dy * dy);

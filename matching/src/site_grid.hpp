@@ -4,6 +4,7 @@
 
 #include <nanoplan/matching/bipartite.hpp>
 
+#include <algorithm>
 #include <cstddef>
 #include <vector>
 
@@ -33,22 +34,50 @@ class SiteGrid {
   /// (a conservative superset: cells of the bounding square that are not farther than radius).
   template <class F>
   void for_each_cell_near(Site q, double radius, F&& f) const {
+    for_each_cell_near(
+        q, radius, 1, [](std::size_t, double) { return true; }, f);
+  }
+
+  /// Number of blocks of `side` x `side` cells (the last row and column of blocks may be short).
+  std::size_t blocks(long side) const {
+    return static_cast<std::size_t>(((nx_ + side - 1) / side) * ((ny_ + side - 1) / side));
+  }
+  /// The block of `side` x `side` cells a cell is in.
+  std::size_t block_of_cell(std::size_t cell, long side) const {
+    const long cx = static_cast<long>(cell) % nx_, cy = static_cast<long>(cell) / nx_;
+    return static_cast<std::size_t>((cy / side) * ((nx_ + side - 1) / side) + cx / side);
+  }
+
+  /// As for_each_cell_near, block by block: a block for which keep(block, distance from q to the
+  /// block) is false is skipped whole. A search whose radius is set by an outlier visits a few
+  /// blocks where it would visit hundreds of cells.
+  template <class Keep, class F>
+  void for_each_cell_near(Site q, double radius, long side, Keep&& keep, F&& f) const {
     if (!(radius > 0)) return;
     const long x0 = clamp_x((q.x - radius - x0_) / cell_),
                x1 = clamp_x((q.x + radius - x0_) / cell_);
     const long y0 = clamp_y((q.y - radius - y0_) / cell_),
                y1 = clamp_y((q.y + radius - y0_) / cell_);
-    for (long cy = y0; cy <= y1; ++cy)
-      for (long cx = x0; cx <= x1; ++cx) {
-        const double d = distance_to_cell(q, cx, cy);
-        if (d < radius) f(static_cast<std::size_t>(cy * nx_ + cx), d);
+    const long bnx = (nx_ + side - 1) / side;
+    for (long by = y0 / side; by <= y1 / side; ++by)
+      for (long bx = x0 / side; bx <= x1 / side; ++bx) {
+        const long bx1 = std::min(nx_ - 1, bx * side + side - 1),
+                   by1 = std::min(ny_ - 1, by * side + side - 1);
+        const double d = distance_to_cells(q, bx * side, bx1, by * side, by1);
+        if (!(d < radius) || !keep(static_cast<std::size_t>(by * bnx + bx), d)) continue;
+        for (long cy = std::max(y0, by * side); cy <= std::min(y1, by1); ++cy)
+          for (long cx = std::max(x0, bx * side); cx <= std::min(x1, bx1); ++cx) {
+            const double dc = distance_to_cells(q, cx, cx, cy, cy);
+            if (dc < radius) f(static_cast<std::size_t>(cy * nx_ + cx), dc);
+          }
       }
   }
 
  private:
   long clamp_x(double t) const;
   long clamp_y(double t) const;
-  double distance_to_cell(Site q, long cx, long cy) const;
+  // From q to the cells [cx0, cx1] x [cy0, cy1] (0 inside).
+  double distance_to_cells(Site q, long cx0, long cx1, long cy0, long cy1) const;
 
   double x0_ = 0, y0_ = 0, cell_ = 1;
   long nx_ = 1, ny_ = 1;

@@ -95,29 +95,50 @@ double SparseGraph::reach(double cost) const {
   return d * scale_and_slack_.first * (1 + 1e-9) + scale_and_slack_.second;
 }
 
-bool SparseGraph::violations_of_row(int r, const Assignment& a,
-                                    const std::vector<double>& cell_max_v, double max_v,
+void SparseGraph::max_potentials(const Assignment& a, MaxPotentials& out) const {
+  out.cell.assign(objects_grid_.cells(), -HUGE_VAL);
+  out.block.assign(objects_grid_.blocks(kBlock), -HUGE_VAL);
+  out.all = -HUGE_VAL;
+  for (std::size_t c = 0; c < a.col_potential.size(); ++c) {
+    double& m = out.cell[objects_grid_.cell_of_site(static_cast<int>(c))];
+    m = std::max(m, a.col_potential[c]);
+    out.all = std::max(out.all, a.col_potential[c]);
+  }
+  for (std::size_t cell = 0; cell < out.cell.size(); ++cell) {
+    double& m = out.block[objects_grid_.block_of_cell(cell, kBlock)];
+    m = std::max(m, out.cell[cell]);
+  }
+}
+
+bool SparseGraph::violations_of_row(int r, const Assignment& a, const MaxPotentials& max_v,
                                     const std::function<bool(int, int)>& untested,
                                     const std::function<bool(int, int)>& admit,
                                     std::vector<std::pair<double, int>>& out) const {
   out.clear();
   const double u = a.row_potential[static_cast<std::size_t>(r)];
   const Site q = layout_.destinations[static_cast<std::size_t>(r)];
-  objects_grid_.for_each_cell_near(q, reach(u + max_v), [&](std::size_t cell, double d) {
-    if (!(d < reach(u + cell_max_v[cell]))) return;
-    for (const int* it = objects_grid_.begin(cell); it != objects_grid_.end(cell); ++it) {
-      const int c = *it;
-      const double v = a.col_potential[static_cast<std::size_t>(c)];
-      const Site& p = layout_.objects[static_cast<std::size_t>(c)];
-      const double dx = p.x - q.x, dy = p.y - q.y, radius = reach(u + v);
-      if (dx * dx + dy * dy >= radius * radius) continue;  // its bound is at least u + v
-      const double lb = bound_(c, r);
-      const double reduced = lb - u - v;
-      if (!(reduced < -tolerance(u, v, lb)) || !untested(c, r)) continue;
-      if (solver_.cost(static_cast<std::size_t>(r), static_cast<std::size_t>(c)) == lb) continue;
-      out.push_back({reduced, c});
-    }
-  });
+  // A column can violate only within reach(u + v): the largest v of all sets the radius, the
+  // largest of a block or a cell prunes it (most columns' potentials lie far below the largest).
+  const auto near_enough = [&](std::size_t block, double d) {
+    return d < reach(u + max_v.block[block]);
+  };
+  objects_grid_.for_each_cell_near(
+      q, reach(u + max_v.all), kBlock, near_enough, [&](std::size_t cell, double d) {
+        if (!(d < reach(u + max_v.cell[cell]))) return;
+        for (const int* it = objects_grid_.begin(cell); it != objects_grid_.end(cell); ++it) {
+          const int c = *it;
+          const double v = a.col_potential[static_cast<std::size_t>(c)];
+          const Site& p = layout_.objects[static_cast<std::size_t>(c)];
+          const double dx = p.x - q.x, dy = p.y - q.y, radius = reach(u + v);
+          if (dx * dx + dy * dy >= radius * radius) continue;  // its bound is at least u + v
+          const double lb = bound_(c, r);
+          const double reduced = lb - u - v;
+          if (!(reduced < -tolerance(u, v, lb)) || !untested(c, r)) continue;
+          if (solver_.cost(static_cast<std::size_t>(r), static_cast<std::size_t>(c)) == lb)
+            continue;
+          out.push_back({reduced, c});
+        }
+      });
   if (!admit) {
     if (out.size() <= kAddPerRow) return false;
     std::partial_sort(out.begin(), out.begin() + kAddPerRow, out.end());
@@ -142,7 +163,7 @@ Assignment SparseGraph::solve(const std::function<bool(int, int)>& untested) {
 Assignment SparseGraph::solve(const std::function<bool(int, int)>& untested,
                               const std::function<bool(int, int)>& admit) {
   std::vector<std::pair<double, int>> violated;
-  std::vector<double> cell_max_v(objects_grid_.cells());
+  MaxPotentials max_v;
   std::vector<std::size_t> truncated;  // rows that had more violations than they took
   while (true) {
     Assignment a = solver_.solve();
@@ -154,18 +175,11 @@ Assignment SparseGraph::solve(const std::function<bool(int, int)>& untested,
     rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
     truncated.clear();
     solver_.mark_row_potentials();
-    std::fill(cell_max_v.begin(), cell_max_v.end(), -HUGE_VAL);
-    double max_v = -HUGE_VAL;
-    for (std::size_t c = 0; c < a.col_potential.size(); ++c) {
-      double& m = cell_max_v[objects_grid_.cell_of_site(static_cast<int>(c))];
-      m = std::max(m, a.col_potential[c]);
-      max_v = std::max(max_v, a.col_potential[c]);
-    }
+    max_potentials(a, max_v);
     std::size_t added = 0;
     for (std::size_t r : rows) {
       const int row = static_cast<int>(r);
-      if (violations_of_row(row, a, cell_max_v, max_v, untested, admit, violated))
-        truncated.push_back(r);
+      if (violations_of_row(row, a, max_v, untested, admit, violated)) truncated.push_back(r);
       for (const auto& [reduced, c] : violated)
         solver_.set_cost(r, static_cast<std::size_t>(c), bound_(c, row));
       added += violated.size();

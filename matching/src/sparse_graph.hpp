@@ -46,8 +46,16 @@ class SparseGraph {
  private:
   // Untested pairs of row `r` whose bound undercuts the duals, most violated first (at most
   // kAddPerRow of them, each `admit`ted when given); true when there were more.
-  bool violations_of_row(int r, const Assignment& a, const std::vector<double>& cell_max_v,
-                         double max_v, const std::function<bool(int, int)>& untested,
+  // The largest column potential per cell of the objects' grid, per block of kBlock x kBlock
+  // cells, and over all.
+  struct MaxPotentials {
+    std::vector<double> cell, block;
+    double all = 0;
+  };
+  static constexpr long kBlock = 4;
+  void max_potentials(const Assignment& a, MaxPotentials& out) const;
+  bool violations_of_row(int r, const Assignment& a, const MaxPotentials& max_v,
+                         const std::function<bool(int, int)>& untested,
                          const std::function<bool(int, int)>& admit,
                          std::vector<std::pair<double, int>>& out) const;
 

@@ -361,3 +361,67 @@ TEST(SiteGrid, NearestSitesAreTheBruteForceOnesOnEveryShape) {
   }
   EXPECT_EQ(queries, 70u * 30u);
 }
+
+// The certificate's range query: block by block, with blocks and cells pruned by the largest
+// weight they hold, it must find every site within radius(weight) of the probe, as brute force
+// over all sites does, and never skip a cell that the plain walk would have visited unpruned.
+TEST(SiteGrid, PrunedBlockWalkFindsEverySiteTheBruteForceFinds) {
+  std::mt19937_64 rng(45);
+  std::size_t found = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const Shape shapes[] = {Shape::Uniform, Shape::Clustered, Shape::Duplicates, Shape::Collinear,
+                            Shape::FarOffset};
+    const Shape shape = shapes[trial % 5];
+    const std::vector<Site> sites = sites_of(shape, 1 + rng() % 600, rng);
+    const std::vector<Site> probes = sites_of(shape, 20, rng);
+    const SiteGrid grid(sites);
+    // Weights mostly small, a few large: the largest sets the walk's radius, as a column
+    // potential does in the certificate.
+    std::vector<double> weight(sites.size());
+    for (double& w : weight) w = rng() % 50 == 0 ? 1.0 : 0.01 * static_cast<double>(rng() % 100);
+    const long side = 1 + static_cast<long>(rng() % 5);
+    std::vector<double> cell_max(grid.cells(), -1), block_max(grid.blocks(side), -1);
+    double largest = 0;
+    for (std::size_t i = 0; i < sites.size(); ++i) {
+      double& c = cell_max[grid.cell_of_site(static_cast<int>(i))];
+      c = std::max(c, weight[i]);
+      largest = std::max(largest, weight[i]);
+    }
+    for (std::size_t cell = 0; cell < cell_max.size(); ++cell) {
+      double& b = block_max[grid.block_of_cell(cell, side)];
+      b = std::max(b, cell_max[cell]);
+    }
+    double extent = 0;
+    for (const Site& s : sites) extent = std::max({extent, std::fabs(s.x), std::fabs(s.y)});
+    for (const Site& q : probes) {
+      const double scale = (extent + 1) * 0.2 * static_cast<double>(rng() % 4);
+      const auto radius = [&](double w) { return w * scale; };
+      std::vector<int> expected, got;
+      for (std::size_t i = 0; i < sites.size(); ++i)
+        if (std::hypot(sites[i].x - q.x, sites[i].y - q.y) < radius(weight[i]))
+          expected.push_back(static_cast<int>(i));
+      std::vector<std::size_t> plain_cells, all_cells;
+      grid.for_each_cell_near(q, radius(largest),
+                              [&](std::size_t cell, double) { plain_cells.push_back(cell); });
+      grid.for_each_cell_near(
+          q, radius(largest), side, [](std::size_t, double) { return true; },
+          [&](std::size_t cell, double) { all_cells.push_back(cell); });
+      std::sort(plain_cells.begin(), plain_cells.end());
+      std::sort(all_cells.begin(), all_cells.end());
+      ASSERT_EQ(all_cells, plain_cells) << "trial " << trial << ", side " << side;
+      grid.for_each_cell_near(
+          q, radius(largest), side,
+          [&](std::size_t block, double d) { return d < radius(block_max[block]); },
+          [&](std::size_t cell, double d) {
+            if (!(d < radius(cell_max[cell]))) return;
+            for (const int* it = grid.begin(cell); it != grid.end(cell); ++it)
+              if (std::hypot(sites[*it].x - q.x, sites[*it].y - q.y) < radius(weight[*it]))
+                got.push_back(*it);
+          });
+      std::sort(got.begin(), got.end());
+      ASSERT_EQ(got, expected) << "trial " << trial << ", side " << side;
+      found += got.size();
+    }
+  }
+  EXPECT_GT(found, 1000u);
+}
