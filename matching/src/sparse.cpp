@@ -1,6 +1,6 @@
 // The sparse twin of hungarian.cpp: the same potentials, slack rows and dummy columns (see the
-// comment on IncrementalAssignment::State there for the invariants), with Dijkstra over a binary
-// heap of the columns a search has reached instead of a scan of all of them.
+// comment on IncrementalAssignment::State there for the invariants), with Dijkstra over an indexed
+// binary heap of the columns a search has reached instead of a scan of all of them.
 #include "free_rows.hpp"
 
 #include <nanoplan/matching/sparse.hpp>
@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <queue>
 #include <stdexcept>
 
 namespace nanoplan::matching {
@@ -37,17 +36,44 @@ struct SparseAssignment::State {
   std::vector<int> col_of, finals, scanned;
   unsigned stamp = 0;
 
-  struct Entry {
-    double d;
-    bool taken;  // ties go to free columns first, then to the lower index
-    int col;
-    bool operator>(const Entry& o) const {
-      if (d != o.d) return d > o.d;
-      if (taken != o.taken) return taken;
-      return col > o.col;
+  // The search's frontier: reached, not yet final columns in an indexed binary heap (one entry
+  // per column, its key lowered in place), least (dist, taken, index) on top: ties go to free
+  // columns first, then to the lower index.
+  std::vector<int> heap, heap_pos;  // heap_pos[j]: j's place in heap, -1 when not in it
+  bool before(int a, int b) const {
+    const Column &x = col[static_cast<std::size_t>(a)], &y = col[static_cast<std::size_t>(b)];
+    if (x.dist != y.dist) return x.dist < y.dist;
+    const bool xt = x.row_of >= 0, yt = y.row_of >= 0;
+    if (xt != yt) return yt;
+    return a < b;
+  }
+  void sift_up(std::size_t k) {
+    const int j = heap[k];
+    while (k > 0) {
+      const std::size_t parent = (k - 1) / 2;
+      if (!before(j, heap[parent])) break;
+      heap[k] = heap[parent];
+      heap_pos[static_cast<std::size_t>(heap[k])] = static_cast<int>(k);
+      k = parent;
     }
-  };
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap;
+    heap[k] = j;
+    heap_pos[static_cast<std::size_t>(j)] = static_cast<int>(k);
+  }
+  void sift_down(std::size_t k) {
+    const int j = heap[k];
+    const std::size_t size = heap.size();
+    while (true) {
+      std::size_t child = 2 * k + 1;
+      if (child >= size) break;
+      if (child + 1 < size && before(heap[child + 1], heap[child])) ++child;
+      if (!before(heap[child], j)) break;
+      heap[k] = heap[child];
+      heap_pos[static_cast<std::size_t>(heap[k])] = static_cast<int>(k);
+      k = child;
+    }
+    heap[k] = j;
+    heap_pos[static_cast<std::size_t>(j)] = static_cast<int>(k);
+  }
 
   std::size_t total() const { return col.size(); }
   double col_v(std::size_t j) const { return col[j].v; }
@@ -135,10 +161,17 @@ struct SparseAssignment::State {
   }
 
   void relax(int j, double d, int from) {
-    if (col[j].finalized == stamp) return;
-    if (col[j].reached == stamp && !(d < col[j].dist)) return;
-    col[j].reached = stamp, col[j].dist = d, col[j].pred = from;
-    heap.push(Entry{d, col[j].row_of >= 0, j});
+    Column& c = col[static_cast<std::size_t>(j)];
+    if (c.finalized == stamp) return;
+    if (c.reached == stamp) {
+      if (!(d < c.dist)) return;
+      c.dist = d, c.pred = from;
+      sift_up(static_cast<std::size_t>(heap_pos[static_cast<std::size_t>(j)]));
+      return;
+    }
+    c.reached = stamp, c.dist = d, c.pred = from;
+    heap.push_back(j);
+    sift_up(heap.size() - 1);
   }
 
   void scan_row(std::size_t i, double min_val) {
@@ -150,15 +183,15 @@ struct SparseAssignment::State {
 
   // The next final column of the search, or -1 when the heap is empty.
   int pop_final() {
-    while (!heap.empty()) {
-      const Entry top = heap.top();
-      heap.pop();
-      if (col[top.col].finalized == stamp || top.d != col[top.col].dist) continue;  // stale
-      col[top.col].finalized = stamp;
-      finals.push_back(top.col);
-      return top.col;
-    }
-    return -1;
+    if (heap.empty()) return -1;
+    const int top = heap.front();
+    heap_pos[static_cast<std::size_t>(top)] = -1;
+    heap.front() = heap.back();
+    heap.pop_back();
+    if (!heap.empty()) sift_down(0);
+    col[static_cast<std::size_t>(top)].finalized = stamp;
+    finals.push_back(top);
+    return top;
   }
 
   // One Dijkstra from row `start` over reduced costs, its potential update and augmentation.
@@ -168,7 +201,9 @@ struct SparseAssignment::State {
       for (Column& c : col) c.reached = c.finalized = 0;
       stamp = 1;
     }
-    heap = {};
+    for (int j : heap) heap_pos[static_cast<std::size_t>(j)] = -1;  // a search that gave up
+    heap.clear();
+    if (heap_pos.size() != total()) heap_pos.assign(total(), -1);
     finals.clear(), scanned.clear();
     double min_val = 0, slack_at = 0;
     int slack_entry = -1, sink = -1;
