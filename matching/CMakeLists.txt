@@ -4,3 +4,5 @@ nanoplan_library(matching SOURCES
   src/site_grid.cpp
   src/sparse_graph.cpp
   src/bipartite.cpp)
+# The certificate checks its rows on two threads.
+target_link_libraries(nanoplan_matching PRIVATE Threads::Threads)

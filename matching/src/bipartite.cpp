@@ -206,6 +206,33 @@ void BipartiteGraph::forbid(int object, int destination) {
   set_cost(object, destination, kForbidden);
 }
 
+void BipartiteGraph::record_tests(int destination,
+                                  const std::vector<std::pair<int, bool>>& tested) {
+  // As slot_for(o, d).state = Open (at its bound) or forbid(o, d) pair by pair, with the new
+  // slots merged into the row at once: the certificate forbids up to thousands a row in cups,
+  // and each insertion would shift half the row.
+  auto& row = tested_[static_cast<std::size_t>(destination)];
+  std::vector<Slot> fresh;
+  for (const auto& [object, open] : tested) {
+    if (const Slot* existing = slot(object, destination)) {
+      if (open)
+        const_cast<Slot*>(existing)->state = EdgeState::Open;
+      else
+        forbid(object, destination);
+      continue;
+    }
+    fresh.push_back(Slot{object, open ? EdgeState::Open : EdgeState::Forbidden, false,
+                         open ? cost(object, destination) : kForbidden, -1});
+    if (!open) set_cost(object, destination, kForbidden);  // the solver may hold it
+  }
+  const auto by_object = [](const Slot& a, const Slot& b) { return a.object < b.object; };
+  std::sort(fresh.begin(), fresh.end(), by_object);
+  const std::size_t old_size = row.size();
+  row.insert(row.end(), fresh.begin(), fresh.end());
+  std::inplace_merge(row.begin(), row.begin() + static_cast<std::ptrdiff_t>(old_size), row.end(),
+                     by_object);
+}
+
 void BipartiteGraph::ban(int object, int destination) {
   forbid(object, destination);
   slot_for(object, destination).banned = true;
@@ -238,15 +265,11 @@ Assignment BipartiteGraph::solve() {
 Assignment BipartiteGraph::solve(const std::function<bool(int, int)>& is_open) {
   if (!sparse_ || !is_open) return solve();
   solved_ = true;
+  const auto record = [this](int d, const std::vector<std::pair<int, bool>>& tested) {
+    record_tests(d, tested);
+  };
   return sparse_->solve([this](int o, int d) { return state(o, d) == EdgeState::Untested; },
-                        [&](int o, int d) {
-                          if (!is_open(o, d)) {
-                            forbid(o, d);
-                            return false;
-                          }
-                          slot_for(o, d).state = EdgeState::Open;  // at its bound, as added
-                          return true;
-                        });
+                        is_open, record);
 }
 
 std::vector<Match> BipartiteGraph::assign(AssignmentStatus* status) {

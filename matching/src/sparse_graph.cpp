@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <stdexcept>
 
 namespace nanoplan::matching {
@@ -110,11 +111,12 @@ void SparseGraph::max_potentials(const Assignment& a, MaxPotentials& out) const 
   }
 }
 
-bool SparseGraph::violations_of_row(int r, const Assignment& a, const MaxPotentials& max_v,
+void SparseGraph::violations_of_row(int r, const Assignment& a, const MaxPotentials& max_v,
                                     const std::function<bool(int, int)>& untested,
-                                    const std::function<bool(int, int)>& admit,
-                                    std::vector<std::pair<double, int>>& out) const {
-  out.clear();
+                                    const std::function<bool(int, int)>& probe,
+                                    RowCheck& check) const {
+  std::vector<std::pair<double, int>>& out = check.violated;
+  out.clear(), check.probed.clear();
   const double u = a.row_potential[static_cast<std::size_t>(r)];
   const Site q = layout_.destinations[static_cast<std::size_t>(r)];
   // A column can violate only within reach(u + v): the largest v of all sets the radius, the
@@ -139,30 +141,57 @@ bool SparseGraph::violations_of_row(int r, const Assignment& a, const MaxPotenti
           out.push_back({reduced, c});
         }
       });
-  if (!admit) {
-    if (out.size() <= kAddPerRow) return false;
+  if (!probe) {
+    check.more = out.size() > kAddPerRow;
+    if (!check.more) return;
     std::partial_sort(out.begin(), out.begin() + kAddPerRow, out.end());
     out.resize(kAddPerRow);
-    return true;
+    return;
   }
   // Most violated first; a refused pair does not count against the row's share, so that a row
   // whose near pairs are mostly blocked does not come back round after round for a few more.
   std::sort(out.begin(), out.end());
   std::size_t kept = 0, next = 0;
-  for (; next < out.size() && kept < kAddPerRow; ++next)
-    if (admit(out[next].second, r)) out[kept++] = out[next];
-  const bool more = next < out.size();
+  for (; next < out.size() && kept < kAddPerRow; ++next) {
+    const bool open = probe(out[next].second, r);
+    check.probed.push_back({out[next].second, open});
+    if (open) out[kept++] = out[next];
+  }
+  check.more = next < out.size();
   out.resize(kept);
-  return more;
+}
+
+void SparseGraph::check_rows(const std::vector<std::size_t>& rows, const Assignment& a,
+                             const MaxPotentials& max_v,
+                             const std::function<bool(int, int)>& untested,
+                             const std::function<bool(int, int)>& probe,
+                             std::vector<RowCheck>& out) const {
+  out.resize(rows.size());
+  // Rows are independent while nothing changes: each reads its own pairs' states and tests its
+  // own pairs, so a second thread gives the same checks (in cups most of the time is here).
+  // Blocks of rows in turn: balanced when the destinations' order follows their place, and
+  // each thread writes its own stretch of whatever is kept per row.
+  constexpr std::size_t kRowsForThreads = 256, kRowsInTurn = 16;
+  const std::size_t threads = layout_.threads > 1 && rows.size() >= kRowsForThreads ? 2 : 1;
+  auto check = [&](std::size_t thread) {
+    for (std::size_t b = thread * kRowsInTurn; b < rows.size(); b += threads * kRowsInTurn)
+      for (std::size_t i = b; i < std::min(rows.size(), b + kRowsInTurn); ++i)
+        violations_of_row(static_cast<int>(rows[i]), a, max_v, untested, probe, out[i]);
+  };
+  if (threads == 1) return check(0);
+  auto second = std::async(std::launch::async, check, 1);
+  check(0);
+  second.get();
 }
 
 Assignment SparseGraph::solve(const std::function<bool(int, int)>& untested) {
-  return solve(untested, {});
+  return solve(untested, {}, {});
 }
 
 Assignment SparseGraph::solve(const std::function<bool(int, int)>& untested,
-                              const std::function<bool(int, int)>& admit) {
-  std::vector<std::pair<double, int>> violated;
+                              const std::function<bool(int, int)>& probe,
+                              const RecordTests& record) {
+  std::vector<RowCheck> checks;
   MaxPotentials max_v;
   std::vector<std::size_t> truncated;  // rows that had more violations than they took
   while (true) {
@@ -177,12 +206,24 @@ Assignment SparseGraph::solve(const std::function<bool(int, int)>& untested,
     solver_.mark_row_potentials();
     max_potentials(a, max_v);
     std::size_t added = 0;
-    for (std::size_t r : rows) {
-      const int row = static_cast<int>(r);
-      if (violations_of_row(row, a, max_v, untested, admit, violated)) truncated.push_back(r);
-      for (const auto& [reduced, c] : violated)
-        solver_.set_cost(r, static_cast<std::size_t>(c), bound_(c, row));
-      added += violated.size();
+    // A chunk of rows at a time, so that the lists of a few thousand violations a row (cups)
+    // are not all held at once.
+    constexpr std::size_t kChunk = 256;
+    std::vector<std::size_t> chunk;
+    for (std::size_t first = 0; first < rows.size(); first += kChunk) {
+      chunk.assign(
+          rows.begin() + static_cast<std::ptrdiff_t>(first),
+          rows.begin() + static_cast<std::ptrdiff_t>(std::min(rows.size(), first + kChunk)));
+      check_rows(chunk, a, max_v, untested, probe, checks);
+      for (std::size_t i = 0; i < chunk.size(); ++i) {
+        const std::size_t r = chunk[i];
+        const int row = static_cast<int>(r);
+        if (!checks[i].probed.empty()) record(row, checks[i].probed);
+        if (checks[i].more) truncated.push_back(r);
+        for (const auto& [reduced, c] : checks[i].violated)
+          solver_.set_cost(r, static_cast<std::size_t>(c), bound_(c, row));
+        added += checks[i].violated.size();
+      }
     }
     added_ += added;
     if (added == 0 && truncated.empty()) return a;  // (refused pairs leave the solver as it was)

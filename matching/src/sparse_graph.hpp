@@ -31,9 +31,14 @@ class SparseGraph {
   /// The optimum over every pair: solves, adds the untested pairs (`untested(object,
   /// destination)`) whose bound violates the duals, and repeats until the duals hold everywhere.
   Assignment solve(const std::function<bool(int, int)>& untested);
-  /// solve(), where a pair to add is first offered to `admit`, and left out when it says false.
+  /// Receives one destination's tested pairs: (object, open), in the order tested.
+  using RecordTests = std::function<void(int, const std::vector<std::pair<int, bool>>&)>;
+  /// solve(), where a pair to add is first tested by `probe` and the answers handed to `record`;
+  /// a pair that is not open is left out. `untested` and `probe` may run on Layout::threads
+  /// threads at once, for different destinations, while nothing changes; `record` runs on the
+  /// calling thread, destination by destination.
   Assignment solve(const std::function<bool(int, int)>& untested,
-                   const std::function<bool(int, int)>& admit);
+                   const std::function<bool(int, int)>& probe, const RecordTests& record);
 
   /// Adds the `count` objects nearest to `destination` whose pair is `untested` to its
   /// candidates.
@@ -44,8 +49,14 @@ class SparseGraph {
   CertificateStats stats() const;
 
  private:
+  // What the certificate finds in one row: the pairs to add and the tests that chose them.
+  struct RowCheck {
+    std::vector<std::pair<double, int>> violated;  // (reduced cost, object), to add
+    std::vector<std::pair<int, bool>> probed;      // (object, open), in the order tested
+    bool more = false;                             // violations left for a later round
+  };
   // Untested pairs of row `r` whose bound undercuts the duals, most violated first (at most
-  // kAddPerRow of them, each `admit`ted when given); true when there were more.
+  // kAddPerRow of them, each found open by `probe` when given); `more` when there were more.
   // The largest column potential per cell of the objects' grid, per block of kBlock x kBlock
   // cells, and over all.
   struct MaxPotentials {
@@ -54,10 +65,13 @@ class SparseGraph {
   };
   static constexpr long kBlock = 4;
   void max_potentials(const Assignment& a, MaxPotentials& out) const;
-  bool violations_of_row(int r, const Assignment& a, const MaxPotentials& max_v,
+  void violations_of_row(int r, const Assignment& a, const MaxPotentials& max_v,
                          const std::function<bool(int, int)>& untested,
-                         const std::function<bool(int, int)>& admit,
-                         std::vector<std::pair<double, int>>& out) const;
+                         const std::function<bool(int, int)>& probe, RowCheck& out) const;
+  // violations_of_row for each of `rows`, on Layout::threads threads when there are many.
+  void check_rows(const std::vector<std::size_t>& rows, const Assignment& a,
+                  const MaxPotentials& max_v, const std::function<bool(int, int)>& untested,
+                  const std::function<bool(int, int)>& probe, std::vector<RowCheck>& out) const;
 
   // A distance (in normalised units) beyond which every pair's bound is at least `cost`.
   double reach(double cost) const;

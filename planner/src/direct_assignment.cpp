@@ -5,6 +5,7 @@
 #include "assignment.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <map>
 
 namespace nanoplan::pipeline {
@@ -205,7 +206,16 @@ void assign_with_lazy_edges(Context& ctx, TypeProblem& tp, bool geodesic) {
   // The certificate's pairs are tested as it brings them in: a blocked one found only after the
   // certified solve would cost another round of solves and certificates, each reaching a little
   // further out (10,000 + 10,000 + 1,000 obstacles: 285 solves without this).
-  const auto is_open = [&](int c, int r) { return straight_push_is_safe(ctx, tp, c, r); };
+  // It runs on two threads at once, for different destinations: each has its own hint, and the
+  // C-space's queries are const; the queries are counted apart and added after each solve.
+  if (tp.hints.empty()) tp.hints.resize(tp.dests.size());
+  std::atomic<std::size_t> certificate_queries{0};
+  const auto is_open = [&](int c, int r) {
+    ++certificate_queries;
+    const Scene& s = ctx.scene();
+    return ctx.cspace().segment_is_safe(s.objects[tp.objs[c]].at, s.destinations[tp.dests[r]].at,
+                                        tp.hints[static_cast<size_t>(r)]);
+  };
   while (true) {
     auto t = Clock::now();
     const matching::Assignment a = !certify   ? tp.graph.solve_over_candidates()
@@ -213,6 +223,7 @@ void assign_with_lazy_edges(Context& ctx, TypeProblem& tp, bool geodesic) {
                                               : tp.graph.solve(is_open);
     ++n.assignment_solves;
     n.assign_ms += ms_since(t);
+    n.safe_queries += certificate_queries.exchange(0);
     if (ctx.progress().wanted())
       ctx.progress().tick(std::to_string(n.assignment_solves) + " solves, " +
                           std::to_string(n.safe_queries) + " safe-segment queries");

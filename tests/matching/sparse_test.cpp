@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <functional>
 #include <random>
 
 using namespace nanoplan::matching;
@@ -280,45 +282,56 @@ TEST(SparseGraph, FallsBackToDenseWithoutAFiniteExtent) {
   expect_same_optimum(g.dense, g.sparse);
 }
 
+// A fixed pseudo-random rule that blocks two pairs in five.
+bool blocked_pair(std::uint64_t salt, int o, int d) {
+  std::uint64_t h = salt ^ (static_cast<std::uint64_t>(o) * 0x9E3779B97F4A7C15ull) ^
+                    (static_cast<std::uint64_t>(d) * 0xC2B2AE3D27D4EB4Full);
+  h ^= h >> 29, h *= 0xBF58476D1CE4E5B9ull, h ^= h >> 32;
+  return h % 5 < 2;
+}
+
+// The planner's loop: solve with the certificate testing the pairs it brings in, test the used
+// edges, forbid the blocked ones, until a solve changes nothing.
+Assignment solve_testing_used_edges(BipartiteGraph& g,
+                                    const std::function<bool(int, int)>& is_open) {
+  Assignment b;
+  for (bool changed = true; changed;) {
+    b = g.solve(is_open);
+    changed = false;
+    for (std::size_t r = 0; r < b.col_of_row.size(); ++r) {
+      const int c = b.col_of_row[r], d = static_cast<int>(r);
+      if (c < 0 || g.state(c, d) != EdgeState::Untested) continue;
+      if (is_open(c, d)) {
+        g.confirm(c, d);
+      } else {
+        g.forbid(c, d);
+        changed = true;
+      }
+    }
+  }
+  return b;
+}
+
 // The planner's loop with the certificate's pairs tested as it brings them in: a pair is blocked
 // by a fixed pseudo-random rule; the dense oracle knows every blocked pair from the start.
 TEST(SparseGraph, CertificateThatTestsItsPairsReachesTheOptimumOverTheOpenPairs) {
   std::mt19937_64 rng(33);
-  std::size_t refused = 0, admitted = 0;
+  std::atomic<std::size_t> refused{0}, admitted{0};
   for (int trial = 0; trial < 60; ++trial) {
     const Layout layout = random_layout(trial, 150, BoundGrowth::Linear, rng);
     const std::size_t no = layout.objects.size(), nd = layout.destinations.size();
     const std::uint64_t salt = rng();
-    auto blocked = [salt](int o, int d) {
-      std::uint64_t h = salt ^ (static_cast<std::uint64_t>(o) * 0x9E3779B97F4A7C15ull) ^
-                        (static_cast<std::uint64_t>(d) * 0xC2B2AE3D27D4EB4Full);
-      h ^= h >> 29, h *= 0xBF58476D1CE4E5B9ull, h ^= h >> 32;
-      return h % 5 < 2;  // two pairs in five
-    };
+    auto blocked = [salt](int o, int d) { return blocked_pair(salt, o, d); };
     GraphPair g = graphs(layout, false);
     for (int d = 0; d < static_cast<int>(nd); ++d)
       for (int o = 0; o < static_cast<int>(no); ++o)
         if (blocked(o, d)) g.dense.forbid(o, d);
-    auto is_open = [&](int o, int d) {
+    auto is_open = [&](int o, int d) {  // the certificate may call it from two threads
       ++(blocked(o, d) ? refused : admitted);
       return !blocked(o, d);
     };
     SCOPED_TRACE("trial " + std::to_string(trial));
-    Assignment b;
-    for (bool changed = true; changed;) {  // test the used edges; forbid the blocked ones
-      b = g.sparse.solve(is_open);
-      changed = false;
-      for (std::size_t r = 0; r < b.col_of_row.size(); ++r) {
-        const int c = b.col_of_row[r], d = static_cast<int>(r);
-        if (c < 0 || g.sparse.state(c, d) != EdgeState::Untested) continue;
-        if (is_open(c, d)) {
-          g.sparse.confirm(c, d);
-        } else {
-          g.sparse.forbid(c, d);
-          changed = true;
-        }
-      }
-    }
+    const Assignment b = solve_testing_used_edges(g.sparse, is_open);
     const Assignment a = g.dense.solve();
     ASSERT_EQ(a.matched, b.matched);
     ASSERT_NEAR(a.cost, b.cost, 1e-9 * std::fabs(a.cost) + 1e-300);
@@ -327,6 +340,39 @@ TEST(SparseGraph, CertificateThatTestsItsPairsReachesTheOptimumOverTheOpenPairs)
   }
   EXPECT_GT(refused, 1000u);  // the certificate met blocked pairs and left them out
   EXPECT_GT(admitted, 100u);
+}
+
+// The certificate checks its rows on two threads: the same tests, the same answers in the same
+// order, so the same assignment, duals and pair states as on one thread.
+TEST(SparseGraph, CertificateOnTwoThreadsGivesTheOneThreadAnswer) {
+  std::mt19937_64 rng(34);
+  for (int trial = 0; trial < 4; ++trial) {
+    Layout layout = random_layout(trial, 10, BoundGrowth::Linear, rng);
+    layout.objects = sites_of(Shape::Uniform, 700 + rng() % 300, rng);
+    layout.destinations = sites_of(Shape::Uniform, 600 + rng() % 300, rng);
+    const std::uint64_t salt = rng();
+    std::atomic<std::size_t> calls{0};
+    auto is_open = [&](int o, int d) {
+      ++calls;
+      return !blocked_pair(salt, o, d);
+    };
+    Layout one_thread = layout;
+    one_thread.threads = 1;
+    GraphPair two = graphs(layout, false), one = graphs(one_thread, false);
+    ASSERT_TRUE(two.sparse.sparse() && one.sparse.sparse());
+    const Assignment a = solve_testing_used_edges(two.sparse, is_open);
+    const std::size_t two_calls = calls.exchange(0);
+    const Assignment b = solve_testing_used_edges(one.sparse, is_open);
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    EXPECT_EQ(two_calls, calls.load());
+    EXPECT_GT(two_calls, 1000u);
+    ASSERT_EQ(a.col_of_row, b.col_of_row);
+    ASSERT_EQ(a.row_potential, b.row_potential);
+    ASSERT_EQ(a.col_potential, b.col_potential);
+    for (int d = 0; d < static_cast<int>(layout.destinations.size()); ++d)
+      for (int o = 0; o < static_cast<int>(layout.objects.size()); ++o)
+        ASSERT_EQ(two.sparse.state(o, d), one.sparse.state(o, d)) << o << ", " << d;
+  }
 }
 
 // --- The grid's nearest sites against brute force (the sparse graph's candidates) ---

@@ -35,6 +35,7 @@ struct Layout {
   int candidates = 32;  ///< nearest destinations per object and objects per destination to start
   // (32 measured on 5,000 x 5,000 uniform points: 16 -> 0.54 s, 24 -> 0.41 s, 32 and 48 ->
   // 0.35 s; fewer candidates cost more rounds of certification and warm re-solves)
+  int threads = 2;  ///< threads that check the certificate's rows (1: the calling one only)
 };
 
 /// How the sparse graph's certificate was reached (zero for a dense graph).
@@ -148,7 +149,8 @@ class BipartiteGraph {
   /// solve(), where a sparse graph first passes every untested pair its certificate would add to
   /// `is_open` and admits it tested: open at its bound when true, forbidden when false (so that
   /// the certified optimum uses no pair still to test that the certificate brought in).
-  /// A dense graph ignores `is_open`.
+  /// `is_open` may run on Layout::threads threads at once, for different destinations, and must
+  /// not change the graph. A dense graph ignores `is_open`.
   Assignment solve(const std::function<bool(int object, int destination)>& is_open);
   /// A sparse graph's optimum over its candidate edges only, without the certificate: cheaper,
   /// for rounds whose edges are tested before the answer counts. solve() for a dense graph.
@@ -168,6 +170,9 @@ class BipartiteGraph {
   };
   const Slot* slot(int object, int destination) const;
   Slot& slot_for(int object, int destination);
+  // The certificate's tests of one destination's pairs: open ones at their bound, the rest
+  // forbidden; each object at most once.
+  void record_tests(int destination, const std::vector<std::pair<int, bool>>& tested);
   void set_cost(int object, int destination, double value);
   void check(int object, int destination) const;
 
