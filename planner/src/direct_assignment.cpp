@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <future>
 #include <map>
 
 namespace nanoplan::pipeline {
@@ -37,12 +38,60 @@ bool test_edge(Context& ctx, TypeProblem& tp, int c, int r, bool keep_blocked) {
   return false;
 }
 
+// Tests the straight pushes pairs[r] of every destination row r, then confirms the safe ones and
+// forbids the blocked ones (unless `keep_blocked`) row by row, as test_edge would one by one; the
+// answers, per row and in order. The graph ends as one by one: a row's tests and changes touch
+// only its own pairs. Many tests run on two threads, by turns of 16 rows: each row's hint is
+// written by one thread only, and the C-space's queries are const.
+std::vector<std::vector<char>> test_rows(Context& ctx, TypeProblem& tp,
+                                         const std::vector<std::vector<int>>& pairs,
+                                         bool keep_blocked) {
+  if (tp.hints.empty()) tp.hints.resize(tp.dests.size());
+  std::vector<std::vector<char>> open(pairs.size());
+  std::size_t total = 0;
+  for (const auto& row : pairs) total += row.size();
+  constexpr std::size_t kTestsForThreads = 2048, kRowsInTurn = 16;
+  const std::size_t threads = total >= kTestsForThreads ? 2 : 1;
+  const Scene& s = ctx.scene();
+  auto test = [&](std::size_t thread) {
+    for (std::size_t b = thread * kRowsInTurn; b < pairs.size(); b += threads * kRowsInTurn)
+      for (std::size_t r = b; r < std::min(pairs.size(), b + kRowsInTurn); ++r)
+        for (int c : pairs[r])
+          open[r].push_back(ctx.cspace().segment_is_safe(
+              s.objects[tp.objs[c]].at, s.destinations[tp.dests[r]].at, tp.hints[r]));
+  };
+  if (threads == 1) {
+    test(0);
+  } else {
+    auto second = std::async(std::launch::async, test, 1);
+    test(0);
+    second.get();
+  }
+  ctx.counters().safe_queries += static_cast<long>(total);
+  for (std::size_t r = 0; r < pairs.size(); ++r)
+    for (std::size_t k = 0; k < pairs[r].size(); ++k) {
+      if (open[r][k])
+        tp.graph.confirm(pairs[r][k], static_cast<int>(r));
+      else if (!keep_blocked)
+        tp.graph.forbid(pairs[r][k], static_cast<int>(r));
+    }
+  return open;
+}
+
+// Each destination's `k` cheapest untested pairs (by reduced cost under `duals` when given).
+std::vector<std::vector<int>> cheapest_untested_rows(const TypeProblem& tp, std::size_t k,
+                                                     const matching::Assignment* duals) {
+  std::vector<std::vector<int>> pairs(tp.dests.size());
+  for (std::size_t r = 0; r < pairs.size(); ++r)
+    pairs[r] = tp.graph.cheapest_untested(static_cast<int>(r), k, duals);
+  return pairs;
+}
+
 // Before the first (cold) solve, each destination's nearest few objects: most of the edges an
 // optimal assignment uses are among them, and a blocked edge known now costs nothing, where found
 // later it costs a warm re-solve.
 void pretest_nearest(Context& ctx, TypeProblem& tp, bool geodesic) {
-  for (int r = 0; r < static_cast<int>(tp.dests.size()); ++r)
-    for (int c : tp.graph.cheapest_untested(r, kPretested)) test_edge(ctx, tp, c, r, geodesic);
+  test_rows(ctx, tp, cheapest_untested_rows(tp, kPretested, nullptr), geodesic);
 }
 
 // The solver tries a blocked row's cheapest reduced costs next, so test a few of those now rather
@@ -50,6 +99,28 @@ void pretest_nearest(Context& ctx, TypeProblem& tp, bool geodesic) {
 void look_ahead(Context& ctx, TypeProblem& tp, int r, const matching::Assignment& a) {
   tp.graph.extend_candidates(r, kLookahead);  // a sparse graph: look beyond its candidates
   for (int c : tp.graph.cheapest_untested(r, kLookahead, &a)) test_edge(ctx, tp, c, r, false);
+}
+
+// The edges `a` uses that are still untested, and for each row whose edge is blocked its
+// look-ahead, as look_ahead() row by row; true when an edge was blocked.
+bool test_used_edges(Context& ctx, TypeProblem& tp, const matching::Assignment& a) {
+  std::vector<std::vector<int>> used(tp.dests.size());
+  for (std::size_t r = 0; r < used.size(); ++r) {
+    const int c = a.col_of_row[r];
+    if (c >= 0 && tp.graph.state(c, static_cast<int>(r)) == matching::EdgeState::Untested)
+      used[r].push_back(c);
+  }
+  const std::vector<std::vector<char>> open = test_rows(ctx, tp, used, false);
+  std::vector<std::vector<int>> ahead(used.size());
+  bool blocked = false;
+  for (std::size_t r = 0; r < used.size(); ++r) {
+    if (used[r].empty() || open[r][0]) continue;
+    blocked = true;
+    tp.graph.extend_candidates(static_cast<int>(r), kLookahead);
+    ahead[r] = tp.graph.cheapest_untested(static_cast<int>(r), kLookahead, &a);
+  }
+  test_rows(ctx, tp, ahead, false);
+  return blocked;
 }
 
 // The dense solver keeps a cost per pair and scans them all in every search; from about a
@@ -89,8 +160,7 @@ matching::Layout layout_of(const Context& ctx, const std::vector<int>& objs,
 // keeps the paper's one-edge-at-a-time testing (and its plans), and geodesic mode, where a
 // blocked edge is searched around rather than forbidden, does without.
 void test_near_tight(Context& ctx, TypeProblem& tp, const matching::Assignment& a) {
-  for (int r = 0; r < static_cast<int>(tp.dests.size()); ++r)
-    for (int c : tp.graph.cheapest_untested(r, kNearTight, &a)) test_edge(ctx, tp, c, r, false);
+  test_rows(ctx, tp, cheapest_untested_rows(tp, kNearTight, &a), false);
 }
 
 // The kept pushes of one type as a problem of their own: a graph whose only edges are theirs,
@@ -229,12 +299,12 @@ void assign_with_lazy_edges(Context& ctx, TypeProblem& tp, bool geodesic) {
                           std::to_string(n.safe_queries) + " safe-segment queries");
     t = Clock::now();
     bool changed = false;
-    for (int r = 0; r < nd; ++r) {
+    for (int r = 0; geodesic && r < nd; ++r) {  // a blocked edge may be searched around
       const int c = a.col_of_row[r];
       if (c < 0 || tp.graph.state(c, r) != matching::EdgeState::Untested) continue;
-      if (test_edge(ctx, tp, c, r, geodesic && !tp.searched[r])) continue;
+      if (test_edge(ctx, tp, c, r, !tp.searched[r])) continue;
       changed = true;
-      if (geodesic && !tp.searched[r]) {
+      if (!tp.searched[r]) {
         n.direct_ms += ms_since(t);
         find_paths(ctx, tp, r);
         t = Clock::now();
@@ -242,6 +312,7 @@ void assign_with_lazy_edges(Context& ctx, TypeProblem& tp, bool geodesic) {
         look_ahead(ctx, tp, r, a);
       }
     }
+    if (!geodesic) changed = test_used_edges(ctx, tp, a);
     if (changed && tp.graph.sparse() && !geodesic) test_near_tight(ctx, tp, a);
     n.direct_ms += ms_since(t);
     if (changed) {
