@@ -48,8 +48,8 @@ PushGraph PrecedenceBuilder::build(const std::vector<Push>& pushes) const {
   std::vector<char> conflict(pushes.size(), 0);
   Progress& progress = ctx_.progress();
   for (size_t i = 0; i < pushes.size(); ++i) {
-    index.near(bounding_box(pushes[i].path), max_i_,
-               [&](int r) { relate(pushes, static_cast<int>(i), rs[r], g, conflict); });
+    index.near_path(pushes[i].path, max_i_,
+                    [&](int r) { relate(pushes, static_cast<int>(i), rs[r], g, conflict); });
     if (progress.wanted() && i % 256 == 255)
       progress.tick("precedence of " + std::to_string(i + 1) + " of " +
                     std::to_string(pushes.size()) + " pushes");

@@ -173,3 +173,55 @@ TEST(Stages, LocalRerouteAgreesWithTheRerouteAroundEveryRestingObject) {
   EXPECT_GT(found, 20) << decided << " decided, " << none << " without a path";
   EXPECT_GT(none, 3) << decided << " decided, " << found << " with a path";
 }
+
+// The index's corridor query against its box query and brute force: the ids it gives are the
+// box's in the box's order, less only points that cannot lie within the margin of the path, and
+// every point within the margin of the path is among them (degenerate paths included).
+#include "resting_index.hpp"
+
+TEST(PointIndex, CorridorQueryIsTheBoxQueryLessPointsFarFromThePath) {
+  std::mt19937_64 rng(61);
+  std::size_t kept = 0, dropped = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const double scale = std::ldexp(1.0, static_cast<int>(rng() % 40) - 20);
+    std::uniform_real_distribution<double> u(-100 * scale, 100 * scale);
+    PointIndex index;
+    std::vector<Point> points;
+    const std::size_t n = 1 + rng() % 2000;
+    for (std::size_t i = 0; i < n; ++i) {
+      // Some on a line, some repeated: the grid's degenerate extents.
+      Point p{u(rng), trial % 4 == 1 ? 3 * scale : u(rng)};
+      if (i > 0 && rng() % 10 == 0) p = points[rng() % points.size()];
+      points.push_back(p);
+      index.add(p, static_cast<int>(i));
+    }
+    index.finish();
+    for (int q = 0; q < 20; ++q) {
+      Polyline path;
+      const std::size_t vertices = 1 + rng() % 4;
+      for (std::size_t k = 0; k < vertices; ++k)
+        path.push_back(rng() % 5 == 0 && !path.empty() ? path.back() : Point{u(rng), u(rng)});
+      if (q % 5 == 0) path = {points[rng() % n], points[rng() % n]};  // through the points
+      const double margin = scale * static_cast<double>(rng() % 20);
+      std::vector<int> box, corridor;
+      index.near(bounding_box(path), margin, [&](int id) { box.push_back(id); });
+      index.near_path(path, margin, [&](int id) { corridor.push_back(id); });
+      ASSERT_TRUE(std::includes(
+          box.begin(), box.end(), corridor.begin(), corridor.end(), [&](int a, int b) {
+            return points[a].x < points[b].x || (points[a].x == points[b].x && a < b);
+          }));
+      std::set<int> in_corridor(corridor.begin(), corridor.end());
+      ASSERT_EQ(in_corridor.size(), corridor.size());  // each id once
+      for (int id : box) {
+        const bool near = geometry::disturbs(points[id], path, margin) ||
+                          distance_to_polyline(points[id], path) <= margin;
+        if (near) {
+          ASSERT_TRUE(in_corridor.count(id)) << "trial " << trial << ", point " << id;
+        }
+      }
+      kept += corridor.size(), dropped += box.size() - corridor.size();
+    }
+  }
+  EXPECT_GT(kept, 1000u);
+  EXPECT_GT(dropped, 10000u);  // the corridor does leave out most of the long paths' boxes
+}
