@@ -50,7 +50,6 @@ double predecessor_assignment(const TravelProblem& p, const Site& from, bool fre
     matching::Layout layout;
     for (int r = 0; r <= n; ++r) layout.objects.push_back(row_site(r));
     layout.destinations = p.starts;
-    layout.threads = 1;  // the bound runs beside the order improver already
     g.emplace(n + 1, n, bound, matching::AssignmentMode::Maximum, std::move(layout));
   } else {
     g.emplace(n + 1, n, bound, matching::AssignmentMode::Maximum);
