@@ -29,12 +29,12 @@ static void BM_PlanEndToEnd(benchmark::State& state) {
   state.SetLabel(g.layout + " " + std::to_string(g.objects));
 }
 
-// Largest size per layout that a full bench/run affords on 2 cores (the corridor's single gap
-// makes every push a detour and its cycle resolution the bottleneck).
+// The sizes the scale issue's exponents are fitted over: uniform and cups to 10,000 objects,
+// lattice and the corridor (whose single gap makes every push a detour) to 5,000.
 static void Sizes(benchmark::internal::Benchmark* b) {
-  const int largest[] = {5000, 2000, 1000, 500};
+  const int largest[] = {10000, 5000, 10000, 5000};
   for (int layout = 0; layout < 4; ++layout)
-    for (int n : {50, 100, 200, 500, 1000, 2000, 5000})
+    for (int n : {50, 100, 200, 500, 1000, 2000, 5000, 10000})
       if (n <= largest[layout]) b->Args({layout, n});
 }
 BENCHMARK(BM_PlanEndToEnd)->Apply(Sizes)->Unit(benchmark::kMillisecond)->Iterations(1);
