@@ -491,20 +491,24 @@ void write_placed(JsonWriter& w, const std::vector<Item>& items) {
     w.begin_object();
     w.key("at");
     w.point(it.at.x, it.at.y);
-    w.key("id");
-    w.value(it.id);
+    w.field("id", it.id);
     if constexpr (std::is_same_v<Item, Destination>) {
       if (it.priority != 0) {
-        w.key("priority");
-        w.value(static_cast<long long>(it.priority));
+        w.field("priority", static_cast<long long>(it.priority));
       }
     }
     if (it.type != "default") {
-      w.key("type");
-      w.value(it.type);
+      w.field("type", it.type);
     }
     w.end_object();
   }
+  w.end_array();
+}
+
+// A polygon or a path: an array of [x, y].
+void write_points(JsonWriter& w, const std::vector<Point>& points) {
+  w.begin_array();
+  for (const Point& q : points) w.point(q.x, q.y);
   w.end_array();
 }
 
@@ -512,14 +516,10 @@ void write_obstacles(JsonWriter& w, const std::vector<Obstacle>& obstacles) {
   w.begin_array();
   for (const Obstacle& o : obstacles) {
     w.begin_object();
-    w.key("clearance");
-    w.value(o.clearance);
-    w.key("id");
-    w.value(o.id);
+    w.field("clearance", o.clearance);
+    w.field("id", o.id);
     w.key("polygon");
-    w.begin_array();
-    for (const Point& q : o.polygon) w.point(q.x, q.y);
-    w.end_array();
+    write_points(w, o.polygon);
     w.end_object();
   }
   w.end_array();
@@ -573,48 +573,38 @@ std::string write_scene(const Scene& s) {
   w.key("destinations");
   write_placed(w, s.destinations);
   if (!s.extra_json.empty()) {
-    w.key("extra");
-    w.value(json::parse(s.extra_json));
+    w.field("extra", json::parse(s.extra_json));
   }
-  w.key("format");
-  w.value("nanoplan-scene/1");
+  w.field("format", "nanoplan-scene/1");
   if (s.interference) {
-    w.key("interference");
-    w.value(*s.interference);
+    w.field("interference", *s.interference);
   }
-  w.key("object_radius");
-  w.value(s.object_radius);
+  w.field("object_radius", s.object_radius);
   w.key("objects");
   write_placed(w, s.objects);
   w.key("obstacles");
   write_obstacles(w, s.obstacles);
   if (const json options = options_json(s); !options.empty()) {
-    w.key("options");
-    w.value(options);
+    w.field("options", options);
   }
   if (s.placement_tolerance > 0) {
-    w.key("placement_tolerance");
-    w.value(s.placement_tolerance);
+    w.field("placement_tolerance", s.placement_tolerance);
   }
   if (const json robot = robot_json(s); !robot.empty()) {
-    w.key("robot");
-    w.value(robot);
+    w.field("robot", robot);
   }
   if (!s.types.empty()) {
     w.key("types");
     w.begin_array();
     for (const auto& ty : s.types) {
       w.begin_object();
-      w.key("name");
-      w.value(ty.name);
-      w.key("radius");
-      w.value(ty.radius);
+      w.field("name", ty.name);
+      w.field("radius", ty.radius);
       w.end_object();
     }
     w.end_array();
   }
-  w.key("units");
-  w.value(s.units);
+  w.field("units", s.units);
   if (s.workspace) {
     w.key("workspace");
     w.begin_object();
@@ -639,14 +629,10 @@ void write_steps(JsonWriter& w, const std::vector<Step>& steps) {
       w.value(*st.destination);
     else
       w.null();
-    w.key("kind");
-    w.value(to_string(st.kind));
-    w.key("object");
-    w.value(st.object);
+    w.field("kind", to_string(st.kind));
+    w.field("object", st.object);
     w.key("path");
-    w.begin_array();
-    for (const Point& q : st.path) w.point(q.x, q.y);
-    w.end_array();
+    write_points(w, st.path);
     w.end_object();
   }
   w.end_array();
@@ -684,30 +670,23 @@ std::string write_plan(const Plan& p) {
   w.begin_object();
   w.key("cost");
   w.begin_object();
-  w.key("push");
-  w.value(p.cost.push);
-  w.key("total");
-  w.value(p.cost.total);
-  w.key("travel");
-  w.value(p.cost.travel);
+  w.field("push", p.cost.push);
+  w.field("total", p.cost.total);
+  w.field("travel", p.cost.travel);
   w.end_object();
-  w.key("format");
-  w.value("nanoplan-plan/1");
-  w.key("message");
-  w.value(p.message);
+  w.field("format", "nanoplan-plan/1");
+  w.field("message", p.message);
   w.key("reasons");
   std::map<std::string_view, Reason> reasons;  // by id; a repeated one keeps its last reason
   for (const auto& [d, why] : p.reasons) reasons[d] = why;
   w.begin_object();
   for (const auto& [d, why] : reasons) {
-    w.key(d);
-    w.value(to_string(why));
+    w.field(d, to_string(why));
   }
   w.end_object();
   w.key("stats");
   write_stats(w, p.stats);
-  w.key("status");
-  w.value(to_string(p.status));
+  w.field("status", to_string(p.status));
   w.key("steps");
   write_steps(w, p.steps);
   w.key("stuck");

@@ -42,6 +42,12 @@ class JsonWriter {
   void null();
   /// Any document, written in the same layout at the current depth.
   void value(const nlohmann::json& doc);
+  /// key(name), then the value.
+  template <class T>
+  void field(std::string_view name, const T& v) {
+    key(name);
+    value(v);
+  }
   /// A point as [x, y].
   void point(double x, double y);
   /// The text written, with the final newline; the writer is left empty.

@@ -379,15 +379,16 @@ TEST(SparseGraph, CertificateOnTwoThreadsGivesTheOneThreadAnswer) {
 
 #include "site_grid.hpp"
 
+// The shapes the grid is tested on. Not Tiny or Huge: their squared distances underflow or
+// overflow, which is why the sparse graph gives the grid normalised sites.
+const Shape kGridShapes[] = {Shape::Uniform, Shape::Clustered, Shape::Duplicates, Shape::Collinear,
+                             Shape::FarOffset};
+
 TEST(SiteGrid, NearestSitesAreTheBruteForceOnesOnEveryShape) {
   std::mt19937_64 rng(44);
   std::size_t queries = 0;
   for (int trial = 0; trial < 70; ++trial) {
-    // Not Tiny or Huge: their squared distances underflow or overflow, which is why the sparse
-    // graph gives the grid normalised sites.
-    const Shape shapes[] = {Shape::Uniform, Shape::Clustered, Shape::Duplicates, Shape::Collinear,
-                            Shape::FarOffset};
-    const Shape shape = shapes[trial % 5];
+    const Shape shape = kGridShapes[trial % 5];
     const std::vector<Site> sites = sites_of(shape, 1 + rng() % 400, rng);
     const std::vector<Site> probes = sites_of(shape, 30, rng);
     const SiteGrid grid(sites);
@@ -415,9 +416,7 @@ TEST(SiteGrid, PrunedBlockWalkFindsEverySiteTheBruteForceFinds) {
   std::mt19937_64 rng(45);
   std::size_t found = 0;
   for (int trial = 0; trial < 60; ++trial) {
-    const Shape shapes[] = {Shape::Uniform, Shape::Clustered, Shape::Duplicates, Shape::Collinear,
-                            Shape::FarOffset};
-    const Shape shape = shapes[trial % 5];
+    const Shape shape = kGridShapes[trial % 5];
     const std::vector<Site> sites = sites_of(shape, 1 + rng() % 600, rng);
     const std::vector<Site> probes = sites_of(shape, 20, rng);
     const SiteGrid grid(sites);
