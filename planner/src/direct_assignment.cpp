@@ -8,6 +8,7 @@
 #include <atomic>
 #include <future>
 #include <map>
+#include <thread>
 
 namespace nanoplan::pipeline {
 namespace {
@@ -277,11 +278,17 @@ void assign_with_lazy_edges(Context& ctx, TypeProblem& tp, bool geodesic) {
   // certified solve would cost another round of solves and certificates, each reaching a little
   // further out (10,000 + 10,000 + 1,000 obstacles: 285 solves without this).
   // It runs on two threads at once, for different destinations: each has its own hint, and the
-  // C-space's queries are const; the queries are counted apart and added after each solve.
+  // C-space's queries are const; the queries are counted apart and added after each solve, and
+  // only the calling thread reports them (a certificate check can take seconds in cups).
   if (tp.hints.empty()) tp.hints.resize(tp.dests.size());
   std::atomic<std::size_t> certificate_queries{0};
+  const std::thread::id caller = std::this_thread::get_id();
   const auto is_open = [&](int c, int r) {
-    ++certificate_queries;
+    const std::size_t queries = ++certificate_queries;
+    if (queries % 65536 == 0 && std::this_thread::get_id() == caller && ctx.progress().wanted())
+      ctx.progress().tick("certificate, " +
+                          std::to_string(static_cast<std::size_t>(n.safe_queries) + queries) +
+                          " safe-segment queries");
     const Scene& s = ctx.scene();
     return ctx.cspace().segment_is_safe(s.objects[tp.objs[c]].at, s.destinations[tp.dests[r]].at,
                                         tp.hints[static_cast<size_t>(r)]);
