@@ -56,11 +56,14 @@ class PointIndex {
                                    }
                                  });
     std::sort(hits.begin(), hits.end());  // places in items_: the order near() scans them in
-    for (std::size_t at : hits) {
+    std::vector<std::size_t> found;
+    found.swap(hits);  // f may query an index itself
+    for (std::size_t at : found) {
       const Point& q = items_[at].p;
       if (q.x >= b.min.x - m && q.x <= b.max.x + m && q.y >= b.min.y - m && q.y <= b.max.y + m)
         f(items_[at].id);
     }
+    found.swap(hits);  // its storage for the next query
   }
 
  private:

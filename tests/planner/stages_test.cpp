@@ -205,7 +205,11 @@ TEST(PointIndex, CorridorQueryIsTheBoxQueryLessPointsFarFromThePath) {
       const double margin = scale * static_cast<double>(rng() % 20);
       std::vector<int> box, corridor;
       index.near(bounding_box(path), margin, [&](int id) { box.push_back(id); });
-      index.near_path(path, margin, [&](int id) { corridor.push_back(id); });
+      index.near_path(path, margin, [&](int id) {
+        corridor.push_back(id);
+        if (corridor.size() == 1)  // a query within, of other points: every one
+          index.near_path({Point{-200 * scale, 0}, Point{200 * scale, 0}}, 400 * scale, [](int) {});
+      });
       ASSERT_TRUE(std::includes(
           box.begin(), box.end(), corridor.begin(), corridor.end(), [&](int a, int b) {
             return points[a].x < points[b].x || (points[a].x == points[b].x && a < b);
