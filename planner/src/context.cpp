@@ -70,11 +70,6 @@ bool Context::safe(const Point& a, const Point& b) {
   return cspace_.segment_is_safe(a, b);
 }
 
-bool Context::safe(const Point& a, const Point& b, geometry::BlockingHint& hint) {
-  ++counters_.safe_queries;
-  return cspace_.segment_is_safe(a, b, hint);
-}
-
 double Context::cost_of(const Polyline& path) const {
   return cost_of_length(path_length(path), path.size() > 2 ? path.size() - 2 : 0);
 }

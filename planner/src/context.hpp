@@ -100,8 +100,6 @@ class Context {
   Progress& progress() const { return progress_; }
   /// The exact safe-segment query, counted.
   bool safe(const Point& a, const Point& b);
-  /// The same query, trying first the edges that blocked the hint's earlier segments.
-  bool safe(const Point& a, const Point& b, geometry::BlockingHint& hint);
   /// The pluggable push cost. Its value on the straight segment is a lower bound of its value
   /// on every safe path between the same points, which keeps the lazy edge tests exact.
   double cost_of(const Polyline& path) const;

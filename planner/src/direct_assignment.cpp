@@ -20,12 +20,20 @@ constexpr size_t kLookahead = 128;  // cheapest alternatives tested when a used 
 constexpr size_t kNearTight = 32;  // sparse graphs: per destination, after a round with changes
 
 // The straight push of object column `c` to destination row `r` is safe (many pushes to one
-// destination are blocked by the same few edges, which its hint keeps).
+// destination are blocked by the same few edges, which its hint keeps). Not counted, and safe to
+// run on two threads at once for different rows: the C-space's queries are const and each row's
+// hint is its own. \pre tp.hints sized.
+bool straight_push_open(const Context& ctx, TypeProblem& tp, int c, int r) {
+  const Scene& s = ctx.scene();
+  return ctx.cspace().segment_is_safe(s.objects[tp.objs[c]].at, s.destinations[tp.dests[r]].at,
+                                      tp.hints[static_cast<size_t>(r)]);
+}
+
+// straight_push_open, counted.
 bool straight_push_is_safe(Context& ctx, TypeProblem& tp, int c, int r) {
   if (tp.hints.empty()) tp.hints.resize(tp.dests.size());
-  const Scene& s = ctx.scene();
-  return ctx.safe(s.objects[tp.objs[c]].at, s.destinations[tp.dests[r]].at,
-                  tp.hints[static_cast<size_t>(r)]);
+  ++ctx.counters().safe_queries;
+  return straight_push_open(ctx, tp, c, r);
 }
 
 // Tests the straight push of object column `c` to destination row `r`; blocked edges are
@@ -53,13 +61,11 @@ std::vector<std::vector<char>> test_rows(Context& ctx, TypeProblem& tp,
   for (const auto& row : pairs) total += row.size();
   constexpr std::size_t kTestsForThreads = 2048, kRowsInTurn = 16;
   const std::size_t threads = total >= kTestsForThreads ? 2 : 1;
-  const Scene& s = ctx.scene();
   auto test = [&](std::size_t thread) {
     for (std::size_t b = thread * kRowsInTurn; b < pairs.size(); b += threads * kRowsInTurn)
       for (std::size_t r = b; r < std::min(pairs.size(), b + kRowsInTurn); ++r)
         for (int c : pairs[r])
-          open[r].push_back(ctx.cspace().segment_is_safe(
-              s.objects[tp.objs[c]].at, s.destinations[tp.dests[r]].at, tp.hints[r]));
+          open[r].push_back(straight_push_open(ctx, tp, c, static_cast<int>(r)));
   };
   if (threads == 1) {
     test(0);
@@ -289,9 +295,7 @@ void assign_with_lazy_edges(Context& ctx, TypeProblem& tp, bool geodesic) {
       ctx.progress().tick("certificate, " +
                           std::to_string(static_cast<std::size_t>(n.safe_queries) + queries) +
                           " safe-segment queries");
-    const Scene& s = ctx.scene();
-    return ctx.cspace().segment_is_safe(s.objects[tp.objs[c]].at, s.destinations[tp.dests[r]].at,
-                                        tp.hints[static_cast<size_t>(r)]);
+    return straight_push_open(ctx, tp, c, r);
   };
   while (true) {
     auto t = Clock::now();
