@@ -5,4 +5,4 @@ nanoplan_library(geometry SOURCES
   src/paths.cpp
   src/mesh_build.cpp
   src/mesh_search.cpp)
-target_link_libraries(nanoplan_geometry PUBLIC nanoplan_model PRIVATE CGAL::CGAL)
+target_link_libraries(nanoplan_geometry PUBLIC nanoplan_model PRIVATE CGAL::CGAL Threads::Threads)

@@ -16,6 +16,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <future>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -524,6 +526,38 @@ double max_coordinate(const std::vector<ObstacleShape>& obstacles, double start)
 Arcs arcs_of(const CSpace::Impl& cs) {
   return Arcs{cs.max_arc, cs.band, std::ldexp(cs.magnitude, -40)};
 }
+
+// Appends the regions of `obstacles` (numbered from `first`) to `cs.regions`, in obstacle order.
+// Obstacles are independent and each builds its own CGAL objects (CGAL keeps distinct objects
+// apart across threads), so a second thread takes every other one; the regions and a failure
+// are kept per obstacle, so the result, or the first obstacle's exception, is the one-thread one.
+void add_obstacle_regions(CSpace::Impl& cs, const std::vector<ObstacleShape>& obstacles,
+                          int first) {
+  const size_t n = obstacles.size();
+  std::vector<std::vector<Region>> regions(n);
+  std::vector<std::exception_ptr> failed(n);
+  const Arcs arcs = arcs_of(cs);
+  auto build = [&](size_t from, size_t step) {
+    for (size_t i = from; i < n; i += step) try {
+        regions[i] =
+            obstacle_regions(obstacles[i], arcs, cs.magnitude, first + static_cast<int>(i));
+      } catch (...) {
+        failed[i] = std::current_exception();
+      }
+  };
+  constexpr size_t kObstaclesForThreads = 8;  // below, a thread costs more than it saves
+  if (n < kObstaclesForThreads) {
+    build(0, 1);
+  } else {
+    auto second = std::async(std::launch::async, build, 1, 2);
+    build(0, 2);
+    second.get();
+  }
+  for (size_t i = 0; i < n; ++i) {
+    if (failed[i]) std::rethrow_exception(failed[i]);
+    for (auto& r : regions[i]) cs.regions.push_back(std::move(r));
+  }
+}
 }  // namespace
 
 CSpace::CSpace(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -540,10 +574,7 @@ CSpace::CSpace(const std::vector<ObstacleShape>& given, const CSpaceOptions& opt
   impl_->band = options.margin;
   impl_->magnitude = max_coordinate(obstacles, 0);
   impl_->obstacle_count = static_cast<int>(obstacles.size());
-  for (size_t i = 0; i < obstacles.size(); ++i)
-    for (auto& r :
-         obstacle_regions(obstacles[i], arcs_of(*impl_), impl_->magnitude, static_cast<int>(i)))
-      impl_->regions.push_back(std::move(r));
+  add_obstacle_regions(*impl_, obstacles, 0);
   impl_->build_index();
 }
 
@@ -556,10 +587,7 @@ CSpace CSpace::with_extra_obstacles(const std::vector<ObstacleShape>& given) con
   m->magnitude = max_coordinate(extra, impl_->magnitude);
   m->regions = impl_->regions;
   m->obstacle_count = impl_->obstacle_count + static_cast<int>(extra.size());
-  for (size_t i = 0; i < extra.size(); ++i)
-    for (auto& r : obstacle_regions(extra[i], arcs_of(*m), m->magnitude,
-                                    impl_->obstacle_count + static_cast<int>(i)))
-      m->regions.push_back(std::move(r));
+  add_obstacle_regions(*m, extra, impl_->obstacle_count);
   m->build_index();
   return CSpace(std::move(m));
 }

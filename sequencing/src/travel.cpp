@@ -7,17 +7,7 @@
 #include <stdexcept>
 
 namespace nanoplan::sequencing {
-namespace {
-
 using matching::Site;
-
-// sqrt, not hypot: this is the improver's inner loop, and sites stay below 1e15 in magnitude.
-double distance(const Site& a, const Site& b) {
-  const double dx = a.x - b.x, dy = a.y - b.y;
-  return std::sqrt(dx * dx + dy * dy);
-}
-
-}  // namespace
 
 void check_travel_problem(const TravelProblem& p) {
   const auto n = static_cast<std::size_t>(std::max(0, p.precedence.nodes));
@@ -43,7 +33,7 @@ double predecessor_assignment(const TravelProblem& p, const Site& from, bool fre
   const int n = static_cast<int>(p.starts.size());
   auto row_site = [&](int r) { return r == 0 ? from : p.ends[r - 1]; };
   auto bound = [&](int r, int c) {
-    return r == 0 && free_first ? 0.0 : distance(row_site(r), p.starts[c]);
+    return r == 0 && free_first ? 0.0 : site_distance(row_site(r), p.starts[c]);
   };
   std::optional<matching::BipartiteGraph> g;
   if (sparse) {
@@ -61,11 +51,6 @@ double predecessor_assignment(const TravelProblem& p, const Site& from, bool fre
 }
 
 }  // namespace
-
-double travel_between(const TravelProblem& p, int from, int to) {
-  if (from >= 0) return distance(p.ends[from], p.starts[to]);
-  return p.robot_start ? distance(*p.robot_start, p.starts[to]) : 0.0;
-}
 
 double travel_of(const TravelProblem& p, const std::vector<int>& order) {
   double sum = 0;
@@ -102,7 +87,7 @@ double travel_lower_bound(const TravelProblem& p, const TravelBoundOptions& opti
     x0 = std::min(x0, s.x), x1 = std::max(x1, s.x), y0 = std::min(y0, s.y), y1 = std::max(y1, s.y);
   const Site centre{x0 + (x1 - x0) / 2, y0 + (y1 - y0) / 2};
   double reach = 0;
-  for (const Site& s : p.starts) reach = std::max(reach, distance(centre, s));
+  for (const Site& s : p.starts) reach = std::max(reach, site_distance(centre, s));
   return std::max(0.0, predecessor_assignment(p, centre, false, true) - reach);
 }
 

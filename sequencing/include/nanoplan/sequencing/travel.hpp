@@ -5,6 +5,7 @@
 #include <nanoplan/matching/bipartite.hpp>
 #include <nanoplan/sequencing/precedence.hpp>
 
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -23,8 +24,18 @@ struct TravelProblem {
 /// every site is finite and every arc joins two of the nodes.
 void check_travel_problem(const TravelProblem& problem);
 
+/// Straight distance between two sites (sqrt, not hypot: sites stay below 1e15 in magnitude).
+inline double site_distance(const matching::Site& a, const matching::Site& b) {
+  const double dx = a.x - b.x, dy = a.y - b.y;
+  return std::sqrt(dx * dx + dy * dy);
+}
+
 /// Straight travel from the end of push `from` (-1: the robot start) to the start of push `to`.
-double travel_between(const TravelProblem& problem, int from, int to);
+/// Inline: it is the order improver's inner loop.
+inline double travel_between(const TravelProblem& problem, int from, int to) {
+  if (from >= 0) return site_distance(problem.ends[from], problem.starts[to]);
+  return problem.robot_start ? site_distance(*problem.robot_start, problem.starts[to]) : 0.0;
+}
 
 /// Total travel of `order` (from the robot start when there is one).
 double travel_of(const TravelProblem& problem, const std::vector<int>& order);
