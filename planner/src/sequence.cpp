@@ -102,12 +102,14 @@ SequenceResult sequence_pushes(Context& ctx, std::vector<Push> pushes) {
     res.initial_fvs += static_cast<int>(sequencing::feedback_vertex_set(g.pg, comp).size());
   if (ctx.options().resolve_cycles) resolve_cycles(ctx, builder, pushes, g, res);
 
-  auto travel = [&](int from, int to) {
-    const Point& a = from < 0 ? *s.robot_start : pushes[from].path.back();
-    return distance(a, pushes[to].path.front());
-  };
-  const auto ordered =
-      sequencing::order_nearest_next(g.pg, travel, ranks(s, pushes), s.robot_start.has_value());
+  sequencing::TravelProblem straight;
+  for (const Push& p : pushes) {
+    straight.starts.push_back({p.path.front().x, p.path.front().y});
+    straight.ends.push_back({p.path.back().x, p.path.back().y});
+  }
+  if (s.robot_start) straight.robot_start = matching::Site{s.robot_start->x, s.robot_start->y};
+  straight.precedence = g.pg;
+  const auto ordered = sequencing::order_nearest_next(straight, ranks(s, pushes));
   res.arcs = g.pg.arcs.size();
   res.ok = ordered.ok;
   std::vector<char> placed(pushes.size(), 0);

@@ -1,3 +1,5 @@
+#include "topological_walk.hpp"
+
 #include <nanoplan/sequencing/precedence.hpp>
 
 #include <algorithm>
@@ -7,20 +9,6 @@
 
 namespace nanoplan::sequencing {
 namespace {
-
-std::vector<std::vector<int>> successors(const PrecedenceGraph& g) {
-  std::vector<std::vector<int>> out(g.nodes);
-  for (auto [a, b] : g.arcs) {
-    if (a < 0 || b < 0 || a >= g.nodes || b >= g.nodes)
-      throw std::out_of_range("precedence arc out of range");
-    if (a != b) out[a].push_back(b);
-  }
-  for (auto& s : out) {
-    std::sort(s.begin(), s.end());
-    s.erase(std::unique(s.begin(), s.end()), s.end());
-  }
-  return out;
-}
 
 // Is the subgraph induced by `keep` (bit mask) acyclic? Peel nodes with no predecessor left.
 bool acyclic(const std::vector<std::uint32_t>& pred_mask, std::uint32_t keep, int n) {
@@ -34,59 +22,37 @@ bool acyclic(const std::vector<std::uint32_t>& pred_mask, std::uint32_t keep, in
   return true;
 }
 
+// The ready nodes as a list, scanned whole at every pick.
+struct ScannedReady {
+  const TravelCost& travel;
+  const std::vector<int>& rank;
+  bool has_start;
+  std::vector<int> nodes;
+
+  void add(int i) { nodes.push_back(i); }
+  bool empty() const { return nodes.empty(); }
+  int take_after(int last) {
+    size_t best = 0;
+    double best_cost = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < nodes.size(); ++k) {
+      const int j = nodes[k];
+      const double c = (last >= 0 || has_start) ? travel(last, j) : 0.0;
+      if (c < best_cost || (c == best_cost && rank[j] < rank[nodes[best]])) best = k, best_cost = c;
+    }
+    const int j = nodes[best];
+    nodes[best] = nodes.back();
+    nodes.pop_back();
+    return j;
+  }
+};
+
 }  // namespace
 
 OrderResult order_nearest_next(const PrecedenceGraph& g, const TravelCost& travel,
                                const std::vector<int>& rank, bool has_start) {
-  if (static_cast<int>(rank.size()) != g.nodes)
-    throw std::invalid_argument("rank size must equal node count");
-  auto succ = successors(g);
-  std::vector<int> indeg(g.nodes, 0);
-  for (const auto& s : succ)
-    for (int b : s) ++indeg[b];
-  std::vector<int> ready;
-  for (int i = 0; i < g.nodes; ++i)
-    if (indeg[i] == 0) ready.push_back(i);
-  OrderResult r;
-  int last = -1;
-  while (!ready.empty()) {
-    size_t best = 0;
-    double best_cost = std::numeric_limits<double>::infinity();
-    for (size_t k = 0; k < ready.size(); ++k) {
-      int j = ready[k];
-      double c = (last >= 0 || has_start) ? travel(last, j) : 0.0;
-      if (c < best_cost || (c == best_cost && rank[j] < rank[ready[best]])) best = k, best_cost = c;
-    }
-    int j = ready[best];
-    ready[best] = ready.back();
-    ready.pop_back();
-    r.order.push_back(j);
-    last = j;
-    for (int b : succ[j])
-      if (--indeg[b] == 0) ready.push_back(b);
-  }
-  if (static_cast<int>(r.order.size()) == g.nodes) {
-    r.ok = true;
-    return r;
-  }
-  // Walk backwards along arcs among the unplaced nodes until a node repeats: that is a cycle.
-  std::vector<std::vector<int>> pred(g.nodes);
-  for (int a = 0; a < g.nodes; ++a)
-    for (int b : succ[a])
-      if (indeg[a] > 0 && indeg[b] > 0) pred[b].push_back(a);
-  int start = -1;
-  for (int i = 0; i < g.nodes && start < 0; ++i)
-    if (indeg[i] > 0) start = i;
-  std::vector<int> seen_at(g.nodes, -1), walk;
-  int x = start;
-  while (seen_at[x] < 0) {
-    seen_at[x] = static_cast<int>(walk.size());
-    walk.push_back(x);
-    x = *std::min_element(pred[x].begin(), pred[x].end());
-  }
-  r.cycle.assign(walk.begin() + seen_at[x], walk.end());
-  std::reverse(r.cycle.begin(), r.cycle.end());
-  return r;
+  check_ranks(rank, g.nodes);
+  ScannedReady ready{travel, rank, has_start, {}};
+  return topological_walk(g, ready);
 }
 
 std::vector<std::vector<int>> cyclic_components(const PrecedenceGraph& g) {

@@ -1,11 +1,14 @@
 // Sequencing stays abstract: nodes, arcs, a travel function. Checked against naive versions.
 #include <nanoplan/sequencing/precedence.hpp>
+#include <nanoplan/sequencing/travel.hpp>
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <random>
+#include <stdexcept>
 
 using namespace nanoplan::sequencing;
 
@@ -123,4 +126,67 @@ TEST(Sequencing, ExactFeedbackVertexSetIsMinimumByBruteForce) {
       EXPECT_TRUE(acyclic_without(h, gm));
     }
   }
+}
+
+namespace {
+// A random travel problem: sites clustered, repeated, on a line or spread over `scale`, with a
+// robot start (sometimes far outside the sites) or none, and random arcs, cycles included.
+TravelProblem random_travel_problem(std::mt19937_64& rng, int n, double scale) {
+  std::uniform_real_distribution<double> u(-scale, scale);
+  TravelProblem p;
+  const int shape = static_cast<int>(rng() % 4);
+  for (int i = 0; i < n; ++i) {
+    auto site = [&]() -> nanoplan::matching::Site {
+      if (shape == 0 && !p.starts.empty() && rng() % 2) return p.starts[rng() % p.starts.size()];
+      if (shape == 1) return {u(rng), 0.5 * scale};           // one line: a thin box
+      if (shape == 2) return {u(rng) * 1e-3, u(rng) * 1e-3};  // a cluster in a wide problem
+      return {u(rng), u(rng)};
+    };
+    p.starts.push_back(site());
+    p.ends.push_back(rng() % 3 ? site() : nanoplan::matching::Site{u(rng) * 50, u(rng) * 50});
+  }
+  if (rng() % 3) p.robot_start = nanoplan::matching::Site{u(rng) * (rng() % 2 ? 1 : 40), u(rng)};
+  p.precedence.nodes = n;
+  const int arcs = static_cast<int>(rng() % (2 * n + 1));
+  for (int k = 0; k < arcs; ++k) {
+    const int a = static_cast<int>(rng() % n), b = static_cast<int>(rng() % n);
+    if (a < b || rng() % 40 == 0) p.precedence.arcs.push_back({a, b});
+  }
+  return p;
+}
+}  // namespace
+
+// The grid version against the scan over every ready push with the same travel (std::hypot):
+// the same order, or the same cycle.
+TEST(Sequencing, NearestNextOverAGridIsTheScanOverEveryReadyPush) {
+  std::mt19937_64 rng(15);
+  for (int t = 0; t < 400; ++t) {
+    const int n = 1 + static_cast<int>(rng() % (t < 300 ? 40 : 900));
+    const double scale = std::ldexp(1.0, static_cast<int>(rng() % 120) - 60);
+    const TravelProblem p = random_travel_problem(rng, n, scale);
+    std::vector<int> rank(n);
+    for (int i = 0; i < n; ++i) rank[i] = 3 * i;
+    std::shuffle(rank.begin(), rank.end(), rng);
+    auto travel = [&](int from, int to) {
+      const auto& a = from < 0 ? *p.robot_start : p.ends[from];
+      return std::hypot(a.x - p.starts[to].x, a.y - p.starts[to].y);
+    };
+    const OrderResult scan =
+        order_nearest_next(p.precedence, travel, rank, p.robot_start.has_value());
+    const OrderResult grid = order_nearest_next(p, rank);
+    ASSERT_EQ(grid.ok, scan.ok) << "trial " << t;
+    EXPECT_EQ(grid.order, scan.order) << "trial " << t;
+    EXPECT_EQ(grid.cycle, scan.cycle) << "trial " << t;
+  }
+}
+
+TEST(Sequencing, NearestNextChecksItsRanks) {
+  TravelProblem p;
+  p.starts = p.ends = {{0, 0}, {1, 0}};
+  p.precedence.nodes = 2;
+  EXPECT_THROW(order_nearest_next(p, {0, 0}), std::invalid_argument);
+  EXPECT_THROW(order_nearest_next(p, {0}), std::invalid_argument);
+  auto travel = [](int, int) { return 1.0; };
+  EXPECT_THROW(order_nearest_next(p.precedence, travel, {4, 4}, false), std::invalid_argument);
+  EXPECT_EQ(order_nearest_next(p, {1, 0}).order, (std::vector<int>{1, 0}));
 }

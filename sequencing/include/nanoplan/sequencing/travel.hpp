@@ -44,6 +44,13 @@ double travel_of(const TravelProblem& problem, const std::vector<int>& order);
 /// an arc names no node).
 bool keeps_precedence(const PrecedenceGraph& graph, const std::vector<int>& order);
 
+/// order_nearest_next (precedence.hpp) for straight travel between the problem's sites, measured
+/// as the model's `distance` (std::hypot), from the robot start when there is one: the same
+/// order, with the ready pushes' starts in a grid so that a pick looks near the tip.
+/// \pre check_travel_problem(problem) passes and `rank` holds one distinct rank per push
+/// (both checked: std::invalid_argument).
+OrderResult order_nearest_next(const TravelProblem& problem, const std::vector<int>& rank);
+
 /// How travel_lower_bound solves its assignment.
 struct TravelBoundOptions {
   int dense_up_to = 500;  ///< pushes up to which the dense solver runs; the sparse one above
