@@ -33,11 +33,11 @@ class CycleResolver {
         budget_(20 * std::max(200, 200000 / std::max<int>(1, static_cast<int>(pushes.size())))) {}
 
   void run() {
+    next_comps_ = sequencing::cyclic_components(g_.pg);
     while (builds_ < budget_) {  // each pass keeps one change or ends
-      comps_ = sequencing::cyclic_components(g_.pg);
+      comps_.swap(next_comps_);
       if (comps_.empty()) return;
-      cyclic_ = 0;
-      for (const auto& c : comps_) cyclic_ += static_cast<int>(c.size());
+      cyclic_ = nodes_on(comps_);
       if (ctx_.progress().wanted())
         ctx_.progress().tick(std::to_string(cyclic_) + " pushes on cycles, " +
                              std::to_string(res_.exchanges + res_.reroutes + res_.buffer_moves) +
@@ -53,12 +53,22 @@ class CycleResolver {
  private:
   bool out_of_budget() const { return builds_ >= budget_; }
 
+  static int nodes_on(const std::vector<std::vector<int>>& comps) {
+    int n = 0;
+    for (const auto& c : comps) n += static_cast<int>(c.size());
+    return n;
+  }
+
   // Keeps a trial when its graph has fewer pushes on cycles and disturbs no never-moved object;
-  // counts toward the budget either way.
+  // counts toward the budget either way. A kept trial's components are the next pass's (the
+  // pass itself still walks its own, comps_).
   bool accept(std::vector<Push>& trial, int& counter, const std::vector<int>& changed = {}) {
     PushGraph tg = changed.empty() ? builder_.build(trial) : builder_.rebuild(g_, trial, changed);
     builds_ += changed.empty() ? 20 : 1;
-    if (!tg.conflicts.empty() || PrecedenceBuilder::cyclic_nodes(tg) >= cyclic_) return false;
+    if (!tg.conflicts.empty()) return false;
+    auto comps = sequencing::cyclic_components(tg.pg);
+    if (nodes_on(comps) >= cyclic_) return false;
+    next_comps_ = std::move(comps);
     pushes_.swap(trial);
     g_ = std::move(tg);
     ++counter;
@@ -252,7 +262,7 @@ class CycleResolver {
   const int budget_;
   int builds_ = 0, trials_ = 0, cyclic_ = 0;
   bool progress_ = false;
-  std::vector<std::vector<int>> comps_;
+  std::vector<std::vector<int>> comps_, next_comps_;
   // (push, push, destination, destination) swaps already judged.
   std::set<std::tuple<int, int, int, int>> tried_;
 };

@@ -9,15 +9,24 @@ PrecedenceBuilder::PrecedenceBuilder(const Context& ctx)
 
 std::vector<Rest> PrecedenceBuilder::rests(const std::vector<Push>& pushes) const {
   const Scene& s = ctx_.scene();
-  std::vector<std::vector<int>> seq(s.objects.size());
-  for (size_t i = 0; i < pushes.size(); ++i) seq[pushes[i].object].push_back(static_cast<int>(i));
+  // Each object's pushes in push order, bucketed by object in one array (the cycle resolver
+  // asks for every trial; a vector per object was 10,000 allocations each time).
+  std::vector<int> first(s.objects.size() + 1, 0), seq(pushes.size());
+  for (const Push& p : pushes) ++first[static_cast<size_t>(p.object) + 1];
+  for (size_t k = 0; k < s.objects.size(); ++k) first[k + 1] += first[k];
+  std::vector<int> next(first.begin(), first.end() - 1);
+  for (size_t i = 0; i < pushes.size(); ++i)
+    seq[static_cast<size_t>(next[static_cast<size_t>(pushes[i].object)]++)] = static_cast<int>(i);
   std::vector<Rest> out;
+  out.reserve(s.objects.size() + pushes.size());
   for (size_t k = 0; k < s.objects.size(); ++k) {
-    const auto& q = seq[k];
-    const int obj = static_cast<int>(k);
-    out.push_back(Rest{s.objects[k].at, obj, -1, q.empty() ? -1 : q.front()});
-    for (size_t a = 0; a < q.size(); ++a)
-      out.push_back(Rest{pushes[q[a]].path.back(), obj, q[a], a + 1 < q.size() ? q[a + 1] : -1});
+    const int obj = static_cast<int>(k), a = first[k], b = first[k + 1];
+    out.push_back(Rest{s.objects[k].at, obj, -1, a == b ? -1 : seq[static_cast<size_t>(a)]});
+    for (int q = a; q < b; ++q) {
+      const int i = seq[static_cast<size_t>(q)];
+      out.push_back(Rest{pushes[static_cast<size_t>(i)].path.back(), obj, i,
+                         q + 1 < b ? seq[static_cast<size_t>(q) + 1] : -1});
+    }
   }
   return out;
 }
@@ -90,12 +99,6 @@ PushGraph PrecedenceBuilder::rebuild(const PushGraph& old, const std::vector<Pus
   for (size_t i = 0; i < pushes.size(); ++i)
     if (conflict[i]) g.conflicts.push_back(static_cast<int>(i));
   return g;
-}
-
-int PrecedenceBuilder::cyclic_nodes(const PushGraph& g) {
-  int n = 0;
-  for (const auto& c : sequencing::cyclic_components(g.pg)) n += static_cast<int>(c.size());
-  return n;
 }
 
 }  // namespace nanoplan::pipeline

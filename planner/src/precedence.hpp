@@ -38,8 +38,6 @@ class PrecedenceBuilder {
   /// build(pushes) up to the order of arcs.
   PushGraph rebuild(const PushGraph& old, const std::vector<Push>& pushes,
                     const std::vector<int>& changed) const;
-  /// Number of pushes on cycles.
-  static int cyclic_nodes(const PushGraph& g);
   /// Interference distance between two objects (scene indices), pushed and resting.
   double interference(int pushed, int resting) const { return ctx_.interference(pushed, resting); }
   /// The scene's largest interference distance.

@@ -56,45 +56,42 @@ OrderResult order_nearest_next(const PrecedenceGraph& g, const TravelCost& trave
 }
 
 std::vector<std::vector<int>> cyclic_components(const PrecedenceGraph& g) {
-  auto succ = successors(g);
-  // Iterative Tarjan.
+  const Successors succ = successors(g);
+  // Iterative Tarjan; a call frame is (node, position of its next successor in succ.to).
   std::vector<int> index(g.nodes, -1), low(g.nodes, 0), stack;
   std::vector<char> on_stack(g.nodes, 0);
+  std::vector<std::pair<int, int>> call;
   std::vector<std::vector<int>> out;
   int counter = 0;
   for (int root = 0; root < g.nodes; ++root) {
     if (index[root] >= 0) continue;
-    std::vector<std::pair<int, size_t>> call{{root, 0}};
+    call.assign(1, {root, succ.start[root]});
     index[root] = low[root] = counter++;
     stack.push_back(root), on_stack[root] = 1;
     while (!call.empty()) {
       auto& [v, it] = call.back();
-      if (it < succ[v].size()) {
-        int w = succ[v][it++];
+      if (it < succ.start[v + 1]) {
+        const int w = succ.to[it++];
         if (index[w] < 0) {
           index[w] = low[w] = counter++;
           stack.push_back(w), on_stack[w] = 1;
-          call.push_back({w, 0});
+          call.push_back({w, succ.start[w]});
         } else if (on_stack[w]) {
           low[v] = std::min(low[v], index[w]);
         }
         continue;
       }
       if (low[v] == index[v]) {
-        std::vector<int> comp;
-        int w;
-        do {
-          w = stack.back();
-          stack.pop_back();
-          on_stack[w] = 0;
-          comp.push_back(w);
-        } while (w != v);
-        if (comp.size() > 1) {
-          std::sort(comp.begin(), comp.end());
-          out.push_back(comp);
+        // The component is the stack down to v; one node alone is no cycle.
+        const auto from = std::find(stack.rbegin(), stack.rend(), v).base() - 1;
+        for (auto w = from; w != stack.end(); ++w) on_stack[*w] = 0;
+        if (stack.end() - from > 1) {
+          out.emplace_back(from, stack.end());
+          std::sort(out.back().begin(), out.back().end());
         }
+        stack.erase(from, stack.end());
       }
-      int done = v;
+      const int done = v;
       call.pop_back();
       if (!call.empty()) low[call.back().first] = std::min(low[call.back().first], low[done]);
     }

@@ -9,20 +9,41 @@
 
 namespace nanoplan::sequencing {
 
-/// Each node's successors, sorted and without repeats or self-arcs; std::out_of_range when an
-/// arc names no node.
-inline std::vector<std::vector<int>> successors(const PrecedenceGraph& g) {
-  std::vector<std::vector<int>> out(g.nodes);
+/// Each node's successors, sorted and without repeats or self-arcs, in one array: node v's are
+/// to[start[v]] up to to[start[v + 1]] (a vector per node cost 10,000 allocations a graph).
+struct Successors {
+  std::vector<int> start, to;
+  const int* begin(int v) const { return to.data() + start[static_cast<std::size_t>(v)]; }
+  const int* end(int v) const { return to.data() + start[static_cast<std::size_t>(v) + 1]; }
+};
+
+/// The successors of every node of `g`; std::out_of_range when an arc names no node.
+inline Successors successors(const PrecedenceGraph& g) {
+  const auto n = static_cast<std::size_t>(std::max(0, g.nodes));
+  Successors s;
+  s.start.assign(n + 1, 0);
   for (auto [a, b] : g.arcs) {
     if (a < 0 || b < 0 || a >= g.nodes || b >= g.nodes)
       throw std::out_of_range("precedence arc out of range");
-    if (a != b) out[a].push_back(b);
+    if (a != b) ++s.start[static_cast<std::size_t>(a) + 1];
   }
-  for (auto& s : out) {
-    std::sort(s.begin(), s.end());
-    s.erase(std::unique(s.begin(), s.end()), s.end());
+  for (std::size_t v = 0; v < n; ++v) s.start[v + 1] += s.start[v];
+  s.to.resize(static_cast<std::size_t>(s.start[n]));
+  std::vector<int> next(s.start.begin(), s.start.end() - 1);
+  for (auto [a, b] : g.arcs)
+    if (a != b) s.to[static_cast<std::size_t>(next[static_cast<std::size_t>(a)]++)] = b;
+  // Sort and deduplicate each node's run, moving it down over what the runs before it lost.
+  int kept = 0;
+  for (std::size_t v = 0; v < n; ++v) {
+    const auto first = s.to.begin() + s.start[v], last = s.to.begin() + s.start[v + 1];
+    std::sort(first, last);
+    const auto unique_end = std::unique(first, last);
+    s.start[v] = kept;
+    kept = static_cast<int>(std::move(first, unique_end, s.to.begin() + kept) - s.to.begin());
   }
-  return out;
+  s.start[n] = kept;
+  s.to.resize(static_cast<std::size_t>(kept));
+  return s;
 }
 
 /// std::invalid_argument unless there is one rank per node and no two are equal: ties of
@@ -41,18 +62,17 @@ inline void check_ranks(const std::vector<int>& rank, int nodes) {
 /// became ready, the walk goes back along arcs among them until a node repeats: a cycle.
 template <class Ready>
 OrderResult topological_walk(const PrecedenceGraph& g, Ready& ready) {
-  const auto succ = successors(g);
+  const Successors succ = successors(g);
   std::vector<int> indeg(g.nodes, 0);
-  for (const auto& s : succ)
-    for (int b : s) ++indeg[b];
+  for (int b : succ.to) ++indeg[b];
   for (int i = 0; i < g.nodes; ++i)
     if (indeg[i] == 0) ready.add(i);
   OrderResult r;
   for (int last = -1; !ready.empty();) {
     last = ready.take_after(last);
     r.order.push_back(last);
-    for (int b : succ[last])
-      if (--indeg[b] == 0) ready.add(b);
+    for (const int* b = succ.begin(last); b != succ.end(last); ++b)
+      if (--indeg[*b] == 0) ready.add(*b);
   }
   if (static_cast<int>(r.order.size()) == g.nodes) {
     r.ok = true;
@@ -60,8 +80,8 @@ OrderResult topological_walk(const PrecedenceGraph& g, Ready& ready) {
   }
   std::vector<std::vector<int>> pred(g.nodes);
   for (int a = 0; a < g.nodes; ++a)
-    for (int b : succ[a])
-      if (indeg[a] > 0 && indeg[b] > 0) pred[b].push_back(a);
+    for (const int* b = succ.begin(a); b != succ.end(a); ++b)
+      if (indeg[a] > 0 && indeg[*b] > 0) pred[*b].push_back(a);
   int start = -1;
   for (int i = 0; i < g.nodes && start < 0; ++i)
     if (indeg[i] > 0) start = i;

@@ -116,8 +116,8 @@ TEST(Stages, IncrementalRebuildEqualsAFullBuildAfterExchangesAndReroutes) {
         const PushGraph full = builder.build(next), incremental = builder.rebuild(g, next, changed);
         ASSERT_EQ(arc_set(full), arc_set(incremental)) << "seed " << seed << " trial " << trial;
         ASSERT_EQ(full.conflicts, incremental.conflicts);
-        ASSERT_EQ(PrecedenceBuilder::cyclic_nodes(full),
-                  PrecedenceBuilder::cyclic_nodes(incremental));
+        ASSERT_EQ(sequencing::cyclic_components(full.pg),
+                  sequencing::cyclic_components(incremental.pg));
         ++compared, with_arcs += !full.pg.arcs.empty();
         pushes = next, g = incremental;  // go on from the incremental graph, as the resolver does
       }

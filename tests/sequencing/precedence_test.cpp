@@ -190,3 +190,34 @@ TEST(Sequencing, NearestNextChecksItsRanks) {
   EXPECT_THROW(order_nearest_next(p.precedence, travel, {4, 4}, false), std::invalid_argument);
   EXPECT_EQ(order_nearest_next(p, {1, 0}).order, (std::vector<int>{1, 0}));
 }
+
+// Components against reachability by brute force: i and j share one exactly when each reaches
+// the other; a component is listed when it holds two or more nodes (a self-arc is no cycle).
+TEST(Sequencing, CyclicComponentsAreMutualReachabilityByBruteForce) {
+  std::mt19937_64 rng(16);
+  for (int t = 0; t < 200; ++t) {
+    const int n = 1 + static_cast<int>(rng() % 25);
+    PrecedenceGraph g{n, {}};
+    const int arcs = static_cast<int>(rng() % (3 * n));
+    for (int k = 0; k < arcs; ++k)
+      g.arcs.push_back({static_cast<int>(rng() % n), static_cast<int>(rng() % n)});
+    std::vector<std::vector<char>> reach(n, std::vector<char>(n, 0));
+    for (int i = 0; i < n; ++i) reach[i][i] = 1;
+    for (auto [a, b] : g.arcs) reach[a][b] = 1;
+    for (int k = 0; k < n; ++k)
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+          if (reach[i][k] && reach[k][j]) reach[i][j] = 1;
+    std::vector<std::vector<int>> expected;
+    std::vector<char> listed(n, 0);
+    for (int i = 0; i < n; ++i) {
+      if (listed[i]) continue;
+      std::vector<int> comp;
+      for (int j = 0; j < n; ++j)
+        if (reach[i][j] && reach[j][i]) comp.push_back(j), listed[j] = 1;
+      if (comp.size() > 1) expected.push_back(comp);
+    }
+    std::sort(expected.begin(), expected.end());
+    EXPECT_EQ(cyclic_components(g), expected) << "trial " << t;
+  }
+}
