@@ -35,6 +35,10 @@ struct SparseAssignment::State {
   std::vector<double> u, u_mark;
   std::vector<int> col_of, finals, scanned;
   unsigned stamp = 0;
+  // The current search's least distance of a column that would end it, and whether only free
+  // columns below the slack level do (see augment).
+  double sink_bound = 0;
+  bool sinks_below_slack = false;
 
   // The search's frontier: reached, not yet final columns in an indexed binary heap (one entry
   // per column, its key lowered in place), least (dist, taken, index) on top: ties go to free
@@ -160,18 +164,24 @@ struct SparseAssignment::State {
     }
   }
 
+  // A column reached farther than a column that ends the search (a sink) would leave the heap
+  // only after that sink: the search never finalises it, so it need not enter the heap. If a
+  // later row reaches it nearer, it enters then with that distance and row, as it would have.
+  // Only columns at or below sink_bound are inserted; ties still enter, so the pop order of
+  // every column that is finalised, hence the search, is unchanged.
   void relax(int j, double d, int from) {
     Column& c = col[static_cast<std::size_t>(j)];
-    if (c.finalized == stamp) return;
+    if (c.finalized == stamp || d > sink_bound) return;
     if (c.reached == stamp) {
       if (!(d < c.dist)) return;
       c.dist = d, c.pred = from;
       sift_up(static_cast<std::size_t>(heap_pos[static_cast<std::size_t>(j)]));
-      return;
+    } else {
+      c.reached = stamp, c.dist = d, c.pred = from;
+      heap.push_back(j);
+      sift_up(heap.size() - 1);
     }
-    c.reached = stamp, c.dist = d, c.pred = from;
-    heap.push_back(j);
-    sift_up(heap.size() - 1);
+    if (c.row_of < 0 && (!sinks_below_slack || c.v < slack)) sink_bound = d;
   }
 
   void scan_row(std::size_t i, double min_val) {
@@ -205,6 +215,8 @@ struct SparseAssignment::State {
     heap.clear();
     if (heap_pos.size() != total()) heap_pos.assign(total(), -1);
     finals.clear(), scanned.clear();
+    sink_bound = std::numeric_limits<double>::infinity();
+    sinks_below_slack = slack_rows_busy;
     double min_val = 0, slack_at = 0;
     int slack_entry = -1, sink = -1;
     scan_row(start, 0);
