@@ -18,8 +18,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <mutex>
 #include <numeric>
+#include <unordered_map>
 
 namespace nanoplan::geometry {
 namespace {
@@ -59,7 +62,20 @@ Box mesh_box(const CSpace& cs) {
 struct MeshLocator {
   Cdt cdt;
   Box box;
-  mutable std::mutex mutex;  // CGAL's walk keeps state between calls
+  mutable std::mutex mutex;  // CGAL's walk keeps state between calls; guards `known` too
+  // Points located before, by their coordinates' bits: FindPaths asks for the same objects from
+  // every destination it searches (10,000 walks through the triangulation, 60 ms, each time).
+  struct Key {
+    std::uint64_t x, y;
+    bool operator==(const Key& k) const { return x == k.x && y == k.y; }
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const {
+      return static_cast<std::size_t>(k.x * 0x9E3779B97F4A7C15ull ^ (k.y + (k.x >> 29)));
+    }
+  };
+  static constexpr std::size_t kKnownAtMost = std::size_t{1} << 20;  // then forgotten at once
+  mutable std::unordered_map<Key, MeshLocation, KeyHash> known;
 };
 
 namespace {
@@ -407,6 +423,10 @@ MeshLocation Mesh::locate(const Point& p) const {
     return out;
   }
   std::lock_guard<std::mutex> lock(locator->mutex);
+  MeshLocator::Key key{};
+  std::memcpy(&key.x, &p.x, sizeof key.x), std::memcpy(&key.y, &p.y, sizeof key.y);
+  if (auto it = locator->known.find(key); it != locator->known.end()) return it->second;
+  if (locator->known.size() >= MeshLocator::kKnownAtMost) locator->known.clear();
   const Cdt& cdt = locator->cdt;
   Cdt::Locate_type lt;
   int li = 0;
@@ -431,6 +451,9 @@ MeshLocation Mesh::locate(const Point& p) const {
     default:
       out.outside = true;
   }
+  // In face order, not the walk's: the answer must not depend on which points came before.
+  std::sort(out.faces.begin(), out.faces.end());
+  locator->known.emplace(key, out);
   return out;
 }
 

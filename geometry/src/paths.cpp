@@ -137,19 +137,15 @@ std::vector<std::optional<FoundPath>> VisibilityGraph::shortest_paths(
     // unless those crossings are isolated (then they cannot have closed a way), a free target
     // not reached is searched again.
     bool certified = a.complete;
-    std::size_t reached = 0, free_unreached = 0;
-    for (size_t k = 0; certified && !g.mesh.exact && k < a.paths.size(); ++k) {
-      if (a.paths[k]) {
-        certified = memo.path_is_safe(a.paths[k]->path);
-        ++reached;
-      } else {
-        free_unreached += g.cspace->point_is_free(targets[k]);
-      }
-    }
+    std::size_t reached = 0;
+    for (size_t k = 0; certified && !g.mesh.exact && k < a.paths.size(); ++k)
+      if (a.paths[k]) certified = memo.path_is_safe(a.paths[k]->path), ++reached;
     // A free target the mesh did not reach may lie beyond a rounded crossing that closed a way.
     // The graph settles that from whichever side lies in a small pocket of the free space: a
-    // search from the other side would comb all of it.
-    if (certified && !g.mesh.connectivity_exact && free_unreached > 0 &&
+    // search from the other side would comb all of it. (A search that reached all it wanted
+    // has nothing to settle: the targets it left need not be looked at, which a search cut
+    // short to a few of 10,000 targets would otherwise do for every one.)
+    if (certified && !g.mesh.exact && !g.mesh.connectivity_exact &&
         reached < std::min(max_targets, targets.size()))
       for (size_t k = 0; certified && k < a.paths.size(); ++k)
         certified = a.paths[k] || !g.cspace->point_is_free(targets[k]) ||

@@ -100,6 +100,26 @@ void compare(const Scene& s, std::mt19937_64& rng, Tally& tally, const std::stri
       ASSERT_EQ(fast[t]->path.back(), src);
     }
   }
+  // Cut short to the nearest few, as FindPaths in a sparse graph asks: no target left out is
+  // nearer than one found, and the paths found are the full search's lengths.
+  for (int k = 0; k < 2 && all.size() > 3; ++k) {
+    const Point src = all[rng() % all.size()];
+    const auto full = g.shortest_paths(src, all), few = g.shortest_paths(src, all, 3);
+    double farthest = 0, nearest_left = INFINITY;
+    size_t found = 0, reached = 0;
+    for (size_t t = 0; t < all.size(); ++t) {
+      reached += full[t].has_value();
+      if (few[t]) {
+        ++found, farthest = std::max(farthest, few[t]->length);
+        ASSERT_TRUE(full[t]) << what;
+        ASSERT_NEAR(few[t]->length, full[t]->length, 1e-9 * full[t]->length) << what;
+      } else if (full[t]) {
+        nearest_left = std::min(nearest_left, full[t]->length);
+      }
+    }
+    ASSERT_EQ(found, std::min<size_t>(3, reached)) << what;
+    ASSERT_LE(farthest, nearest_left * (1 + 1e-9)) << what;
+  }
   tally.fallbacks += static_cast<int>(g.graph_fallbacks());
 }
 
