@@ -8,19 +8,10 @@
 
 #include <nanoplan/matching/bipartite.hpp>
 
-#include <cstddef>
-#include <limits>
 #include <string>
 #include <vector>
 
 namespace nanoplan::pipeline {
-
-/// How far FindPaths looked from one destination: the nearest `limit` objects by path, every
-/// other object's path at least `radius` long (infinite: every object it can reach was found).
-struct DetourReach {
-  std::size_t limit = 0;                                    ///< 0: never searched with a limit
-  double radius = std::numeric_limits<double>::infinity();  ///< shortest path not found
-};
 
 /// One object type's assignment problem: the graph's destinations and objects are indices into
 /// `dests` and `objs` (which hold scene indices).
@@ -34,8 +25,6 @@ struct TypeProblem {
   std::vector<int> match;          ///< per destination: the matched object (graph index) or -1
   /// per destination: the edges that blocked its straight pushes so far (empty: none yet)
   std::vector<geometry::BlockingHint> hints = {};
-  /// per destination: how far its last FindPaths looked (empty: no search was cut short)
-  std::vector<DetourReach> reach = {};
 };
 
 /// A push the assignment chose, with the type problem and destination row that chose it.
@@ -54,16 +43,8 @@ void assign_with_lazy_edges(Context& ctx, TypeProblem& tp, bool geodesic);
 
 /// FindPaths (stage 3) from destination row `r` to the problem's objects (those in `taken` are
 /// skipped by the PRM): every found path becomes an open edge, an unreachable object a
-/// forbidden one. In a sparse graph with the length as cost, only the nearest objects by path
-/// (64, then 8 times as many at each call for the same row) are searched; `tp.reach` records
-/// how far, for extend_cut_searches.
+/// forbidden one.
 void find_paths(Context& ctx, TypeProblem& tp, int r, const std::vector<char>* taken = nullptr);
-
-/// Searches farther from every destination whose cut-short FindPaths may have missed an object
-/// that would lower the assignment `a`: its row potential plus the largest column potential
-/// reaches the length every unfound path has. True when it searched; with none left, every edge
-/// not found costs at least u + v, so `a` is optimal over all FindPaths edges too.
-bool extend_cut_searches(Context& ctx, TypeProblem& tp, const matching::Assignment& a);
 
 /// Stages 2 and 3 for one type: the direct assignment, FindPaths for uncovered destinations,
 /// the extended assignment (and, with the PRM, new searches while they cover more). The pushes

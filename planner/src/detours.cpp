@@ -3,10 +3,6 @@
 // ExtendBipartiteGraph with the paths found, and the Assignment again.
 #include "assignment.hpp"
 
-#include <algorithm>
-#include <cstdint>
-#include <limits>
-
 namespace nanoplan::pipeline {
 namespace {
 
@@ -42,24 +38,6 @@ void find_paths_prm(Context& ctx, TypeProblem& tp, int r, const std::vector<char
     tp.gave_up[r] = 1;
 }
 
-// The paper's FindPaths reaches every object, each search combing all the free space (10,000
-// objects among 1,000 obstacles: half a second a destination). The assignment only needs the
-// paths that can undercut its duals, and a search settles objects by path length, so a sparse
-// graph searches the nearest few and extend_cut_searches goes farther where the duals ask.
-// Costs other than the length, the margin's second search and geodesic mode search everything.
-constexpr std::size_t kFirstSearchLimit = 64, kSearchGrowth = 8;
-
-std::size_t search_limit(const Context& ctx, const TypeProblem& tp, int r) {
-  const PlannerOptions& o = ctx.options();
-  const bool cut = tp.graph.sparse() && o.assignment != AssignmentMode::Geodesic &&
-                   (o.cost == CostKind::Length || o.cost == CostKind::LengthPlusTurns) &&
-                   !(o.margin > 0);
-  if (!cut) return SIZE_MAX;
-  const std::size_t last = tp.reach.empty() ? 0 : tp.reach[static_cast<size_t>(r)].limit;
-  if (last == 0) return kFirstSearchLimit;
-  return last > SIZE_MAX / kSearchGrowth ? SIZE_MAX : last * kSearchGrowth;
-}
-
 // With a margin, each detour comes from its C-space where that path keeps the clearance's route
 // (Context::with_margin), else from the clearance's C-space.
 void find_paths_visibility(Context& ctx, TypeProblem& tp, int r) {
@@ -67,31 +45,18 @@ void find_paths_visibility(Context& ctx, TypeProblem& tp, int r) {
   const Point& from = s.destinations[tp.dests[r]].at;
   std::vector<Point> targets;
   for (int o : tp.objs) targets.push_back(s.objects[o].at);
-  const std::size_t limit = search_limit(ctx, tp, r);
-  auto found = ctx.graph().shortest_paths(from, targets, limit);
+  auto found = ctx.graph().shortest_paths(from, targets);
   if (const auto* band = ctx.margin_graph()) {
     auto wide = band->shortest_paths(from, targets);
     for (size_t c = 0; c < found.size(); ++c)
       found[c] =
           Context::with_margin(std::move(wide[c]), std::move(found[c]), ctx.options().margin);
   }
-  std::size_t reached = 0;
-  double farthest = 0;
-  for (const auto& f : found)
-    if (f) ++reached, farthest = std::max(farthest, f->length);
-  // Fewer than the limit: the search ran out of free space, so the rest are unreachable.
-  const bool cut = reached >= limit;
   for (size_t c = 0; c < found.size(); ++c)
     if (found[c])
       add_found(ctx, tp, static_cast<int>(c), r, found[c]->path);
-    else if (!cut)
+    else
       tp.graph.forbid(static_cast<int>(c), r);
-  if (limit == SIZE_MAX) return;
-  if (tp.reach.empty()) tp.reach.resize(tp.dests.size());
-  // Every path not found is at least as long as the farthest found one, up to the rounding of
-  // its length and the little that pulling a rounded path taut takes off.
-  tp.reach[static_cast<size_t>(r)] =
-      DetourReach{limit, cut ? farthest * (1 - 0x1p-20) : std::numeric_limits<double>::infinity()};
 }
 
 size_t covered(const TypeProblem& tp) {
@@ -131,36 +96,6 @@ void find_paths(Context& ctx, TypeProblem& tp, int r, const std::vector<char>* t
   ++ctx.counters().path_searches;
   if (ctx.progress().wanted())
     ctx.progress().tick(std::to_string(ctx.counters().path_searches) + " path searches");
-}
-
-namespace {
-
-// Could an object FindPaths did not reach from row r lower the assignment? Its push costs at
-// least the longer of the row's radius and its straight distance (a path is never shorter), and
-// it can only help where that undercuts u_r + v_c. Edges the graph holds open are the solver's
-// own to weigh, and banned ones are never used.
-bool may_undercut(const Context& ctx, const TypeProblem& tp, const matching::Assignment& a,
-                  size_t r) {
-  const double radius = tp.reach[r].radius, u = a.row_potential[r];
-  const Point& q = ctx.scene().destinations[tp.dests[r]].at;
-  for (size_t c = 0; c < tp.objs.size(); ++c) {
-    const double need = u + a.col_potential[c];
-    if (!(need > radius)) continue;
-    const int o = static_cast<int>(c), row = static_cast<int>(r);
-    if (tp.graph.banned(o, row) || tp.graph.state(o, row) == matching::EdgeState::Open) continue;
-    if (distance(ctx.scene().objects[tp.objs[c]].at, q) < need) return true;
-  }
-  return false;
-}
-
-}  // namespace
-
-bool extend_cut_searches(Context& ctx, TypeProblem& tp, const matching::Assignment& a) {
-  bool searched = false;
-  for (size_t r = 0; r < tp.reach.size(); ++r)
-    if (tp.reach[r].radius < std::numeric_limits<double>::infinity() && may_undercut(ctx, tp, a, r))
-      find_paths(ctx, tp, static_cast<int>(r)), searched = true;
-  return searched;
 }
 
 void assign_type(Context& ctx, TypeProblem& tp, std::vector<Step>* direct) {

@@ -326,11 +326,6 @@ void assign_with_lazy_edges(Context& ctx, TypeProblem& tp, bool geodesic) {
     if (!geodesic) changed = test_used_edges(ctx, tp, a);
     if (changed && tp.graph.sparse() && !geodesic) test_near_tight(ctx, tp, a);
     n.direct_ms += ms_since(t);
-    if (!changed && certify && !geodesic) {
-      const auto t_paths = Clock::now();
-      changed = extend_cut_searches(ctx, tp, a);
-      t += Clock::now() - t_paths;  // counted as path finding, not as direct graph
-    }
     if (changed) {
       certify = !tp.graph.sparse();
     } else if (!certify) {
