@@ -186,6 +186,12 @@ class CycleResolver {
       int order;
       Point b;
     };
+    // Every distance below is compared only after a test that cannot drop a point it keeps: a
+    // distance is at least its larger coordinate difference, and a point near a segment or a
+    // path lies within its box widened by the margin (5,000 pushes in cups: 0.5 s a call
+    // without these tests).
+    std::vector<Box> path_box(pushes_.size());
+    for (size_t j = 0; j < pushes_.size(); ++j) path_box[j] = bounding_box(pushes_[j].path);
     std::vector<Candidate> cands;
     for (int ring = 0; ring < 40; ++ring) {
       const double radius = max_i * (1.25 + 0.75 * ring);
@@ -197,21 +203,30 @@ class CycleResolver {
         if (!ctx_.cspace().point_is_free(b)) continue;
         double score = 0;
         bool hopeless = false;
+        const Box way = bounding_box(Polyline{start, b});
         for (const Rest& r : rs) {
           if (r.object == p.object) continue;
-          if (distance(r.at, b) < near) score += r.after < 0 && r.before < 0 ? 100 : 1;
-          if (distance_to_segment(r.at, start, b) < max_i && r.after < 0) {
+          if (std::fabs(r.at.x - b.x) < near && std::fabs(r.at.y - b.y) < near &&
+              distance(r.at, b) < near)
+            score += r.after < 0 && r.before < 0 ? 100 : 1;
+          if (r.after < 0 && near_box(way, r.at, max_i) &&
+              distance_to_segment(r.at, start, b) < max_i) {
             if (r.before < 0) hopeless = true;  // would disturb a never-moved object
             score += 3;                         // would have to wait for that object
           }
         }
         if (hopeless) continue;
         double from_end = std::numeric_limits<double>::infinity(), to_start = from_end;
+        auto nearer = [&](const Point& q, double& best) {
+          if (std::fabs(q.x - b.x) <= best && std::fabs(q.y - b.y) <= best)
+            best = std::min(best, distance(q, b));
+        };
         for (size_t j = 0; j < pushes_.size(); ++j) {
           if (static_cast<int>(j) == f) continue;
-          if (distance_to_polyline(b, pushes_[j].path) < near) score += 1;
-          from_end = std::min(from_end, distance(pushes_[j].path.back(), b));
-          to_start = std::min(to_start, distance(b, pushes_[j].path.front()));
+          if (near_box(path_box[j], b, near) && distance_to_polyline(b, pushes_[j].path) < near)
+            score += 1;
+          nearer(pushes_[j].path.back(), from_end);
+          nearer(pushes_[j].path.front(), to_start);
         }
         const double added_push = radius + distance(b, end) - distance(start, end);
         const double travel = pushes_.size() > 1 ? from_end + to_start : 2 * radius;
