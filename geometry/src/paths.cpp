@@ -143,8 +143,7 @@ std::vector<std::optional<FoundPath>> VisibilityGraph::shortest_paths(
     // A free target the mesh did not reach may lie beyond a rounded crossing that closed a way.
     // The graph settles that from whichever side lies in a small pocket of the free space: a
     // search from the other side would comb all of it. (A search that reached all it wanted
-    // has nothing to settle: the targets it left need not be looked at, which a search cut
-    // short to a few of 10,000 targets would otherwise do for every one.)
+    // has nothing to settle: the targets it left are farther, not unreachable.)
     if (certified && !g.mesh.exact && !g.mesh.connectivity_exact &&
         reached < std::min(max_targets, targets.size()))
       for (size_t k = 0; certified && k < a.paths.size(); ++k)

@@ -100,8 +100,8 @@ void compare(const Scene& s, std::mt19937_64& rng, Tally& tally, const std::stri
       ASSERT_EQ(fast[t]->path.back(), src);
     }
   }
-  // Cut short to the nearest few, as FindPaths in a sparse graph asks: no target left out is
-  // nearer than one found, and the paths found are the full search's lengths.
+  // Cut short to the nearest few (`max_targets`): no target left out is nearer than one found,
+  // and the paths found are the full search's lengths.
   for (int k = 0; k < 2 && all.size() > 3; ++k) {
     const Point src = all[rng() % all.size()];
     const auto full = g.shortest_paths(src, all), few = g.shortest_paths(src, all, 3);
