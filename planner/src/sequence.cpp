@@ -102,14 +102,10 @@ SequenceResult sequence_pushes(Context& ctx, std::vector<Push> pushes) {
     res.initial_fvs += static_cast<int>(sequencing::feedback_vertex_set(g.pg, comp).size());
   if (ctx.options().resolve_cycles) resolve_cycles(ctx, builder, pushes, g, res);
 
-  sequencing::TravelProblem straight;
-  for (const Push& p : pushes) {
-    straight.starts.push_back({p.path.front().x, p.path.front().y});
-    straight.ends.push_back({p.path.back().x, p.path.back().y});
-  }
-  if (s.robot_start) straight.robot_start = matching::Site{s.robot_start->x, s.robot_start->y};
-  straight.precedence = g.pg;
-  const auto ordered = sequencing::order_nearest_next(straight, ranks(s, pushes));
+  std::vector<int> every(pushes.size());
+  for (size_t i = 0; i < every.size(); ++i) every[i] = static_cast<int>(i);
+  const auto ordered = sequencing::order_nearest_next(travel_problem(s, pushes, every, g.pg, false),
+                                                      ranks(s, pushes));
   res.arcs = g.pg.arcs.size();
   res.ok = ordered.ok;
   std::vector<char> placed(pushes.size(), 0);
