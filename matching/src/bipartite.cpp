@@ -206,31 +206,88 @@ void BipartiteGraph::forbid(int object, int destination) {
   set_cost(object, destination, kForbidden);
 }
 
-void BipartiteGraph::record_tests(int destination,
-                                  const std::vector<std::pair<int, bool>>& tested) {
-  // As slot_for(o, d).state = Open (at its bound) or forbid(o, d) pair by pair, with the new
-  // slots merged into the row at once: the certificate forbids up to thousands a row in cups,
-  // and each insertion would shift half the row.
+void BipartiteGraph::merge_slots(int destination, std::vector<Slot> fresh) {
   auto& row = tested_[static_cast<std::size_t>(destination)];
-  std::vector<Slot> fresh;
-  for (const auto& [object, open] : tested) {
-    if (const Slot* existing = slot(object, destination)) {
-      if (open)
-        const_cast<Slot*>(existing)->state = EdgeState::Open;
-      else
-        forbid(object, destination);
-      continue;
-    }
-    fresh.push_back(Slot{object, open ? EdgeState::Open : EdgeState::Forbidden, false,
-                         open ? cost(object, destination) : kForbidden, -1});
-    if (!open) set_cost(object, destination, kForbidden);  // the solver may hold it
-  }
   const auto by_object = [](const Slot& a, const Slot& b) { return a.object < b.object; };
   std::sort(fresh.begin(), fresh.end(), by_object);
   const std::size_t old_size = row.size();
   row.insert(row.end(), fresh.begin(), fresh.end());
   std::inplace_merge(row.begin(), row.begin() + static_cast<std::ptrdiff_t>(old_size), row.end(),
                      by_object);
+}
+
+void BipartiteGraph::set_row_costs(int destination,
+                                   const std::vector<std::pair<int, double>>& costs) {
+  if (sparse_) {
+    sparse_->solver().set_costs(static_cast<std::size_t>(destination), costs);
+    return;
+  }
+  for (const auto& [object, value] : costs) set_cost(object, destination, value);
+}
+
+void BipartiteGraph::record_tests(int destination,
+                                  const std::vector<std::pair<int, bool>>& tested) {
+  // As slot_for(o, d).state = Open (at its bound) or forbid(o, d) pair by pair, with the new
+  // slots merged into the row at once and the solver's costs set in one pass: the certificate
+  // forbids up to thousands a row in cups, and each insertion would shift half the row.
+  std::vector<Slot> fresh;
+  std::vector<std::pair<int, double>> forbidden;
+  for (const auto& [object, open] : tested) {
+    if (const Slot* existing = slot(object, destination)) {
+      Slot& s = *const_cast<Slot*>(existing);
+      if (open) {
+        s.state = EdgeState::Open;
+      } else {
+        s.state = EdgeState::Forbidden, s.cost = kForbidden;
+        forbidden.emplace_back(object, kForbidden);
+      }
+      continue;
+    }
+    fresh.push_back(Slot{object, open ? EdgeState::Open : EdgeState::Forbidden, false,
+                         open ? cost(object, destination) : kForbidden, -1});
+    if (!open) forbidden.emplace_back(object, kForbidden);  // the solver may hold it
+  }
+  set_row_costs(destination, forbidden);
+  merge_slots(destination, std::move(fresh));
+}
+
+void BipartiteGraph::open_row(int destination, const std::vector<Edge>& open,
+                              const std::vector<int>& forbidden) {
+  std::vector<std::pair<int, double>> costs;
+  for (const Edge& e : open) {
+    check(e.object, destination);
+    if (e.destination != destination)
+      throw std::invalid_argument("BipartiteGraph::open_row: an edge of another destination");
+    if (!banned(e.object, destination)) costs.emplace_back(e.object, e.cost);
+  }
+  for (int object : forbidden) check(object, destination), costs.emplace_back(object, kForbidden);
+  std::vector<int> objects(forbidden);
+  for (const Edge& e : open) objects.push_back(e.object);
+  std::sort(objects.begin(), objects.end());
+  if (std::adjacent_find(objects.begin(), objects.end()) != objects.end())
+    throw std::invalid_argument("BipartiteGraph::open_row: an object twice");
+  set_row_costs(destination, costs);
+  std::vector<Slot> fresh;
+  size_t k = 0;
+  for (const Edge& e : open) {
+    if (k == costs.size() || costs[k].first != e.object) continue;  // banned: left closed
+    ++k;
+    if (const Slot* existing = slot(e.object, destination)) {
+      Slot& s = *const_cast<Slot*>(existing);
+      s.state = EdgeState::Open, s.cost = e.cost, s.path = e.path;
+    } else {
+      fresh.push_back(Slot{e.object, EdgeState::Open, false, e.cost, e.path});
+    }
+  }
+  for (int object : forbidden) {
+    if (const Slot* existing = slot(object, destination)) {
+      Slot& s = *const_cast<Slot*>(existing);
+      s.state = EdgeState::Forbidden, s.cost = kForbidden;
+    } else {
+      fresh.push_back(Slot{object, EdgeState::Forbidden, false, kForbidden, -1});
+    }
+  }
+  merge_slots(destination, std::move(fresh));
 }
 
 void BipartiteGraph::ban(int object, int destination) {

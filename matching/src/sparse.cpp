@@ -34,6 +34,7 @@ struct SparseAssignment::State {
   std::vector<Column> col;
   std::vector<double> u, u_mark;
   std::vector<int> col_of, finals, scanned;
+  std::vector<int> edge_at;  // set_costs: each column's place in the row being edited, else -1
   unsigned stamp = 0;
   // The current search's least distance of a column that would end it, and whether only free
   // columns below the slack level do (see augment).
@@ -353,6 +354,54 @@ void SparseAssignment::set_cost(std::size_t r, std::size_t c, double value) {
     }
   }
   s.change_cost(r, c, value);
+}
+
+void SparseAssignment::set_costs(std::size_t r, const std::vector<std::pair<int, double>>& costs) {
+  State& s = *state_;
+  if (r >= s.n) throw std::invalid_argument("SparseAssignment: edge out of range");
+  std::vector<int>& at = s.edge_at;  // a column's place in the row, -1 absent, -2 in `costs`
+  if (at.size() != s.m) at.assign(s.m, -1);
+  bool valid = true;
+  for (const auto& [c, value] : costs) {
+    valid = valid && c >= 0 && static_cast<std::size_t>(c) < s.m && !std::isnan(value) &&
+            value != -kForbidden && at[static_cast<std::size_t>(c)] == -1;
+    if (!valid) break;
+    at[static_cast<std::size_t>(c)] = -2;
+  }
+  for (const auto& [c, value] : costs)
+    if (c >= 0 && static_cast<std::size_t>(c) < s.m) at[static_cast<std::size_t>(c)] = -1;
+  if (!valid)
+    throw std::invalid_argument(
+        "SparseAssignment::set_costs: column out of range or twice, cost NaN or -inf");
+  // Each edit as set_cost makes it: the dummy raised by each cost in turn, an edge re-costed in
+  // place, appended, or erased (marked, then the row compacted in order). change_cost only
+  // lowers u[r] and unmatches, so calling it for each changed edge after the row's edits leaves
+  // the state that calling it after each edit leaves.
+  auto& row = s.adj[r];
+  for (std::size_t k = 0; k < row.size(); ++k) at[static_cast<std::size_t>(row[k].col)] = int(k);
+  std::vector<std::pair<int, double>> changed;
+  bool erased = false;
+  for (const auto& [c, value] : costs) {
+    if (value != kForbidden) reserve_cost(value);
+    const int k = at[static_cast<std::size_t>(c)];
+    if (k < 0) {
+      if (value == kForbidden) continue;
+      row.push_back(RowEdge{c, value});
+      ++s.edge_count;
+    } else {
+      RowEdge& e = row[static_cast<std::size_t>(k)];
+      if (e.cost == value) continue;
+      e.cost = value;  // kForbidden marks it for erasing
+      if (value == kForbidden) erased = true, --s.edge_count;
+    }
+    changed.emplace_back(c, value);
+  }
+  for (const RowEdge& e : row) at[static_cast<std::size_t>(e.col)] = -1;
+  if (erased)
+    row.erase(std::remove_if(row.begin(), row.end(),
+                             [](const RowEdge& e) { return e.cost == kForbidden; }),
+              row.end());
+  for (const auto& [c, value] : changed) s.change_cost(r, static_cast<std::size_t>(c), value);
 }
 
 void SparseAssignment::set_row(std::size_t r, std::vector<std::pair<int, double>> edges) {

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <functional>
@@ -145,6 +146,68 @@ TEST(Sparse, PreconditionsAreChecked) {
   EXPECT_THROW(s.set_row(0, {{0, 1.0}}), std::invalid_argument);  // after solving
 }
 
+// set_costs against set_cost one by one (the naive version): the same edges in the same order,
+// and the same warm solves, potentials included, after every batch of appends, re-costs,
+// removals and removals of absent edges, before and after the first solve.
+TEST(Sparse, SetCostsIsSetCostOneByOne) {
+  std::mt19937_64 rng(14);
+  auto edges_of = [](const SparseAssignment& s, std::size_t r) {
+    std::vector<std::pair<std::size_t, double>> out;
+    s.for_each_edge(r, [&](std::size_t c, double x) { out.emplace_back(c, x); });
+    return out;
+  };
+  std::size_t erased = 0, appended = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const std::size_t r = 2 + rng() % 10, c = 2 + rng() % 14;
+    const AssignmentMode mode =
+        r <= c && trial % 2 ? AssignmentMode::Full : AssignmentMode::Maximum;
+    const CostMatrix m = random_matrix(rng, r, c, 50, trial % 3 == 0 ? 3 : 60);
+    SparseAssignment one = sparse_of(m, mode), batch = sparse_of(m, mode);
+    for (int round = 0; round < 6; ++round) {
+      if (round > 0 || trial % 2) {
+        const Assignment a = one.solve(), b = batch.solve();
+        ASSERT_EQ(a.status, b.status);
+        ASSERT_EQ(a.col_of_row, b.col_of_row);
+        ASSERT_EQ(a.row_potential, b.row_potential);
+        ASSERT_EQ(a.col_potential, b.col_potential);
+      }
+      const std::size_t row = rng() % r;
+      std::vector<std::size_t> cols(c);
+      for (std::size_t k = 0; k < c; ++k) cols[k] = k;
+      std::shuffle(cols.begin(), cols.end(), rng);
+      cols.resize(1 + rng() % c);
+      std::vector<std::pair<int, double>> costs;
+      for (std::size_t col : cols) {
+        const bool present = one.cost(row, col) != kForbidden;
+        const double x = rng() % 3 == 0 ? kForbidden : static_cast<double>(rng() % 80);
+        erased += present && x == kForbidden, appended += !present && x != kForbidden;
+        costs.emplace_back(static_cast<int>(col), x);
+        one.set_cost(row, col, x);
+      }
+      batch.set_costs(row, costs);
+      ASSERT_EQ(one.edges(), batch.edges());
+      for (std::size_t k = 0; k < r; ++k) ASSERT_EQ(edges_of(one, k), edges_of(batch, k));
+    }
+  }
+  EXPECT_GT(erased, 500u);
+  EXPECT_GT(appended, 500u);
+  // Preconditions, checked before anything changes.
+  SparseAssignment s(2, 3, AssignmentMode::Maximum);
+  s.set_costs(0, {{1, 2.0}, {2, 5.0}});
+  for (const std::vector<std::pair<int, double>>& bad :
+       {std::vector<std::pair<int, double>>{{0, 1.0}, {0, kForbidden}},
+        {{0, 1.0}, {3, 1.0}},
+        {{-1, 1.0}},
+        {{0, std::nan("")}},
+        {{1, -kForbidden}}}) {
+    EXPECT_THROW(s.set_costs(0, bad), std::invalid_argument);
+    EXPECT_EQ(s.edges(), 2u);
+    EXPECT_EQ(s.cost(0, 1), 2);
+    EXPECT_EQ(s.cost(0, 0), kForbidden);
+  }
+  EXPECT_THROW(s.set_costs(2, {}), std::invalid_argument);
+}
+
 // --- The certified sparse graph against the dense graph (the oracle) ---
 
 #include <nanoplan/matching/bipartite.hpp>
@@ -273,6 +336,61 @@ TEST(SparseGraph, CertifiedOptimumEqualsTheDenseOneOnEveryShapeAndAfterEdits) {
   }
   EXPECT_EQ(sparse_graphs, 140u);  // every shape here has a finite extent
   EXPECT_GT(added, 100u);          // the certificate did work: the candidates alone were not enough
+}
+
+// open_row against open() of each edge then forbid() of each object, in a dense and a sparse
+// graph: the same states, costs and paths, and the same solves, banned edges left closed.
+TEST(SparseGraph, OpenRowIsOpenAndForbidOneByOne) {
+  std::mt19937_64 rng(22);
+  std::size_t kept_banned = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const Layout layout = random_layout(trial, 40, BoundGrowth::Linear, rng);
+    const int no = static_cast<int>(layout.objects.size());
+    const int nd = static_cast<int>(layout.destinations.size());
+    GraphPair one = graphs(layout, false), row = graphs(layout, false);
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    for (int round = 0; round < 4; ++round) {
+      const int d = static_cast<int>(rng() % static_cast<unsigned>(nd));
+      const int banned = static_cast<int>(rng() % static_cast<unsigned>(no));
+      for (GraphPair* g : {&one, &row}) g->dense.ban(banned, d), g->sparse.ban(banned, d);
+      std::vector<Edge> open;
+      std::vector<int> forbidden;
+      for (int o = 0; o < no; ++o) {
+        if (rng() % 4 == 0) continue;  // left as it is
+        if (rng() % 3 == 0) {
+          forbidden.push_back(o);
+        } else {
+          open.push_back({o, d, one.dense.cost(o, d) * 1.25, o % 5});  // relative: scales vary
+          kept_banned += o == banned;
+        }
+      }
+      for (BipartiteGraph* g : {&one.dense, &one.sparse}) {
+        for (const Edge& e : open) g->open(e);
+        for (int o : forbidden) g->forbid(o, d);
+      }
+      row.dense.open_row(d, open, forbidden), row.sparse.open_row(d, open, forbidden);
+      for (int o = 0; o < no; ++o) {
+        ASSERT_EQ(one.dense.state(o, d), row.dense.state(o, d));
+        ASSERT_EQ(one.sparse.state(o, d), row.sparse.state(o, d));
+        ASSERT_EQ(one.sparse.cost(o, d), row.sparse.cost(o, d));
+        ASSERT_EQ(one.sparse.find(o, d).has_value(), row.sparse.find(o, d).has_value());
+        if (const auto e = row.sparse.find(o, d)) {
+          ASSERT_EQ(e->path, one.sparse.find(o, d)->path);
+        }
+      }
+      const Assignment a = one.sparse.solve(), b = row.sparse.solve();
+      ASSERT_EQ(a.col_of_row, b.col_of_row);
+      ASSERT_EQ(a.row_potential, b.row_potential);
+      ASSERT_EQ(one.dense.solve().col_of_row, row.dense.solve().col_of_row);
+      expect_same_optimum(row.dense, row.sparse);
+    }
+  }
+  EXPECT_GT(kept_banned, 10u);
+  GraphPair g = graphs(random_layout(0, 10, BoundGrowth::Linear, rng), false);
+  EXPECT_THROW(g.sparse.open_row(0, {{1, 0, 1.0, -1}}, {1}), std::invalid_argument);
+  EXPECT_THROW(g.sparse.open_row(0, {{1, 1, 1.0, -1}}, {}), std::invalid_argument);
+  EXPECT_THROW(g.sparse.open_row(0, {}, {-1}), std::out_of_range);
+  EXPECT_EQ(g.sparse.state(1, 0), EdgeState::Untested);  // nothing half-written
 }
 
 TEST(SparseGraph, FallsBackToDenseWithoutAFiniteExtent) {

@@ -135,6 +135,10 @@ class BipartiteGraph {
   bool open(const Edge& edge);
   /// Marks the edge tested and forbidden.
   void forbid(int object, int destination);
+  /// One destination's edges at once, as open() of each edge then forbid() of each object would
+  /// set them (banned edges stay closed), in time linear in the row rather than quadratic.
+  /// \pre every edge's destination is `destination`; no object twice (std::invalid_argument).
+  void open_row(int destination, const std::vector<Edge>& open, const std::vector<int>& forbidden);
   /// Forbids the edge for good: open() will not reopen it.
   void ban(int object, int destination);
 
@@ -173,6 +177,10 @@ class BipartiteGraph {
   // The certificate's tests of one destination's pairs: open ones at their bound, the rest
   // forbidden; each object at most once.
   void record_tests(int destination, const std::vector<std::pair<int, bool>>& tested);
+  // Slots new to the row, merged into it in object order.
+  void merge_slots(int destination, std::vector<Slot> fresh);
+  // The solver's costs of one destination's edges (kForbidden: none), as set_cost of each.
+  void set_row_costs(int destination, const std::vector<std::pair<int, double>>& costs);
   void set_cost(int object, int destination, double value);
   void check(int object, int destination) const;
 

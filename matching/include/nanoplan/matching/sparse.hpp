@@ -33,6 +33,10 @@ class SparseAssignment {
   /// optimum, searching again only the rows the change freed.
   /// \pre r < rows(), c < cols(), value is not NaN or -inf (std::invalid_argument otherwise).
   void set_cost(std::size_t r, std::size_t c, double value);
+  /// As set_cost(r, c, cost) for each (c, cost) in turn, in time linear in the row's edges and
+  /// the new ones rather than their product (a FindPaths row reaches every column).
+  /// \pre as set_cost's, for each; no column twice (std::invalid_argument otherwise).
+  void set_costs(std::size_t r, const std::vector<std::pair<int, double>>& costs);
   /// Gives an empty row its edges at once, as set_cost of each would (kForbidden: no edge; the
   /// first of equal columns kept), without set_cost's search of the row per edge.
   /// \pre r < rows(), row r has no edge, the solver has not solved yet; every column < cols(),
