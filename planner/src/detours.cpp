@@ -3,20 +3,26 @@
 // ExtendBipartiteGraph with the paths found, and the Assignment again.
 #include "assignment.hpp"
 
+#include <algorithm>
+#include <atomic>
+#include <future>
+
 namespace nanoplan::pipeline {
 namespace {
 
-// An open edge for a found path: straight when it is one segment, else a stored detour.
-void add_found(Context& ctx, TypeProblem& tp, int c, int r, const Polyline& path) {
-  if (tp.graph.banned(c, r)) return;  // the repair loop ruled this pair out for good
+// The edge for a found path: straight when it is one segment, else a stored detour.
+matching::Edge found_edge(Context& ctx, TypeProblem& tp, int c, int r, const Polyline& path) {
   if (push_kind(path) == StepKind::Direct) {
     const Scene& s = ctx.scene();
-    tp.graph.open(
-        {c, r, ctx.cost_of({s.objects[tp.objs[c]].at, s.destinations[tp.dests[r]].at}), -1});
-    return;
+    return {c, r, ctx.cost_of({s.objects[tp.objs[c]].at, s.destinations[tp.dests[r]].at}), -1};
   }
-  tp.graph.open({c, r, ctx.cost_of(path), static_cast<int>(tp.paths.size())});
   tp.paths.push_back(path);
+  return {c, r, ctx.cost_of(path), static_cast<int>(tp.paths.size() - 1)};
+}
+
+// An open edge for a found path, unless the repair loop ruled this pair out for good.
+void add_found(Context& ctx, TypeProblem& tp, int c, int r, const Polyline& path) {
+  if (!tp.graph.banned(c, r)) tp.graph.open(found_edge(ctx, tp, c, r, path));
 }
 
 void find_paths_prm(Context& ctx, TypeProblem& tp, int r, const std::vector<char>* taken) {
@@ -38,25 +44,85 @@ void find_paths_prm(Context& ctx, TypeProblem& tp, int r, const std::vector<char
     tp.gave_up[r] = 1;
 }
 
-// With a margin, each detour comes from its C-space where that path keeps the clearance's route
-// (Context::with_margin), else from the clearance's C-space.
-void find_paths_visibility(Context& ctx, TypeProblem& tp, int r) {
-  const Scene& s = ctx.scene();
+using FoundPaths = std::vector<std::optional<geometry::FoundPath>>;
+
+// FindPaths' search from destination row r to every object. With a margin, each detour comes
+// from its C-space where that path keeps the clearance's route (Context::with_margin), else from
+// the clearance's C-space. It only reads the scene and the graphs (built before: their queries
+// are const), so several rows may be searched at once.
+FoundPaths search_visibility(const Scene& s, const TypeProblem& tp, int r,
+                             const geometry::VisibilityGraph& graph,
+                             const geometry::VisibilityGraph* band, double margin) {
   const Point& from = s.destinations[tp.dests[r]].at;
   std::vector<Point> targets;
   for (int o : tp.objs) targets.push_back(s.objects[o].at);
-  auto found = ctx.graph().shortest_paths(from, targets);
-  if (const auto* band = ctx.margin_graph()) {
+  auto found = graph.shortest_paths(from, targets);
+  if (band) {
     auto wide = band->shortest_paths(from, targets);
     for (size_t c = 0; c < found.size(); ++c)
-      found[c] =
-          Context::with_margin(std::move(wide[c]), std::move(found[c]), ctx.options().margin);
+      found[c] = Context::with_margin(std::move(wide[c]), std::move(found[c]), margin);
   }
+  return found;
+}
+
+// Every path found from row r becomes an open edge, every object not reached a forbidden one.
+void add_paths(Context& ctx, TypeProblem& tp, int r, const FoundPaths& found) {
+  std::vector<matching::Edge> open;
+  std::vector<int> unreached;
   for (size_t c = 0; c < found.size(); ++c)
-    if (found[c])
-      add_found(ctx, tp, static_cast<int>(c), r, found[c]->path);
-    else
-      tp.graph.forbid(static_cast<int>(c), r);
+    if (!found[c])
+      unreached.push_back(static_cast<int>(c));
+    else if (!tp.graph.banned(static_cast<int>(c), r))
+      open.push_back(found_edge(ctx, tp, static_cast<int>(c), r, found[c]->path));
+  tp.graph.open_row(r, open, unreached);
+}
+
+void find_paths_visibility(Context& ctx, TypeProblem& tp, int r) {
+  const geometry::VisibilityGraph& graph = ctx.graph();
+  add_paths(ctx, tp, r,
+            search_visibility(ctx.scene(), tp, r, graph, ctx.margin_graph(), ctx.options().margin));
+}
+
+void count_search(Context& ctx) {
+  ++ctx.counters().path_searches;
+  if (ctx.progress().wanted())
+    ctx.progress().tick(std::to_string(ctx.counters().path_searches) + " path searches");
+}
+
+// FindPaths over the visibility graph for many rows: the searches of a batch of rows run on two
+// threads, each taking the next row of the batch, and their paths enter the graph in row order,
+// so the graph is the one that searching them one after another gives. Each search reaches
+// every object (10,000 objects: 0.3 s a row; the corridor searches every destination).
+// Batches keep the paths held at once few and let progress be reported between them.
+void find_paths_of_rows(Context& ctx, TypeProblem& tp, const std::vector<int>& rows) {
+  constexpr size_t kBatch = 32;
+  const Scene& s = ctx.scene();
+  const double margin = ctx.options().margin;
+  for (size_t first = 0; first < rows.size(); first += kBatch) {
+    const auto t = Clock::now();
+    const geometry::VisibilityGraph& graph = ctx.graph();
+    const geometry::VisibilityGraph* band = ctx.margin_graph();
+    const size_t count = std::min(kBatch, rows.size() - first);
+    std::vector<FoundPaths> found(count);
+    std::atomic<size_t> next{0};
+    auto search = [&] {
+      for (size_t k; (k = next++) < count;)
+        found[k] = search_visibility(s, tp, rows[first + k], graph, band, margin);
+    };
+    if (count == 1) {
+      search();
+    } else {
+      auto second = std::async(std::launch::async, search);
+      search();
+      second.get();
+    }
+    for (size_t k = 0; k < count; ++k) {
+      tp.searched[rows[first + k]] = 1;
+      add_paths(ctx, tp, rows[first + k], found[k]);
+    }
+    ctx.counters().paths_ms += ms_since(t);
+    for (size_t k = 0; k < count; ++k) count_search(ctx);
+  }
 }
 
 size_t covered(const TypeProblem& tp) {
@@ -93,9 +159,7 @@ void find_paths(Context& ctx, TypeProblem& tp, int r, const std::vector<char>* t
   else
     find_paths_visibility(ctx, tp, r);
   ctx.counters().paths_ms += ms_since(t);
-  ++ctx.counters().path_searches;
-  if (ctx.progress().wanted())
-    ctx.progress().tick(std::to_string(ctx.counters().path_searches) + " path searches");
+  count_search(ctx);
 }
 
 void assign_type(Context& ctx, TypeProblem& tp, std::vector<Step>* direct) {
@@ -109,11 +173,14 @@ void assign_type(Context& ctx, TypeProblem& tp, std::vector<Step>* direct) {
                                ctx.scene().destinations[tp.dests[r]].id, push_kind(path), path});
       }
   if (geodesic) return;
-  bool searched_any = false;
+  std::vector<int> uncovered;
   for (size_t r = 0; r < tp.match.size(); ++r)
-    if (tp.match[r] < 0 && !tp.searched[r])
-      find_paths(ctx, tp, static_cast<int>(r)), searched_any = true;
-  if (searched_any) assign_with_lazy_edges(ctx, tp, false);
+    if (tp.match[r] < 0 && !tp.searched[r]) uncovered.push_back(static_cast<int>(r));
+  if (ctx.options().path_finder == PathFinderKind::Prm)
+    for (int r : uncovered) find_paths(ctx, tp, r);
+  else
+    find_paths_of_rows(ctx, tp, uncovered);
+  if (!uncovered.empty()) assign_with_lazy_edges(ctx, tp, false);
   if (ctx.options().path_finder == PathFinderKind::Prm) search_again_for_the_uncovered(ctx, tp);
 }
 
