@@ -119,6 +119,24 @@ void SparseGraph::violations_of_row(int r, const Assignment& a, const MaxPotenti
   out.clear(), check.probed.clear();
   const double u = a.row_potential[static_cast<std::size_t>(r)];
   const Site q = layout_.destinations[static_cast<std::size_t>(r)];
+  // The solver's cost of (r, c): the row's edges sorted once, when a pair first asks (a row
+  // the certificate grew holds thousands, and most rows never ask).
+  std::vector<SparseAssignment::RowEdge>& edges = check.solver_edges;
+  bool sorted = false;
+  const auto solver_cost = [&](int c) {
+    if (!sorted) {
+      edges.clear();
+      solver_.for_each_edge(static_cast<std::size_t>(r), [&](std::size_t col, double x) {
+        edges.push_back({static_cast<int>(col), x});
+      });
+      std::sort(edges.begin(), edges.end(),
+                [](const auto& x, const auto& y) { return x.col < y.col; });
+      sorted = true;
+    }
+    const auto it = std::lower_bound(edges.begin(), edges.end(), c,
+                                     [](const auto& e, int col) { return e.col < col; });
+    return it != edges.end() && it->col == c ? it->cost : kForbidden;
+  };
   // A column can violate only within reach(u + v): the largest v of all sets the radius, the
   // largest of a block or a cell prunes it (most columns' potentials lie far below the largest).
   const auto near_enough = [&](std::size_t block, double d) {
@@ -136,8 +154,7 @@ void SparseGraph::violations_of_row(int r, const Assignment& a, const MaxPotenti
           const double lb = bound_(c, r);
           const double reduced = lb - u - v;
           if (!(reduced < -tolerance(u, v, lb)) || !untested(c, r)) continue;
-          if (solver_.cost(static_cast<std::size_t>(r), static_cast<std::size_t>(c)) == lb)
-            continue;
+          if (solver_cost(c) == lb) continue;
           out.push_back({reduced, c});
         }
       });

@@ -51,9 +51,10 @@ class SparseGraph {
  private:
   // What the certificate finds in one row: the pairs to add and the tests that chose them.
   struct RowCheck {
-    std::vector<std::pair<double, int>> violated;  // (reduced cost, object), to add
-    std::vector<std::pair<int, bool>> probed;      // (object, open), in the order tested
-    bool more = false;                             // violations left for a later round
+    std::vector<std::pair<double, int>> violated;         // (reduced cost, object), to add
+    std::vector<std::pair<int, bool>> probed;             // (object, open), in the order tested
+    bool more = false;                                    // violations left for a later round
+    std::vector<SparseAssignment::RowEdge> solver_edges;  // scratch: the row's, by column
   };
   // Untested pairs of row `r` whose bound undercuts the duals, most violated first (at most
   // kAddPerRow of them, each found open by `probe` when given); `more` when there were more.
