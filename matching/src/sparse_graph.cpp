@@ -237,8 +237,9 @@ Assignment SparseGraph::solve(const std::function<bool(int, int)>& untested,
         const int row = static_cast<int>(r);
         if (!checks[i].probed.empty()) record(row, checks[i].probed);
         if (checks[i].more) truncated.push_back(r);
-        for (const auto& [reduced, c] : checks[i].violated)
-          solver_.set_cost(r, static_cast<std::size_t>(c), bound_(c, row));
+        std::vector<std::pair<int, double>> bounds;
+        for (const auto& [reduced, c] : checks[i].violated) bounds.emplace_back(c, bound_(c, row));
+        solver_.set_costs(r, bounds);
         added += checks[i].violated.size();
       }
     }
@@ -250,11 +251,14 @@ Assignment SparseGraph::solve(const std::function<bool(int, int)>& untested,
 void SparseGraph::extend_candidates(int destination, std::size_t count,
                                     const std::function<bool(int, int)>& untested) {
   const auto r = static_cast<std::size_t>(destination);
-  std::size_t have = 0;
-  solver_.for_each_edge(r, [&](std::size_t, double) { ++have; });
-  for (int o : objects_grid_.nearest(layout_.destinations[r], have + count))
-    if (solver_.cost(r, static_cast<std::size_t>(o)) == kForbidden && untested(o, destination))
-      solver_.set_cost(r, static_cast<std::size_t>(o), bound_(o, destination));
+  std::vector<int> have;  // the row's columns, sorted: a lookup each, not a scan of the row
+  solver_.for_each_edge(r, [&](std::size_t c, double) { have.push_back(static_cast<int>(c)); });
+  std::sort(have.begin(), have.end());
+  std::vector<std::pair<int, double>> bounds;
+  for (int o : objects_grid_.nearest(layout_.destinations[r], have.size() + count))
+    if (!std::binary_search(have.begin(), have.end(), o) && untested(o, destination))
+      bounds.emplace_back(o, bound_(o, destination));
+  solver_.set_costs(r, bounds);
 }
 
 CertificateStats SparseGraph::stats() const {
