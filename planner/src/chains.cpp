@@ -1,5 +1,7 @@
 #include "chains.hpp"
 
+#include "reroute.hpp"
+
 #include <nanoplan/model/measure.hpp>
 
 #include <algorithm>
@@ -306,7 +308,7 @@ class Filler {
     });
     if (avoid.size() > kMaxDetourDiscs) return std::nullopt;
     if (hole >= 0) add(place(hole), ctx_.interference(type, type));
-    std::optional<Polyline> around = ctx_.find_path_avoiding(from, to, avoid);
+    std::optional<Polyline> around = find_path_avoiding(ctx_, from, to, avoid);
     if (around && clear(pushed, *around, vacated, hole)) return around;
     return std::nullopt;
   }

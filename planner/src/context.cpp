@@ -107,16 +107,4 @@ std::optional<Polyline> Context::find_path(const Point& from, const Point& to) {
   return found[0]->path;
 }
 
-std::optional<Polyline> Context::find_path_avoiding(
-    const Point& from, const Point& to, const std::vector<std::pair<Point, double>>& avoid) {
-  std::vector<geometry::ObstacleShape> discs;
-  for (const auto& [at, radius] : avoid)
-    if (radius > 0) discs.push_back({{at}, radius});  // a limit of 0 keeps nothing away
-  geometry::CSpace around = cspace_.with_extra_obstacles(discs);
-  if (around.segment_is_safe(from, to)) return Polyline{from, to};
-  auto found = geometry::VisibilityGraph(around).shortest_paths(to, {from}, 1);
-  if (!found[0]) return std::nullopt;
-  return found[0]->path;
-}
-
 }  // namespace nanoplan::pipeline

@@ -111,9 +111,6 @@ class Context {
   double interference(const std::string& a, const std::string& b) const;
   /// A safe path from `from` to `to`: straight when that is safe, else the shortest detour.
   std::optional<Polyline> find_path(const Point& from, const Point& to);
-  /// A safe path that keeps each avoided point farther than its radius (discs for this path).
-  std::optional<Polyline> find_path_avoiding(const Point& from, const Point& to,
-                                             const std::vector<std::pair<Point, double>>& avoid);
 
  private:
   double cost_of_length(double len, size_t turns) const;

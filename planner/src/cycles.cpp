@@ -1,5 +1,7 @@
 #include "cycles.hpp"
 
+#include "reroute.hpp"
+
 #include <algorithm>
 #include <limits>
 #include <set>
@@ -159,7 +161,7 @@ class CycleResolver {
         if (avoid.empty()) continue;
         builds_ += 20;  // a C-space with the avoided discs and a search: as dear as a full build
         auto around =
-            ctx_.find_path_avoiding(pushes_[f].path.front(), pushes_[f].path.back(), avoid);
+            find_path_avoiding(ctx_, pushes_[f].path.front(), pushes_[f].path.back(), avoid);
         if (!around) continue;
         std::vector<Push> trial = pushes_;
         trial[f].path = *around;

@@ -7,6 +7,7 @@
 
 #include <nanoplan/geometry/paths.hpp>
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,9 +42,28 @@ struct LocalReroute {
   std::optional<Polyline> path;
 };
 
+/// Discs as obstacles.
+using Discs = std::vector<geometry::ObstacleShape>;
+/// The discs a window holds for a local search, or none when the search should not be local.
+using DiscsInWindow = std::function<std::optional<Discs>(const Box& window)>;
+
+/// A shortest path from `from` to `to` in the C-space cut to a window around them, with the
+/// discs `discs_in` gives for the window (of radius at most `max_radius`): when decided, the
+/// answer of the search over the whole C-space with every disc, which `exact` checks a path
+/// against, at the cost of a small mesh.
+LocalReroute search_in_window(const Context& ctx, const Point& from, const Point& to,
+                              double max_radius, const DiscsInWindow& discs_in,
+                              const std::function<bool(const Polyline&)>& exact);
+
 /// The reroute in a C-space cut to the push's surroundings: when decided, the same answer as
 /// reroute() over every resting object (`all_discs` of them), at the cost of a small mesh.
 LocalReroute reroute_locally(Context& ctx, const MatchedPush& p, const RestingObjects& resting,
                              const std::vector<char>& moved, size_t all_discs);
+
+/// A safe path from `from` to `to` that keeps each avoided point farther than its radius (discs
+/// for this path only): straight when that is safe, else the shortest detour, searched first in
+/// a window around the two (search_in_window) and over the whole C-space when that is undecided.
+std::optional<Polyline> find_path_avoiding(Context& ctx, const Point& from, const Point& to,
+                                           const std::vector<std::pair<Point, double>>& avoid);
 
 }  // namespace nanoplan::pipeline

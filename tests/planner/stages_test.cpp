@@ -174,6 +174,82 @@ TEST(Stages, LocalRerouteAgreesWithTheRerouteAroundEveryRestingObject) {
   EXPECT_GT(none, 3) << decided << " decided, " << found << " with a path";
 }
 
+// The path around discs (searched in a window first) against the search over the C-space with
+// every disc, its oracle: the same verdict, a path as short, safe among every disc; pushes from
+// short to across the scene, so that windows decide, grow and give up.
+TEST(Stages, PathAvoidingDiscsAgreesWithTheSearchAroundEveryDisc) {
+  std::mt19937_64 rng(7);
+  int found = 0, none = 0, straight = 0;
+  for (const char* layout : {"uniform", "cups"}) {
+    const Scene s = generated(layout, 300, 3);
+    const PlannerOptions o;
+    Progress quiet({});
+    Context ctx(s, o, quiet);
+    for (int k = 0; k < 30; ++k) {
+      const Point from = s.objects[rng() % s.objects.size()].at;
+      const Point to = s.destinations[rng() % s.destinations.size()].at;
+      std::vector<std::pair<Point, double>> avoid;
+      const int discs = static_cast<int>(rng() % 40);
+      for (int d = 0; d < discs; ++d) {
+        const Point at = s.objects[rng() % s.objects.size()].at;
+        if (at == from || at == to) continue;
+        avoid.push_back({at, d % 7 == 0 ? 0.0 : 0.5 + double(rng() % 20) / 4});
+      }
+      std::vector<geometry::ObstacleShape> all;
+      for (const auto& [at, radius] : avoid)
+        if (radius > 0) all.push_back({{at}, radius});
+      const geometry::CSpace around = ctx.cspace().with_extra_obstacles(all);
+      const auto local = find_path_avoiding(ctx, from, to, avoid);
+      const auto globals = geometry::VisibilityGraph(around).shortest_paths(to, {from}, 1);
+      const std::optional<geometry::FoundPath>& global = globals[0];
+      const bool direct = around.segment_is_safe(from, to);
+      ASSERT_EQ(local.has_value(), direct || global.has_value()) << layout << " " << k;
+      if (!local) {
+        ++none;
+        continue;
+      }
+      ASSERT_TRUE(around.path_is_safe(*local)) << layout << " " << k;
+      if (direct) {
+        ++straight;
+        EXPECT_EQ(local->size(), 2u);
+        continue;
+      }
+      ++found;
+      EXPECT_NEAR(path_length(*local), global->length, 1e-9 * global->length) << layout << " " << k;
+    }
+  }
+  EXPECT_GT(found, 15) << none << " without a path, " << straight << " straight";
+  EXPECT_GT(straight, 3);
+}
+
+// A window that leaves out what the shortest way passes: from one side of a long wall to the
+// other, the taut way round the wall's near end meets a post (an obstacle, or a disc to avoid)
+// far outside the first window. The window's path is rejected and the search grows to hold it.
+TEST(Stages, PathAvoidingDiscsGrowsItsWindowPastWhatTheFirstLeftOut) {
+  for (const bool post_is_disc : {false, true}) {
+    Scene s;
+    s.obstacles.push_back({"wall", 1, {{-80, -0.5}, {60, -0.5}, {60, 0.5}, {-80, 0.5}}});
+    if (!post_is_disc) s.obstacles.push_back({"post", 0.3, {{55, 1.9}}});
+    const PlannerOptions o;
+    Progress quiet({});
+    Context ctx(s, o, quiet);
+    const Point from{0, -3}, to{0, 3};
+    std::vector<std::pair<Point, double>> avoid;
+    if (post_is_disc) avoid.push_back({{55, 1.9}, 0.3});
+    std::vector<geometry::ObstacleShape> all;
+    for (const auto& [at, radius] : avoid) all.push_back({{at}, radius});
+    const geometry::CSpace around = ctx.cspace().with_extra_obstacles(all);
+    ASSERT_FALSE(around.segment_is_safe({0, -3}, {61, -1.5}) &&
+                 around.segment_is_safe({61, 1.5}, {0, 3}));  // the post is in the way
+    const auto local = find_path_avoiding(ctx, from, to, avoid);
+    const auto globals = geometry::VisibilityGraph(around).shortest_paths(to, {from}, 1);
+    ASSERT_TRUE(local && globals[0]);
+    EXPECT_TRUE(around.path_is_safe(*local));
+    EXPECT_NEAR(path_length(*local), globals[0]->length, 1e-9 * globals[0]->length);
+    EXPECT_GT(path_length(*local), 120);  // round the wall's right end
+  }
+}
+
 // The index's corridor query against its box query and brute force: the ids it gives are the
 // box's in the box's order, less only points that cannot lie within the margin of the path, and
 // every point within the margin of the path is among them (degenerate paths included).
