@@ -28,18 +28,21 @@ namespace {
 // The least-cost assignment of distinct predecessors (row 0: the tip's start `from`, row i + 1:
 // the end of push i) to the starts of the pushes, a push never its own predecessor. `free_first`
 // makes row 0 cost nothing; otherwise it costs its distance, and a sparse graph may be used.
+// `candidates` > 0: the certified sparse graph starting from that many nearest ends per start;
+// else the dense solver.
 double predecessor_assignment(const TravelProblem& p, const Site& from, bool free_first,
-                              bool sparse) {
+                              int candidates) {
   const int n = static_cast<int>(p.starts.size());
   auto row_site = [&](int r) { return r == 0 ? from : p.ends[r - 1]; };
   auto bound = [&](int r, int c) {
     return r == 0 && free_first ? 0.0 : site_distance(row_site(r), p.starts[c]);
   };
   std::optional<matching::BipartiteGraph> g;
-  if (sparse) {
+  if (candidates > 0) {
     matching::Layout layout;
     for (int r = 0; r <= n; ++r) layout.objects.push_back(row_site(r));
     layout.destinations = p.starts;
+    layout.candidates = candidates;
     g.emplace(n + 1, n, bound, matching::AssignmentMode::Maximum, std::move(layout));
   } else {
     g.emplace(n + 1, n, bound, matching::AssignmentMode::Maximum);
@@ -76,11 +79,14 @@ bool keeps_precedence(const PrecedenceGraph& g, const std::vector<int>& order) {
 
 double travel_lower_bound(const TravelProblem& p, const TravelBoundOptions& options) {
   check_travel_problem(p);
+  if (options.candidates < 1)
+    throw std::invalid_argument("travel_lower_bound: candidates must be at least 1");
   const int n = static_cast<int>(p.starts.size());
   if (n == 0 || (n == 1 && !p.robot_start)) return 0;
   if (n <= options.dense_up_to)
-    return predecessor_assignment(p, p.robot_start.value_or(Site{}), !p.robot_start, false);
-  if (p.robot_start) return predecessor_assignment(p, *p.robot_start, false, true);
+    return predecessor_assignment(p, p.robot_start.value_or(Site{}), !p.robot_start, 0);
+  const int k = options.candidates;
+  if (p.robot_start) return predecessor_assignment(p, *p.robot_start, false, k);
   // A tip placed at `centre` travels at most `reach` to the first push more than a free start.
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
   for (const Site& s : p.starts)
@@ -88,7 +94,7 @@ double travel_lower_bound(const TravelProblem& p, const TravelBoundOptions& opti
   const Site centre{x0 + (x1 - x0) / 2, y0 + (y1 - y0) / 2};
   double reach = 0;
   for (const Site& s : p.starts) reach = std::max(reach, site_distance(centre, s));
-  return std::max(0.0, predecessor_assignment(p, centre, false, true) - reach);
+  return std::max(0.0, predecessor_assignment(p, centre, false, k) - reach);
 }
 
 }  // namespace nanoplan::sequencing

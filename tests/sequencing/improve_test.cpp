@@ -174,6 +174,11 @@ TEST(TravelBound, TheSparseCertifiedSolverAgreesWithTheDenseOne) {
     const TravelProblem p = random_problem(n, 0, true, seed, 1000);
     const double d = travel_lower_bound(p, dense), s = travel_lower_bound(p, sparse);
     EXPECT_NEAR(s, d, 1e-9 * d) << seed;
+    for (int candidates : {1, 8}) {  // fewer candidates: more certificate rounds, same optimum
+      TravelBoundOptions few = sparse;
+      few.candidates = candidates;
+      EXPECT_NEAR(travel_lower_bound(p, few), d, 1e-9 * d) << seed << " " << candidates;
+    }
     // Without a robot start the sparse bound gives up at most the reach from the box's centre.
     TravelProblem free_start = p;
     free_start.robot_start.reset();
@@ -192,6 +197,9 @@ TEST(TravelBound, PreconditionsAreChecked) {
   p.starts[1].x = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(travel_lower_bound(p), std::invalid_argument);
   p = random_problem(3, 0, false, 1);
+  TravelBoundOptions none;
+  none.candidates = 0;
+  EXPECT_THROW(travel_lower_bound(p, none), std::invalid_argument);
   EXPECT_THROW(improve_order(p, {0, 1}), std::invalid_argument);
   p.precedence.arcs = {{1, 0}};
   EXPECT_THROW(improve_order(p, {0, 1, 2}), std::invalid_argument);

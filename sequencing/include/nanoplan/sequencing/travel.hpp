@@ -54,6 +54,10 @@ OrderResult order_nearest_next(const TravelProblem& problem, const std::vector<i
 /// How travel_lower_bound solves its assignment.
 struct TravelBoundOptions {
   int dense_up_to = 500;  ///< pushes up to which the dense solver runs; the sparse one above
+  /// nearest push ends per start the sparse solver starts from (fewer: more certificate rounds;
+  /// cups 5,000, whose ends lie far from its starts: 32 -> 10 rounds, sequencing 3.8 -> 3.1 s;
+  /// uniform 10,000 + 1,000 obstacles: 4 -> 3 rounds, sequencing 1.07 -> 1.30 s). At least 1.
+  int candidates = 96;
 };
 
 /// A lower bound on the travel of every order of the pushes, precedence or not: each push's
@@ -62,7 +66,7 @@ struct TravelBoundOptions {
 /// that assignment, a free first move when there is no robot start. Sparse (certified over
 /// every pair): without a robot start, the tip is placed at the centre of the starts' box and
 /// the farthest start from there is subtracted, which keeps the bound valid.
-/// \pre check_travel_problem(problem) passes.
+/// \pre check_travel_problem(problem) passes; options.candidates >= 1 (std::invalid_argument).
 double travel_lower_bound(const TravelProblem& problem, const TravelBoundOptions& options = {});
 
 }  // namespace nanoplan::sequencing
