@@ -90,9 +90,9 @@ std::optional<Polyline> find_path_avoiding(Context& ctx, const Point& from, cons
   Discs discs;
   double max_radius = 0;
   size_t farthest = 0;  // kept in every window: the C-space's magnitude (its rounding) as with all
+  const auto extent = [](const Point& p) { return std::max(std::fabs(p.x), std::fabs(p.y)); };
   for (const auto& [at, radius] : avoid) {
     if (!(radius > 0)) continue;  // a limit of 0 keeps nothing away
-    const auto extent = [](const Point& p) { return std::max(std::fabs(p.x), std::fabs(p.y)); };
     if (!discs.empty() && extent(at) > extent(discs[farthest].polygon[0])) farthest = discs.size();
     discs.push_back({{at}, radius}), max_radius = std::max(max_radius, radius);
   }
