@@ -20,6 +20,7 @@ struct SparseAssignment::State {
   double slack = 0;
   bool started = false;
   bool edited = false;
+  bool warm = false;  // start_from gave the column potentials
   std::size_t searches = 0, edge_count = 0;
   std::vector<std::vector<RowEdge>> adj;
   // Everything a search touches per column, together: one cache line per visit.
@@ -33,7 +34,7 @@ struct SparseAssignment::State {
   };
   std::vector<Column> col;
   std::vector<double> u, u_mark;
-  std::vector<int> col_of, finals, scanned;
+  std::vector<int> col_of, finals, scanned, parked;
   std::vector<int> edge_at;  // set_costs: each column's place in the row being edited, else -1
   unsigned stamp = 0;
   // The current search's least distance of a column that would end it, and whether only free
@@ -89,12 +90,16 @@ struct SparseAssignment::State {
     return kForbidden;
   }
 
+  // Each row's potential the least reduced cost c - v of its edges (v = 0 unless start_from
+  // gave it), and the column of that edge unless another row took it first.
   void greedy_start() {
     for (std::size_t r = 0; r < n; ++r) {
-      double best = maximum ? dummy : kForbidden;
+      double best = maximum ? dummy - col[m + r].v : kForbidden;
       int arg = maximum ? static_cast<int>(m + r) : -1;
-      for (const RowEdge& e : adj[r])
-        if (e.cost < best || (e.cost == best && e.col < arg)) best = e.cost, arg = e.col;
+      for (const RowEdge& e : adj[r]) {
+        const double h = e.cost - col[e.col].v;
+        if (h < best || (h == best && e.col < arg)) best = h, arg = e.col;
+      }
       if (arg < 0) continue;
       u[r] = best;
       if (col[arg].row_of < 0) col[arg].row_of = static_cast<int>(r), col_of[r] = arg;
@@ -146,6 +151,26 @@ struct SparseAssignment::State {
         }
       }
       todo.swap(next);
+    }
+  }
+
+  // After a solve from start_from's potentials: a column no row took may sit below the slack
+  // level, where the slack rows do not hold it. Each is raised to that level, and each row whose
+  // edge to it would then undercut the row's potential lowers it and is freed, as change_cost
+  // does; the next augmentation restores the optimum with the invariants of a warm re-solve.
+  void park_free_columns() {
+    std::vector<char> raised(total(), 0);
+    bool any = false;
+    for (std::size_t j = 0; j < total(); ++j)
+      if (col[j].row_of < 0 && col[j].v < slack) col[j].v = slack, raised[j] = 1, any = true;
+    if (!any) return;
+    auto loosen = [&](std::size_t r, double cost) {
+      if (u[r] + slack > cost) u[r] = cost - slack, unmatch(r);
+    };
+    for (std::size_t r = 0; r < n; ++r) {
+      for (const RowEdge& e : adj[r])
+        if (raised[static_cast<std::size_t>(e.col)]) loosen(r, e.cost);
+      if (maximum && raised[m + r]) loosen(r, dummy);
     }
   }
 
@@ -230,10 +255,18 @@ struct SparseAssignment::State {
       } else if (!slack_rows_busy || col[j].v < slack) {
         sink = j;
       } else if (slack_entry < 0) {
-        // A parked column: continue through the slack rows, which reach every column.
+        // A parked column: continue through the slack rows, which reach every column. The other
+        // parked columns they reach (at this same distance: their v is the slack level) are
+        // dead ends, neither sinks nor matched; they only follow the slack level, below. Left
+        // out of the heap: with every row covered by few columns the dummies are parked, and
+        // each such search would otherwise pop all of them.
         slack_entry = j, slack_at = min_val;
+        parked.clear();
         for (std::size_t jj = 0; jj < total(); ++jj)
-          relax(static_cast<int>(jj), min_val + slack - col[jj].v, kSlack);
+          if (col[jj].row_of < 0 && !(col[jj].v < slack))
+            parked.push_back(static_cast<int>(jj));
+          else
+            relax(static_cast<int>(jj), min_val + slack - col[jj].v, kSlack);
       }
     }
     u[start] += min_val;
@@ -257,9 +290,12 @@ struct SparseAssignment::State {
     // A free column the slack rows reached is parked: its v equals the new slack level, which
     // rounding may have missed by an ulp. Snap it, or it would count as truly free and steer
     // later searches away from the columns that really are.
-    if (slack_entry >= 0)
+    if (slack_entry >= 0) {
       for (int jj : finals)
         if (col[jj].row_of < 0 && col[jj].pred == kSlack) col[jj].v = slack;
+      for (int jj : parked)
+        if (col[jj].row_of < 0) col[jj].v = slack;
+    }
     return true;
   }
 
@@ -313,6 +349,19 @@ void SparseAssignment::reserve_cost(double largest) {
   s.dummy = std::min(std::numeric_limits<double>::max(), 2 * need);
   if (s.started)
     for (std::size_t r = 0; r < s.n; ++r) s.change_cost(r, s.m + r, s.dummy);
+}
+
+void SparseAssignment::start_from(const std::vector<double>& col_potentials) {
+  State& s = *state_;
+  if (s.started || col_potentials.size() != s.m)
+    throw std::invalid_argument(
+        "SparseAssignment::start_from: solved already, or not one per column");
+  for (double v : col_potentials)
+    if (!std::isfinite(v) || v > 0)
+      throw std::invalid_argument(
+          "SparseAssignment::start_from: a potential is not finite and <= 0");
+  for (std::size_t j = 0; j < s.m; ++j) s.col[j].v = col_potentials[j];
+  s.warm = true;
 }
 
 void SparseAssignment::mark_row_potentials() {
@@ -432,6 +481,12 @@ Assignment SparseAssignment::solve() {
     if (s.dummy == 0) s.dummy = 1;  // every cost is 0
     s.greedy_start();
     s.reduce_rows();
+    if (s.warm) {  // parked also when a row stays uncovered: later edits may cover it
+      s.warm = false;
+      const bool covered = augment_free_rows(s);
+      s.park_free_columns();
+      if (!covered) return empty_assignment(s.n, s.m, AssignmentStatus::Infeasible);
+    }
   }
   if (!augment_free_rows(s)) return empty_assignment(s.n, s.m, AssignmentStatus::Infeasible);
   return assignment_of(s);

@@ -1,5 +1,7 @@
 #include "sparse_graph.hpp"
 
+#include "coarse_start.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <future>
@@ -71,22 +73,10 @@ SparseGraph::SparseGraph(int objects, int destinations, BipartiteGraph::LowerBou
   if (!usable(objects, destinations, layout_))
     throw std::invalid_argument("SparseGraph: layout does not match the graph");
   solver_.reserve_cost(largest_bound_);
-  // Each row's candidates gathered first and handed over whole: a destination near many objects
-  // (ten destinations among 200,000 objects) would otherwise search its long row per edge.
-  const auto k = static_cast<std::size_t>(layout_.candidates);
-  std::vector<std::vector<int>> near(static_cast<std::size_t>(destinations));
-  for (int d = 0; d < destinations; ++d)
-    near[static_cast<std::size_t>(d)] =
-        objects_grid_.nearest(layout_.destinations[static_cast<std::size_t>(d)], k);
-  const SiteGrid destinations_grid(layout_.destinations);
-  for (int o = 0; o < objects; ++o)
-    for (int d : destinations_grid.nearest(layout_.objects[static_cast<std::size_t>(o)], k))
-      near[static_cast<std::size_t>(d)].push_back(o);
-  for (int d = 0; d < destinations; ++d) {
-    std::vector<std::pair<int, double>> edges;
-    for (int o : near[static_cast<std::size_t>(d)]) edges.push_back({o, bound_(o, d)});
-    solver_.set_row(static_cast<std::size_t>(d), std::move(edges));
-  }
+  add_candidate_rows(solver_, layout_, objects_grid_, bound_,
+                     static_cast<std::size_t>(layout_.candidates));
+  const std::vector<double> start = coarse_column_potentials(layout_, bound_, largest_bound_);
+  if (!start.empty()) solver_.start_from(start);
 }
 
 double SparseGraph::reach(double cost) const {

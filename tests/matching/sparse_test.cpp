@@ -146,6 +146,51 @@ TEST(Sparse, PreconditionsAreChecked) {
   EXPECT_THROW(s.set_row(0, {{0, 1.0}}), std::invalid_argument);  // after solving
 }
 
+// Column potentials to start from change how the optimum is found, not the optimum: random
+// starts (zero, small, and far below the costs) on every shape in both modes, then warm edits,
+// each against the dense solver, with the certificate (free columns back at 0) checked.
+TEST(Sparse, AnyStartingPotentialsGiveTheDenseOptimum) {
+  std::mt19937_64 rng(14);
+  for (int trial = 0; trial < 400; ++trial) {
+    const std::size_t r = 1 + rng() % 12, c = 1 + rng() % 12;
+    const int max_cost = trial % 3 == 0 ? 3 : 1000;
+    CostMatrix m = random_matrix(rng, r, c, static_cast<int>(rng() % 70), max_cost);
+    for (AssignmentMode mode : {AssignmentMode::Maximum, AssignmentMode::Full}) {
+      if (mode == AssignmentMode::Full && r > c) continue;
+      SparseAssignment s = sparse_of(m, mode);
+      std::vector<double> start(c);
+      for (double& v : start)
+        v = -static_cast<double>(rng() % static_cast<unsigned>(trial % 4 == 0 ? 5000 : 40));
+      s.start_from(start);
+      SCOPED_TRACE("trial " + std::to_string(trial));
+      expect_same(m, s.solve(), mode);
+      for (int edit = 0; edit < 4; ++edit) {
+        const std::size_t er = rng() % r, ec = rng() % c;
+        m.at(er, ec) = rng() % 3 == 0 ? kForbidden : static_cast<double>(rng() % 60);
+        s.set_cost(er, ec, m.at(er, ec));
+        const Assignment warm = s.solve();
+        expect_same(m, warm, mode);
+        if (warm.status != AssignmentStatus::Ok) break;
+      }
+      m = random_matrix(rng, r, c, static_cast<int>(rng() % 70), max_cost);
+    }
+  }
+}
+
+TEST(Sparse, StartingPotentialsAreChecked) {
+  std::mt19937_64 rng(15);
+  const CostMatrix m = random_matrix(rng, 6, 8, 30, 100);
+  SparseAssignment s = sparse_of(m, AssignmentMode::Maximum);
+  EXPECT_THROW(s.start_from(std::vector<double>(7, 0.0)), std::invalid_argument);  // not 8
+  std::vector<double> bad(8, -1.0);
+  for (double x : {1.0, std::nan(""), -kForbidden, kForbidden}) {
+    bad[3] = x;
+    EXPECT_THROW(s.start_from(bad), std::invalid_argument);
+  }
+  expect_same(m, s.solve(), AssignmentMode::Maximum);  // refused starts left it untouched
+  EXPECT_THROW(s.start_from(std::vector<double>(8, 0.0)), std::invalid_argument);  // solved
+}
+
 // set_costs against set_cost one by one (the naive version): the same edges in the same order,
 // and the same warm solves, potentials included, after every batch of appends, re-costs,
 // removals and removals of absent edges, before and after the first solve.
@@ -211,6 +256,8 @@ TEST(Sparse, SetCostsIsSetCostOneByOne) {
 // --- The certified sparse graph against the dense graph (the oracle) ---
 
 #include <nanoplan/matching/bipartite.hpp>
+
+#include "coarse_start.hpp"
 
 namespace {
 
@@ -391,6 +438,58 @@ TEST(SparseGraph, OpenRowIsOpenAndForbidOneByOne) {
   EXPECT_THROW(g.sparse.open_row(0, {{1, 1, 1.0, -1}}, {}), std::invalid_argument);
   EXPECT_THROW(g.sparse.open_row(0, {}, {-1}), std::out_of_range);
   EXPECT_EQ(g.sparse.state(1, 0), EdgeState::Untested);  // nothing half-written
+}
+
+// From 2,048 sites a side the sparse graph starts its solver from a coarser copy's duals
+// (coarse_start.hpp): the certified optimum is still the dense one, on uniform, clustered and
+// duplicated sites (ties everywhere), with as many objects as destinations and a few more, and
+// after the planner's edits. (With fewer objects some rows stay uncovered, and their duals of
+// the 'uncovered' cost's scale widen the certificate's rounding tolerance past 1e-9 of the
+// cost, with or without the coarse start.)
+TEST(SparseGraph, CoarseStartKeepsTheDenseOptimum) {
+  std::mt19937_64 rng(23);
+  const std::pair<Shape, std::pair<std::size_t, std::size_t>> cases[] = {
+      {Shape::Uniform, {2100, 2060}},
+      {Shape::Clustered, {2120, 2050}},
+      {Shape::Duplicates, {2080, 2080}}};
+  for (const auto& [shape, sizes] : cases) {
+    Layout layout{sites_of(shape, sizes.first, rng), sites_of(shape, sizes.second, rng),
+                  shape == Shape::Clustered ? BoundGrowth::Quadratic : BoundGrowth::Linear, 8};
+    SCOPED_TRACE("shape " + std::to_string(static_cast<int>(shape)));
+    GraphPair g = graphs(layout, layout.growth == BoundGrowth::Quadratic);
+    ASSERT_TRUE(g.sparse.sparse());
+    expect_same_optimum(g.dense, g.sparse);
+    const Assignment a = g.dense.solve();
+    for (int d = 0; d < 40; ++d) {
+      const int o = a.col_of_row[static_cast<std::size_t>(d)];
+      if (o >= 0) g.dense.forbid(o, d), g.sparse.forbid(o, d);
+    }
+    expect_same_optimum(g.dense, g.sparse);
+  }
+}
+
+// The coarse start's potentials: one per object, finite and <= 0, and none where the start
+// would not pay (too few sites, or counts more than a sixteenth apart).
+TEST(SparseGraph, CoarsePotentialsOnlyWhereTheyPay) {
+  std::mt19937_64 rng(24);
+  auto potentials = [&](std::size_t objects, std::size_t destinations) {
+    Layout layout{sites_of(Shape::Uniform, objects, rng),
+                  sites_of(Shape::Uniform, destinations, rng), BoundGrowth::Linear, 8};
+    for (auto* sites : {&layout.objects, &layout.destinations})
+      for (Site& p : *sites) p = Site{p.x / 128, p.y / 128};  // normalised, as the graph does
+    const auto bound = [&layout](int o, int d) {
+      const Site p = layout.objects[static_cast<std::size_t>(o)],
+                 q = layout.destinations[static_cast<std::size_t>(d)];
+      return std::hypot(p.x - q.x, p.y - q.y);
+    };
+    return coarse_column_potentials(layout, bound, 2.0);
+  };
+  EXPECT_TRUE(potentials(2000, 2000).empty());
+  EXPECT_TRUE(potentials(2600, 2400).empty());
+  const std::vector<double> v = potentials(2500, 2400);
+  ASSERT_EQ(v.size(), 2500u);
+  EXPECT_TRUE(std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x) && x <= 0; }));
+  EXPECT_TRUE(std::any_of(v.begin(), v.end(), [](double x) { return x < 0; }));
 }
 
 TEST(SparseGraph, FallsBackToDenseWithoutAFiniteExtent) {

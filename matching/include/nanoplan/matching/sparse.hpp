@@ -50,12 +50,17 @@ class SparseAssignment {
   void for_each_edge(std::size_t r, F&& f) const {
     for (const auto& e : row_edges(r)) f(static_cast<std::size_t>(e.col), e.cost);
   }
+  /// Before the first solve, the column potentials to start from: the optimum is the same, but
+  /// near the optimal duals (a coarser copy of the problem's) its searches stay short.
+  /// \pre not solved yet; one per column, each finite and <= 0 (std::invalid_argument otherwise).
+  void start_from(const std::vector<double>& col_potentials);
   /// Augments every free row and returns the optimal assignment over the current edges.
   Assignment solve();
   /// Remembers the row potentials, for raised_rows().
   void mark_row_potentials();
   /// The rows whose potential rose since mark_row_potentials() (all rows before the first mark):
-  /// column potentials only fall, so these are the only rows whose u_r + v_c rose for some c.
+  /// column potentials only fall after the first solve, so these are the only rows whose
+  /// u_r + v_c rose for some c.
   std::vector<std::size_t> raised_rows() const;
   /// Number of edges.
   std::size_t edges() const;

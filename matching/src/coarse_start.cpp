@@ -1,0 +1,116 @@
+#include "coarse_start.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+
+namespace nanoplan::matching {
+namespace {
+
+constexpr std::size_t kCoarseFrom = 2048;  // fewer sites: the solve is short anyway
+constexpr std::size_t kStride = 4;         // one site in kStride makes the coarser copy
+constexpr std::size_t kSmoothing = 4;      // sampled objects whose potentials an object averages
+
+// The place of cell (x, y) of a 2^16 x 2^16 grid along the Hilbert curve through it.
+std::uint64_t hilbert_index(std::uint32_t x, std::uint32_t y) {
+  constexpr std::uint32_t side = 1u << 16;
+  std::uint64_t index = 0;
+  for (std::uint32_t half = side / 2; half > 0; half /= 2) {
+    const std::uint32_t rx = (x & half) ? 1 : 0, ry = (y & half) ? 1 : 0;
+    index += static_cast<std::uint64_t>(half) * half * ((3 * rx) ^ ry);
+    if (ry == 0) {  // the quadrant's curve is turned: turn the point with it
+      if (rx == 1) x = side - 1 - x, y = side - 1 - y;
+      std::swap(x, y);
+    }
+  }
+  return index;
+}
+
+// The sites' indices in Hilbert-curve order (ties by index). \pre sites within [0, 1].
+std::vector<int> curve_order(const std::vector<Site>& sites) {
+  auto cell = [](double t) {
+    return static_cast<std::uint32_t>(std::clamp(t * 65536.0, 0.0, 65535.0));
+  };
+  std::vector<std::pair<std::uint64_t, int>> keyed(sites.size());
+  for (std::size_t i = 0; i < sites.size(); ++i)
+    keyed[i] = {hilbert_index(cell(sites[i].x), cell(sites[i].y)), static_cast<int>(i)};
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<int> order(sites.size());
+  for (std::size_t i = 0; i < keyed.size(); ++i) order[i] = keyed[i].second;
+  return order;
+}
+
+// The middle site of each group of kStride consecutive ones along the order.
+std::vector<int> sample_of(const std::vector<int>& order) {
+  std::vector<int> sample;
+  for (std::size_t i = kStride / 2; i < order.size(); i += kStride) sample.push_back(order[i]);
+  return sample;
+}
+
+}  // namespace
+
+void add_candidate_rows(SparseAssignment& solver, const Layout& layout,
+                        const SiteGrid& objects_grid, const BipartiteGraph::LowerBound& bound,
+                        std::size_t k) {
+  // Each row's candidates gathered first and handed over whole: a destination near many objects
+  // (ten destinations among 200,000 objects) would otherwise search its long row per edge.
+  const std::size_t destinations = layout.destinations.size();
+  std::vector<std::vector<int>> near(destinations);
+  for (std::size_t d = 0; d < destinations; ++d)
+    near[d] = objects_grid.nearest(layout.destinations[d], k);
+  const SiteGrid destinations_grid(layout.destinations);
+  for (std::size_t o = 0; o < layout.objects.size(); ++o)
+    for (int d : destinations_grid.nearest(layout.objects[o], k))
+      near[static_cast<std::size_t>(d)].push_back(static_cast<int>(o));
+  for (std::size_t d = 0; d < destinations; ++d) {
+    std::vector<std::pair<int, double>> edges;
+    for (int o : near[d]) edges.push_back({o, bound(o, static_cast<int>(d))});
+    solver.set_row(d, std::move(edges));
+  }
+}
+
+std::vector<double> coarse_column_potentials(const Layout& layout,
+                                             const BipartiteGraph::LowerBound& bound,
+                                             double largest_bound) {
+  const std::size_t objects = layout.objects.size(), destinations = layout.destinations.size();
+  const std::size_t fewer = std::min(objects, destinations);
+  if (fewer < kCoarseFrom || std::max(objects, destinations) - fewer > fewer / 16) return {};
+  const std::vector<int> objs = sample_of(curve_order(layout.objects));
+  const std::vector<int> dests = sample_of(curve_order(layout.destinations));
+  Layout coarse;
+  coarse.growth = layout.growth, coarse.candidates = layout.candidates;
+  for (int o : objs) coarse.objects.push_back(layout.objects[static_cast<std::size_t>(o)]);
+  for (int d : dests)
+    coarse.destinations.push_back(layout.destinations[static_cast<std::size_t>(d)]);
+  const BipartiteGraph::LowerBound coarse_bound = [&](int o, int d) {
+    return bound(objs[static_cast<std::size_t>(o)], dests[static_cast<std::size_t>(d)]);
+  };
+  SparseAssignment solver(dests.size(), objs.size(), AssignmentMode::Maximum);
+  solver.reserve_cost(largest_bound);
+  const SiteGrid grid(coarse.objects);
+  add_candidate_rows(solver, coarse, grid, coarse_bound,
+                     static_cast<std::size_t>(std::max(1, coarse.candidates)));
+  const std::vector<double> start = coarse_column_potentials(coarse, coarse_bound, largest_bound);
+  if (!start.empty()) solver.start_from(start);
+  const Assignment a = solver.solve();
+  // Duals of the 'uncovered' cost's scale say where rows stay uncovered, not the costs' shape.
+  const bool guide = a.status == AssignmentStatus::Ok &&
+                     std::all_of(a.col_potential.begin(), a.col_potential.end(), [&](double v) {
+                       return std::isfinite(v) && v <= 0 && v >= -4 * largest_bound;
+                     });
+  if (!guide) return {};
+  // Each sampled object's potential also carries its own partner's place in the coarse copy:
+  // the mean of the nearest few keeps the shape and halves that noise (10,000 x 10,000 uniform
+  // points: 420,000 columns visited from the nearest one's potential, 315,000 from four).
+  std::vector<double> v(objects, 0);
+  for (std::size_t o = 0; o < objects; ++o) {
+    const std::vector<int> near = grid.nearest(layout.objects[o], kSmoothing);
+    double sum = 0;
+    for (int c : near) sum += a.col_potential[static_cast<std::size_t>(c)];
+    v[o] = std::min(0.0, sum / static_cast<double>(near.size()));
+  }
+  return v;
+}
+
+}  // namespace nanoplan::matching
