@@ -8,9 +8,11 @@
 namespace nanoplan::matching {
 namespace {
 
-constexpr std::size_t kCoarseFrom = 2048;  // fewer sites: the solve is short anyway
-constexpr std::size_t kStride = 4;         // one site in kStride makes the coarser copy
-constexpr std::size_t kSmoothing = 4;      // sampled objects whose potentials an object averages
+constexpr std::size_t kCoarseFrom = 512;  // fewer sites: the solve is short anyway
+// (from 2,048, as first chosen, to 512: uniform 2,000 + 2,000 + 200 obstacles, assignment
+// 151 -> 133 ms; cups 1,000, 78 -> 73 ms; uniform 600 unchanged)
+constexpr std::size_t kStride = 4;     // one site in kStride makes the coarser copy
+constexpr std::size_t kSmoothing = 4;  // sampled objects whose potentials an object averages
 
 // The place of cell (x, y) of a 2^16 x 2^16 grid along the Hilbert curve through it.
 std::uint64_t hilbert_index(std::uint32_t x, std::uint32_t y) {

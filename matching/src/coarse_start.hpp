@@ -27,7 +27,7 @@ void add_candidate_rows(SparseAssignment& solver, const Layout& layout,
 /// Column potentials (one per object, each <= 0) for a SparseAssignment of the layout's pairs
 /// over such candidates, from the same problem on every fourth object and destination in
 /// Hilbert-curve order (itself started so when large), each object given the mean potential of
-/// the sampled objects nearest to it. Empty when there are fewer than 2,048 destinations or
+/// the sampled objects nearest to it. Empty when there are fewer than 512 destinations or
 /// objects, when their numbers differ by more than a sixteenth (then many columns stay free, and a
 /// start that leaves them below the slack level costs more than it saves), or when the coarse duals
 /// carry the 'uncovered' cost. \pre the layout's sites normalised to the unit box.

@@ -440,12 +440,12 @@ TEST(SparseGraph, OpenRowIsOpenAndForbidOneByOne) {
   EXPECT_EQ(g.sparse.state(1, 0), EdgeState::Untested);  // nothing half-written
 }
 
-// From 2,048 sites a side the sparse graph starts its solver from a coarser copy's duals
-// (coarse_start.hpp): the certified optimum is still the dense one, on uniform, clustered and
-// duplicated sites (ties everywhere), with as many objects as destinations and a few more, and
-// after the planner's edits. (With fewer objects some rows stay uncovered, and their duals of
-// the 'uncovered' cost's scale widen the certificate's rounding tolerance past 1e-9 of the
-// cost, with or without the coarse start.)
+// From 512 sites a side the sparse graph starts its solver from a coarser copy's duals
+// (coarse_start.hpp), twice nested at these sizes: the certified optimum is still the dense one, on
+// uniform, clustered and duplicated sites (ties everywhere), with as many objects as destinations
+// and a few more, and after the planner's edits. (With fewer objects some rows stay uncovered, and
+// their duals of the 'uncovered' cost's scale widen the certificate's rounding tolerance past 1e-9
+// of the cost, with or without the coarse start.)
 TEST(SparseGraph, CoarseStartKeepsTheDenseOptimum) {
   std::mt19937_64 rng(23);
   const std::pair<Shape, std::pair<std::size_t, std::size_t>> cases[] = {
@@ -484,7 +484,7 @@ TEST(SparseGraph, CoarsePotentialsOnlyWhereTheyPay) {
     };
     return coarse_column_potentials(layout, bound, 2.0);
   };
-  EXPECT_TRUE(potentials(2000, 2000).empty());
+  EXPECT_TRUE(potentials(500, 500).empty());
   EXPECT_TRUE(potentials(2600, 2400).empty());
   const std::vector<double> v = potentials(2500, 2400);
   ASSERT_EQ(v.size(), 2500u);
