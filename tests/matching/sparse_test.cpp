@@ -468,6 +468,21 @@ TEST(SparseGraph, CoarseStartKeepsTheDenseOptimum) {
   }
 }
 
+// The coarse start on every shape of the oracle test above, degenerate ones included (collinear,
+// tiny, huge and far-offset sites), just above the size that brings it in.
+TEST(SparseGraph, CoarseStartKeepsTheDenseOptimumOnEveryShape) {
+  std::mt19937_64 rng(25);
+  for (int s = 0; s < 7; ++s) {
+    const auto shape = static_cast<Shape>(s);
+    Layout layout{sites_of(shape, 640, rng), sites_of(shape, 600, rng),
+                  s % 2 ? BoundGrowth::Quadratic : BoundGrowth::Linear, 6};
+    SCOPED_TRACE("shape " + std::to_string(s));
+    GraphPair g = graphs(layout, layout.growth == BoundGrowth::Quadratic);
+    ASSERT_TRUE(g.sparse.sparse());
+    expect_same_optimum(g.dense, g.sparse);
+  }
+}
+
 // The coarse start's potentials: one per object, finite and <= 0, and none where the start
 // would not pay (too few sites, or counts more than a sixteenth apart).
 TEST(SparseGraph, CoarsePotentialsOnlyWhereTheyPay) {
