@@ -61,10 +61,12 @@ void add_candidate_rows(SparseAssignment& solver, const Layout& layout,
   std::vector<std::vector<int>> near(destinations);
   for (std::size_t d = 0; d < destinations; ++d)
     near[d] = objects_grid.nearest(layout.destinations[d], k);
-  const SiteGrid destinations_grid(layout.destinations);
-  for (std::size_t o = 0; o < layout.objects.size(); ++o)
-    for (int d : destinations_grid.nearest(layout.objects[o], k))
-      near[static_cast<std::size_t>(d)].push_back(static_cast<int>(o));
+  if (layout.both_ways) {
+    const SiteGrid destinations_grid(layout.destinations);
+    for (std::size_t o = 0; o < layout.objects.size(); ++o)
+      for (int d : destinations_grid.nearest(layout.objects[o], k))
+        near[static_cast<std::size_t>(d)].push_back(static_cast<int>(o));
+  }
   for (std::size_t d = 0; d < destinations; ++d) {
     std::vector<std::pair<int, double>> edges;
     for (int o : near[d]) edges.push_back({o, bound(o, static_cast<int>(d))});
@@ -82,6 +84,7 @@ std::vector<double> coarse_column_potentials(const Layout& layout,
   const std::vector<int> dests = sample_of(curve_order(layout.destinations));
   Layout coarse;
   coarse.growth = layout.growth, coarse.candidates = layout.candidates;
+  coarse.both_ways = layout.both_ways;
   for (int o : objs) coarse.objects.push_back(layout.objects[static_cast<std::size_t>(o)]);
   for (int d : dests)
     coarse.destinations.push_back(layout.destinations[static_cast<std::size_t>(d)]);

@@ -18,8 +18,9 @@
 namespace nanoplan::matching {
 
 /// Gives each destination row of `solver` its candidates at their bound: its `k` nearest objects
-/// and the objects that have it among their `k` nearest destinations. \pre the solver's rows and
-/// columns are the layout's destinations and objects, none of its rows has edges yet.
+/// and (Layout::both_ways) the objects that have it among their `k` nearest destinations. \pre the
+/// solver's rows and columns are the layout's destinations and objects, none of its rows has edges
+/// yet.
 void add_candidate_rows(SparseAssignment& solver, const Layout& layout,
                         const SiteGrid& objects_grid, const BipartiteGraph::LowerBound& bound,
                         std::size_t k);

@@ -43,6 +43,10 @@ double predecessor_assignment(const TravelProblem& p, const Site& from, bool fre
     for (int r = 0; r <= n; ++r) layout.objects.push_back(row_site(r));
     layout.destinations = p.starts;
     layout.candidates = candidates;
+    // Only each start's nearest ends: the ends' nearest starts doubled the graph and its
+    // building without saving rounds (10,000 + 1,000 obstacles: sequencing 734 -> 546 ms, the
+    // reference scene 61 -> 45 ms, cups 5,000 2,016 -> 1,988 ms; the same bounds).
+    layout.both_ways = false;
     g.emplace(n + 1, n, bound, matching::AssignmentMode::Maximum, std::move(layout));
   } else {
     g.emplace(n + 1, n, bound, matching::AssignmentMode::Maximum);

@@ -440,6 +440,37 @@ TEST(SparseGraph, OpenRowIsOpenAndForbidOneByOne) {
   EXPECT_EQ(g.sparse.state(1, 0), EdgeState::Untested);  // nothing half-written
 }
 
+// Candidates one way only (each destination's nearest objects, as the travel bound takes them):
+// the certificate still reaches the dense optimum on every shape, including objects that are no
+// destination's nearest, and after the planner's edits.
+TEST(SparseGraph, OneWayCandidatesReachTheDenseOptimum) {
+  std::mt19937_64 rng(22);
+  std::size_t added = 0;
+  for (int trial = 0; trial < 70; ++trial) {
+    Layout layout = random_layout(
+        trial, 120, trial % 3 == 1 ? BoundGrowth::Quadratic : BoundGrowth::Linear, rng);
+    layout.both_ways = false;
+    const std::size_t nd = layout.destinations.size();
+    GraphPair g = graphs(layout, layout.growth == BoundGrowth::Quadratic);
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    const std::size_t k =
+        std::min(static_cast<std::size_t>(layout.candidates), layout.objects.size());
+    // Each destination's k nearest at most (fewer where a squared bound overflows to no edge),
+    // none of the objects' nearest.
+    EXPECT_LE(g.sparse.certificate_stats().candidate_edges, nd * k);
+    expect_same_optimum(g.dense, g.sparse);
+    for (int edit = 0; edit < 3; ++edit) {
+      const Assignment a = g.dense.solve();
+      const int d = static_cast<int>(rng() % nd);
+      const int o = a.col_of_row[static_cast<std::size_t>(d)];
+      if (o >= 0) g.dense.forbid(o, d), g.sparse.forbid(o, d);
+      expect_same_optimum(g.dense, g.sparse);
+    }
+    added += g.sparse.certificate_stats().added;
+  }
+  EXPECT_GT(added, 100u);  // one way, the certificate brought in what the other way would have
+}
+
 // From 512 sites a side the sparse graph starts its solver from a coarser copy's duals
 // (coarse_start.hpp), twice nested at these sizes: the certified optimum is still the dense one, on
 // uniform, clustered and duplicated sites (ties everywhere), with as many objects as destinations

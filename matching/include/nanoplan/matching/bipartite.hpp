@@ -36,6 +36,9 @@ struct Layout {
   // (32 measured on 5,000 x 5,000 uniform points: 16 -> 0.54 s, 24 -> 0.41 s, 32 and 48 ->
   // 0.35 s; fewer candidates cost more rounds of certification and warm re-solves)
   int threads = 2;  ///< threads that check the certificate's rows (1: the calling one only)
+  /// Each object's nearest destinations join the candidates too (false: only each destination's
+  /// nearest objects; the certificate brings in whatever else the optimum needs).
+  bool both_ways = true;
 };
 
 /// How the sparse graph's certificate was reached (zero for a dense graph).
