@@ -83,6 +83,10 @@ class LocalSearch {
     const int k = std::max(1, o.neighbours);
     near_before_ = nearest(p.starts, p.ends, k);
     near_after_ = nearest(p.ends, p.starts, k);
+    before_cost_ = costs_to_nearest(near_before_, true);
+    after_cost_ = costs_to_nearest(near_after_, false);
+    links_.resize(static_cast<size_t>(n_) + 1);
+    for (int at_k = -1; at_k < n_; ++at_k) set_link(at_k);
     budget_ = o.work_per_push * static_cast<long>(n_);
     total_ = travel_of(p, order_);
     eps_ = 1e-12 * total_;
@@ -110,6 +114,22 @@ class LocalSearch {
   double cost(int a, int b) const { return b == kEnd ? 0.0 : travel_between(p_, a, b); }
   int at(int k) const { return k < 0 ? -1 : k >= n_ ? kEnd : order_[k]; }
 
+  // cost(at(k), at(k + 1)), kept for k in [-1, n): the travel the order runs now, which every
+  // move's gain subtracts (a third of the improver's distances).
+  double link(int k) const { return links_[static_cast<size_t>(k + 1)]; }
+  void set_link(int k) { links_[static_cast<size_t>(k + 1)] = cost(at(k), at(k + 1)); }
+
+  // For each x, the travel between x and each of its `near` pushes: from them to x when
+  // `into`, else from x to them (a move that joins x to a near push needs it, and knows it).
+  std::vector<std::vector<double>> costs_to_nearest(const std::vector<std::vector<int>>& near,
+                                                    bool into) const {
+    std::vector<std::vector<double>> out(near.size());
+    for (size_t x = 0; x < near.size(); ++x)
+      for (int y : near[x])
+        out[x].push_back(into ? cost(y, static_cast<int>(x)) : cost(static_cast<int>(x), y));
+    return out;
+  }
+
   // Or-opt until no chain of any woken push moves, or the budget is spent.
   void descend() {
     while (!queue_.empty() && work_ < budget_) {
@@ -128,8 +148,7 @@ class LocalSearch {
   // Moves the chain at positions [i, j] to its best place, when that lowers the travel.
   bool improve_chain(int i, int j) {
     const int first = order_[i], last = order_[j];
-    const double removed =
-        cost(at(i - 1), first) + cost(last, at(j + 1)) - cost(at(i - 1), at(j + 1));
+    const double removed = link(i - 1) + link(j) - cost(at(i - 1), at(j + 1));
     int lo = -1, hi = n_;  // the chain may go after position lo at the earliest, before hi
     for (int k = i; k <= j; ++k) {
       for (int y : pred_[order_[k]])
@@ -139,16 +158,22 @@ class LocalSearch {
     }
     double best_gain = eps_;
     int best_after = kEnd;
-    auto consider = [&](int after) {  // the chain between positions after and after + 1
+    // The chain between positions after and after + 1; `into` and `out` are the travel to its
+    // first push and from its last, NaN when not known yet.
+    auto consider = [&](int after, double into, double out) {
       if ((after >= i - 1 && after <= j) || after < lo || after >= hi) return;
       ++work_;
-      const int a = at(after), b = at(after + 1);
-      const double gain = removed - (cost(a, first) + cost(last, b) - cost(a, b));
+      if (std::isnan(into)) into = cost(at(after), first);
+      if (std::isnan(out)) out = cost(last, at(after + 1));
+      const double gain = removed - (into + out - link(after));
       if (gain > best_gain) best_gain = gain, best_after = after;
     };
-    for (int y : near_before_[first]) consider(pos_[y]);
-    for (int y : near_after_[last]) consider(pos_[y] - 1);
-    consider(-1);
+    const double unknown = std::numeric_limits<double>::quiet_NaN();
+    for (size_t k = 0; k < near_before_[first].size(); ++k)
+      consider(pos_[near_before_[first][k]], before_cost_[first][k], unknown);
+    for (size_t k = 0; k < near_after_[last].size(); ++k)
+      consider(pos_[near_after_[last][k]] - 1, unknown, after_cost_[last][k]);
+    consider(-1, unknown, unknown);
     if (best_after == kEnd) return false;
     total_ -= best_gain;
     if (best_after < i)
@@ -170,8 +195,7 @@ class LocalSearch {
       for (int y : pred_[order_[k]])
         if (pos_[y] >= a && pos_[y] < b) return false;
     }
-    const double was =
-        cost(at(a - 1), order_[a]) + cost(order_[b - 1], order_[b]) + cost(order_[c - 1], at(c));
+    const double was = link(a - 1) + link(b - 1) + link(c - 1);
     const double now =
         cost(at(a - 1), order_[b]) + cost(order_[c - 1], order_[a]) + cost(order_[b - 1], at(c));
     total_ += now - was;
@@ -191,6 +215,15 @@ class LocalSearch {
   void rotate(int lo, int mid, int hi) {
     std::rotate(order_.begin() + lo, order_.begin() + mid, order_.begin() + hi);
     for (int k = lo; k < hi; ++k) pos_[order_[k]] = k;
+    if (lo < mid && mid < hi) {
+      // The links inside each run travel with it: [A's, A to B, B's] becomes [B's, B to A,
+      // A's], and the three links at the runs' ends are new.
+      const auto link_at = [&](int k) { return links_.begin() + (k + 1); };
+      const int moved = hi - mid;  // B's length
+      std::rotate(link_at(lo), link_at(mid), link_at(hi - 1));
+      std::rotate(link_at(lo + moved - 1), link_at(hi - 2), link_at(hi - 1));
+      for (int k : {lo - 1, lo + moved - 1, hi - 1}) set_link(k);
+    }
     work_ += (hi - lo) / 16;  // shifting the pushes between is cheap, but not free
     if (o_.after_move) o_.after_move(order_);
   }
@@ -216,6 +249,8 @@ class LocalSearch {
   const int n_;
   std::vector<int> order_, pos_;
   std::vector<std::vector<int>> succ_, pred_, near_before_, near_after_;
+  std::vector<std::vector<double>> before_cost_, after_cost_;  // costs_to_nearest of each
+  std::vector<double> links_;                                  // link(k) at k + 1
   std::deque<int> queue_;
   std::vector<char> queued_;
   std::vector<Rotation> undo_;
