@@ -157,6 +157,14 @@ matching::Layout layout_of(const Context& ctx, const std::vector<int>& objs,
   // themselves (10,000 + 10,000 + 1,000 obstacles: assignment 5.4 s with 32, 4.1 s with 48,
   // 4.0 s with 64; without obstacles 32 stays the fastest).
   if (!s.obstacles.empty()) layout.candidates = kCandidatesAmongObstacles;
+  // With as many objects as destinations each destination's nearest objects are enough to
+  // start from: each object's nearest destinations doubled the graph and its building and saved
+  // no rounds (assignment stage, reference scene 52 -> 42 ms, 5,000 + 5,000 without obstacles
+  // 191 -> 159 ms, with 500 obstacles 300 -> 225 ms, cups 1,000 74 -> 59 ms, corridor 1,000
+  // 2.3 -> 2.0 s). With many more objects, as in a lattice, the far ones need the other half
+  // (5,000 objects into 1,666 traps: 3.7 s with it, 6.2 s without).
+  const size_t fewer = std::min(objs.size(), dests.size());
+  layout.both_ways = std::max(objs.size(), dests.size()) - fewer > fewer / 16;
   return layout;
 }
 
