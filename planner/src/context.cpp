@@ -22,12 +22,31 @@ Context::Context(const Scene& scene, const PlannerOptions& options, Progress& pr
     : scene_(scene),
       options_(options),
       progress_(progress),
-      cspace_(build_cspace(scene, options, counters_.cspace_ms)) {}
+      cspace_(build_cspace(scene, options, counters_.cspace_ms)) {
+  // Nearly every scene with obstacles searches detours (the uncovered, cycle exchanges), and
+  // the assignment before them keeps the second core idle most of the time (reference scene:
+  // the graph's 9 ms off the plan). Below some objects the plan is shorter than the build,
+  // and the wait at the end would be the only effect.
+  constexpr std::size_t kGraphAheadFrom = 256;
+  if (!cspace_.regions().empty() && scene.objects.size() >= kGraphAheadFrom)
+    graph_ahead_ =
+        std::async(std::launch::async, [this] { return geometry::VisibilityGraph(cspace_); });
+}
+
+Context::~Context() {
+  if (graph_ahead_.valid()) try {
+      graph_ahead_.get();
+    } catch (...) {  // nothing asked for the graph: its failure changes nothing
+    }
+}
 
 const geometry::VisibilityGraph& Context::graph() {
   if (!graph_) {
     const auto t = Clock::now();
-    graph_.emplace(cspace_);
+    if (graph_ahead_.valid())
+      graph_.emplace(graph_ahead_.get());
+    else
+      graph_.emplace(cspace_);
     counters_.graph_ms += ms_since(t);
   }
   return *graph_;

@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <functional>
+#include <future>
 #include <optional>
 #include <string>
 #include <vector>
@@ -68,18 +69,26 @@ struct Counters {
   double cspace_ms = 0, graph_ms = 0, assign_ms = 0, direct_ms = 0, paths_ms = 0;
 };
 
-/// The scene with its C-space, built once; the visibility graph is built on first use.
+/// The scene with its C-space, built once; the visibility graph is built ahead on a second
+/// thread, or on first use.
 class Context {
  public:
-  /// Builds the C-space of the scene's obstacles (timed as cspace_ms).
+  /// Builds the C-space of the scene's obstacles (timed as cspace_ms), then starts building the
+  /// visibility graph on a second thread when the scene has enough objects for the planning
+  /// to outlast it (the C-space's queries are const and may run on several threads).
   Context(const Scene& scene, const PlannerOptions& options, Progress& progress);
+  /// Waits for the graph built ahead, if any (its exception, if any, is dropped: nobody asked).
+  ~Context();
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
 
   const Scene& scene() const { return scene_; }
   const PlannerOptions& options() const { return options_; }
   /// Plans from here on minimise `cost` per push (the fallback's second plan).
   void set_cost(CostKind cost) { options_.cost = cost; }
   const geometry::CSpace& cspace() const { return cspace_; }
-  /// The reduced visibility graph of the C-space (built, and timed, on the first call).
+  /// The reduced visibility graph of the C-space (on the first call built or waited for, and
+  /// what the calling thread spent timed).
   const geometry::VisibilityGraph& graph();
   /// With the margin option, the visibility graph of the C-space whose regions reach the margin
   /// beyond each clearance (built, and timed, on the first call); null without a margin.
@@ -91,7 +100,7 @@ class Context {
   static std::optional<geometry::FoundPath> with_margin(std::optional<geometry::FoundPath> band,
                                                         std::optional<geometry::FoundPath> plain,
                                                         double margin);
-  /// Nodes of the visibility graph, 0 while graph() was never called.
+  /// Nodes of the visibility graph, 0 while graph() was never called (built ahead or not).
   std::size_t graph_nodes() const { return graph_ ? graph_->node_count() : 0; }
   Counters& counters() { return counters_; }
   const Counters& counters() const { return counters_; }
@@ -121,6 +130,7 @@ class Context {
   Counters counters_;
   geometry::CSpace cspace_;
   std::optional<geometry::VisibilityGraph> graph_;
+  std::future<geometry::VisibilityGraph> graph_ahead_;  // valid until graph() takes it
   std::optional<geometry::CSpace> margin_cspace_;
   std::optional<geometry::VisibilityGraph> margin_graph_;
 };
