@@ -51,8 +51,12 @@ struct IncrementalAssignment::State {
   bool started = false;
   bool edited = false;
   std::size_t searches = 0;
-  std::vector<double> u, v, shortest;
-  std::vector<int> row_of, col_of, pred, remaining, final_cols, scanned_rows;
+  std::vector<double> u, v;
+  // A search's columns still to finalize, in scan order, with their v and path lengths beside
+  // them (read in order, not gathered by column); the finalized ones with their lengths.
+  std::vector<int> remaining;
+  std::vector<double> remaining_v, remaining_short, final_short, scanned_at;
+  std::vector<int> row_of, col_of, pred, final_cols, scanned_rows;
   std::vector<char> pooled;  // dummy column already in `remaining` or finalized this search
 
   double cost(std::size_t r, std::size_t col) const {
@@ -106,13 +110,20 @@ struct IncrementalAssignment::State {
     const std::size_t t = total();
     // Real columns only: a row's private dummy column joins when that row is scanned, since no
     // other row reaches it.
-    remaining.resize(t);
+    remaining.resize(t), remaining_v.resize(t), remaining_short.resize(t);
     for (std::size_t j = 0; j < m; ++j)
-      remaining[j] = static_cast<int>(j);          // lowest index wins ties
-    std::size_t num_remaining = m, num_final = 0;  // finalized columns fill the tail, from t - 1
-    std::fill(shortest.begin(), shortest.end(), kForbidden);
+      remaining[j] = static_cast<int>(j);  // lowest index wins ties
+    std::copy(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m), remaining_v.begin());
+    std::fill(remaining_short.begin(), remaining_short.begin() + static_cast<std::ptrdiff_t>(m),
+              kForbidden);
+    std::size_t num_remaining = m, num_final = 0;
+    const auto pool = [&](int col) {  // a dummy column joins the scan
+      pooled[static_cast<std::size_t>(col)] = 1;
+      remaining[num_remaining] = col, remaining_v[num_remaining] = v[static_cast<std::size_t>(col)];
+      remaining_short[num_remaining++] = kForbidden;
+    };
     if (dummy > 0) std::fill(pooled.begin() + static_cast<std::ptrdiff_t>(m), pooled.end(), 0);
-    scanned_rows.clear();
+    scanned_rows.clear(), scanned_at.clear();
     double min_val = 0, slack_at = 0;
     int slack_entry = -1;  // the parked column through which the slack rows were reached
     std::size_t i = start;
@@ -125,29 +136,28 @@ struct IncrementalAssignment::State {
       // are deterministic.
       bool lowest_free = false;
       if (scan_row) {
-        scanned_rows.push_back(static_cast<int>(i));
+        scanned_rows.push_back(static_cast<int>(i)), scanned_at.push_back(min_val);
         const double* row = c + i * m;
         const double base = min_val - u[i];
         if (dummy > 0) {
-          if (!pooled[m + i])
-            pooled[m + i] = 1, remaining[num_remaining++] = static_cast<int>(m + i);
+          if (!pooled[m + i]) pool(static_cast<int>(m + i));
           const int own_dummy = static_cast<int>(m + i);
           for (std::size_t k = 0; k < num_remaining; ++k) {
             const int j = remaining[k];
             const double cij =
                 j < static_cast<int>(m) ? row[j] : (j == own_dummy ? dummy : kForbidden);
-            double sj = shortest[j];
-            const double r = base + cij - v[j];
-            if (r < sj) pred[j] = static_cast<int>(i), shortest[j] = sj = r;
+            double sj = remaining_short[k];
+            const double r = base + cij - remaining_v[k];
+            if (r < sj) pred[j] = static_cast<int>(i), remaining_short[k] = sj = r;
             if (sj < lowest || (sj == lowest && !lowest_free && row_of[j] < 0))
               lowest = sj, index = k, lowest_free = row_of[j] < 0;
           }
         } else {
           for (std::size_t k = 0; k < num_remaining; ++k) {
             const int j = remaining[k];
-            double sj = shortest[j];
-            const double r = base + row[j] - v[j];
-            if (r < sj) pred[j] = static_cast<int>(i), shortest[j] = sj = r;
+            double sj = remaining_short[k];
+            const double r = base + row[j] - remaining_v[k];
+            if (r < sj) pred[j] = static_cast<int>(i), remaining_short[k] = sj = r;
             if (sj < lowest || (sj == lowest && !lowest_free && row_of[j] < 0))
               lowest = sj, index = k, lowest_free = row_of[j] < 0;
           }
@@ -155,7 +165,7 @@ struct IncrementalAssignment::State {
       } else {
         for (std::size_t k = 0; k < num_remaining; ++k) {
           const int j = remaining[k];
-          const double sj = shortest[j];
+          const double sj = remaining_short[k];
           if (sj < lowest || (sj == lowest && !lowest_free && row_of[j] < 0))
             lowest = sj, index = k, lowest_free = row_of[j] < 0;
         }
@@ -163,8 +173,10 @@ struct IncrementalAssignment::State {
       if (index == t || lowest == kForbidden) return false;  // potentials untouched: still valid
       min_val = lowest;
       const int j = remaining[index];
-      remaining[index] = remaining[--num_remaining];
-      final_cols[num_final++] = j;
+      final_cols[num_final] = j, final_short[num_final++] = lowest;
+      --num_remaining;
+      remaining[index] = remaining[num_remaining], remaining_v[index] = remaining_v[num_remaining];
+      remaining_short[index] = remaining_short[num_remaining];
       scan_row = false;
       if (row_of[j] >= 0) {
         i = static_cast<std::size_t>(row_of[j]);
@@ -176,23 +188,18 @@ struct IncrementalAssignment::State {
         slack_entry = j, slack_at = min_val;
         if (dummy > 0)  // the slack rows reach the dummies of unscanned rows too
           for (std::size_t r = 0; r < n; ++r)
-            if (!pooled[m + r])
-              pooled[m + r] = 1, remaining[num_remaining++] = static_cast<int>(m + r);
+            if (!pooled[m + r]) pool(static_cast<int>(m + r));
         for (std::size_t k = 0; k < num_remaining; ++k) {
-          const int jj = remaining[k];
-          const double r = min_val + slack - v[jj];
-          if (r < shortest[jj]) pred[jj] = kSlack, shortest[jj] = r;
+          const double r = min_val + slack - remaining_v[k];
+          if (r < remaining_short[k]) pred[remaining[k]] = kSlack, remaining_short[k] = r;
         }
       }
     }
     u[start] += min_val;
-    for (int r : scanned_rows)
-      if (static_cast<std::size_t>(r) != start) u[r] += min_val - shortest[col_of[r]];
+    for (std::size_t k = 1; k < scanned_rows.size(); ++k)  // each reached at its column's length
+      u[scanned_rows[k]] += min_val - scanned_at[k];
     if (slack_entry >= 0) slack -= min_val - slack_at;
-    for (std::size_t k = 0; k < num_final; ++k) {
-      const int j = final_cols[k];
-      v[j] -= min_val - shortest[j];
-    }
+    for (std::size_t k = 0; k < num_final; ++k) v[final_cols[k]] -= min_val - final_short[k];
     int j = sink;
     while (true) {
       int r = pred[j];
@@ -236,9 +243,9 @@ IncrementalAssignment::IncrementalAssignment(CostMatrix costs, AssignmentMode mo
     s.c = s.owned.data();
   }
   const std::size_t total = s.m + (s.dummy > 0 ? s.n : 0);
-  s.u.assign(s.n, 0), s.v.assign(total, 0), s.shortest.assign(total, 0);
+  s.u.assign(s.n, 0), s.v.assign(total, 0);
   s.row_of.assign(total, -1), s.col_of.assign(s.n, -1), s.pred.assign(total, -1);
-  s.final_cols.assign(total, 0);
+  s.final_cols.assign(total, 0), s.final_short.assign(total, 0);
   s.pooled.assign(total, 0);
 }
 
