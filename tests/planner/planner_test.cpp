@@ -364,8 +364,8 @@ TEST(Planner, TheSparseSolverFindsTheDenseSolversOptimum) {
   int compared = 0;
   for (const Case& c : {Case{"uniform", 200, 20}, Case{"cups", 40, -1}, Case{"lattice", 150, -1},
                         Case{"corridor", 60, -1}, Case{"uniform", 300, 0},
-                        // More objects than the sparse graph's first FindPaths settles (64):
-                        // the searches are cut short and extended where the duals ask.
+                        // A larger corridor: every destination uncovered, every row of the
+                        // sparse graph opened whole by its search.
                         Case{"corridor", 180, -1}}) {
     for (std::uint64_t seed = 1; seed <= 2; ++seed) {
       for (int variant = 0; variant < 3; ++variant) {
