@@ -1,5 +1,6 @@
 #include "context.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace nanoplan::pipeline {
@@ -25,10 +26,12 @@ Context::Context(const Scene& scene, const PlannerOptions& options, Progress& pr
       cspace_(build_cspace(scene, options, counters_.cspace_ms)) {
   // Nearly every scene with obstacles searches detours (the uncovered, cycle exchanges), and
   // the assignment before them keeps the second core idle most of the time (reference scene:
-  // the graph's 9 ms off the plan). Below some objects the plan is shorter than the build,
-  // and the wait at the end would be the only effect.
+  // the graph's 9 ms off the plan). With few objects, or fewer objects than obstacles, the plan
+  // may be shorter than the build, and where it needs no detour the wait at the end would be
+  // the only effect.
   constexpr std::size_t kGraphAheadFrom = 256;
-  if (!cspace_.regions().empty() && scene.objects.size() >= kGraphAheadFrom)
+  if (!cspace_.regions().empty() &&
+      scene.objects.size() >= std::max(kGraphAheadFrom, scene.obstacles.size()))
     graph_ahead_ =
         std::async(std::launch::async, [this] { return geometry::VisibilityGraph(cspace_); });
 }

@@ -75,7 +75,8 @@ class Context {
  public:
   /// Builds the C-space of the scene's obstacles (timed as cspace_ms), then starts building the
   /// visibility graph on a second thread when the scene has enough objects for the planning
-  /// to outlast it (the C-space's queries are const and may run on several threads).
+  /// to outlast it: 256, and no fewer than obstacles (the C-space's queries are const and may
+  /// run on several threads).
   Context(const Scene& scene, const PlannerOptions& options, Progress& progress);
   /// Waits for the graph built ahead, if any (its exception, if any, is dropped: nobody asked).
   ~Context();
