@@ -158,22 +158,25 @@ class LocalSearch {
     }
     double best_gain = eps_;
     int best_after = kEnd;
-    // The chain between positions after and after + 1; `into` and `out` are the travel to its
-    // first push and from its last, NaN when not known yet.
-    auto consider = [&](int after, double into, double out) {
-      if ((after >= i - 1 && after <= j) || after < lo || after >= hi) return;
+    // The chain may go between positions after and after + 1 where the arcs let it; `into` and
+    // `out` are the travel to its first push and from its last there.
+    const auto allowed = [&](int after) {
+      return !(after >= i - 1 && after <= j) && after >= lo && after < hi;
+    };
+    const auto consider = [&](int after, double into, double out) {
       ++work_;
-      if (std::isnan(into)) into = cost(at(after), first);
-      if (std::isnan(out)) out = cost(last, at(after + 1));
       const double gain = removed - (into + out - link(after));
       if (gain > best_gain) best_gain = gain, best_after = after;
     };
-    const double unknown = std::numeric_limits<double>::quiet_NaN();
-    for (size_t k = 0; k < near_before_[first].size(); ++k)
-      consider(pos_[near_before_[first][k]], before_cost_[first][k], unknown);
-    for (size_t k = 0; k < near_after_[last].size(); ++k)
-      consider(pos_[near_after_[last][k]] - 1, unknown, after_cost_[last][k]);
-    consider(-1, unknown, unknown);
+    for (size_t k = 0; k < near_before_[first].size(); ++k) {
+      const int after = pos_[near_before_[first][k]];
+      if (allowed(after)) consider(after, before_cost_[first][k], cost(last, at(after + 1)));
+    }
+    for (size_t k = 0; k < near_after_[last].size(); ++k) {
+      const int after = pos_[near_after_[last][k]] - 1;
+      if (allowed(after)) consider(after, cost(at(after), first), after_cost_[last][k]);
+    }
+    if (allowed(-1)) consider(-1, cost(-1, first), cost(last, at(0)));
     if (best_after == kEnd) return false;
     total_ -= best_gain;
     if (best_after < i)
