@@ -119,6 +119,13 @@ bool BipartiteGraph::has_candidates(int destination) const {
   return false;
 }
 
+std::function<void(int, std::vector<int>&)> BipartiteGraph::tested_of() const {
+  return [this](int destination, std::vector<int>& out) {
+    for (const Slot& s : tested_[static_cast<std::size_t>(destination)])
+      if (s.state != EdgeState::Untested) out.push_back(s.object);
+  };
+}
+
 void BipartiteGraph::for_each_untested(int destination,
                                        const std::function<void(int, double)>& f) const {
   const auto& row = tested_[static_cast<std::size_t>(destination)];
@@ -313,8 +320,7 @@ Assignment BipartiteGraph::solve() {
     return none;
   }
   solved_ = true;
-  if (sparse_)
-    return sparse_->solve([this](int o, int d) { return state(o, d) == EdgeState::Untested; });
+  if (sparse_) return sparse_->solve(tested_of());
   if (!solver_) solver_.emplace(std::move(costs_), mode_);
   return solver_->solve();
 }
@@ -325,8 +331,7 @@ Assignment BipartiteGraph::solve(const std::function<bool(int, int)>& is_open) {
   const auto record = [this](int d, const std::vector<std::pair<int, bool>>& tested) {
     record_tests(d, tested);
   };
-  return sparse_->solve([this](int o, int d) { return state(o, d) == EdgeState::Untested; },
-                        is_open, record);
+  return sparse_->solve(tested_of(), is_open, record);
 }
 
 std::vector<Match> BipartiteGraph::assign(AssignmentStatus* status) {

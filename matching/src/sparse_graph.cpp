@@ -102,11 +102,17 @@ void SparseGraph::max_potentials(const Assignment& a, MaxPotentials& out) const 
 }
 
 void SparseGraph::violations_of_row(int r, const Assignment& a, const MaxPotentials& max_v,
-                                    const std::function<bool(int, int)>& untested,
+                                    const TestedOf& tested,
                                     const std::function<bool(int, int)>& probe,
-                                    RowCheck& check) const {
+                                    std::vector<int>& marks, RowCheck& check) const {
   std::vector<std::pair<double, int>>& out = check.violated;
   out.clear(), check.probed.clear();
+  // The row's tested objects marked once, each pair then told apart by one read: a row behind
+  // cups' walls holds thousands of tested pairs, and a search among them for every pair near
+  // enough took a tenth of cups 10,000.
+  check.tested.clear();
+  tested(r, check.tested);
+  for (const int c : check.tested) marks[static_cast<std::size_t>(c)] = r;
   const double u = a.row_potential[static_cast<std::size_t>(r)];
   const Site q = layout_.destinations[static_cast<std::size_t>(r)];
   // The solver's cost of (r, c): the row's edges sorted once, when a pair first asks (a row
@@ -140,10 +146,11 @@ void SparseGraph::violations_of_row(int r, const Assignment& a, const MaxPotenti
           const double v = a.col_potential[static_cast<std::size_t>(c)];
           const Site& p = layout_.objects[static_cast<std::size_t>(c)];
           const double dx = p.x - q.x, dy = p.y - q.y, radius = reach(u + v);
-          if (dx * dx + dy * dy >= radius * radius) continue;  // its bound is at least u + v
+          if (dx * dx + dy * dy >= radius * radius) continue;     // its bound is at least u + v
+          if (marks[static_cast<std::size_t>(c)] == r) continue;  // tested
           const double lb = bound_(c, r);
           const double reduced = lb - u - v;
-          if (!(reduced < -tolerance(u, v, lb)) || !untested(c, r)) continue;
+          if (!(reduced < -tolerance(u, v, lb))) continue;
           if (solver_cost(c) == lb) continue;
           out.push_back({reduced, c});
         }
@@ -169,8 +176,7 @@ void SparseGraph::violations_of_row(int r, const Assignment& a, const MaxPotenti
 }
 
 void SparseGraph::check_rows(const std::vector<std::size_t>& rows, const Assignment& a,
-                             const MaxPotentials& max_v,
-                             const std::function<bool(int, int)>& untested,
+                             const MaxPotentials& max_v, const TestedOf& tested,
                              const std::function<bool(int, int)>& probe,
                              std::vector<RowCheck>& out) const {
   out.resize(rows.size());
@@ -181,9 +187,10 @@ void SparseGraph::check_rows(const std::vector<std::size_t>& rows, const Assignm
   constexpr std::size_t kRowsForThreads = 256, kRowsInTurn = 16;
   const std::size_t threads = layout_.threads > 1 && rows.size() >= kRowsForThreads ? 2 : 1;
   auto check = [&](std::size_t thread) {
+    std::vector<int> marks(layout_.objects.size(), -1);  // rows differ: no mark is stale
     for (std::size_t b = thread * kRowsInTurn; b < rows.size(); b += threads * kRowsInTurn)
       for (std::size_t i = b; i < std::min(rows.size(), b + kRowsInTurn); ++i)
-        violations_of_row(static_cast<int>(rows[i]), a, max_v, untested, probe, out[i]);
+        violations_of_row(static_cast<int>(rows[i]), a, max_v, tested, probe, marks, out[i]);
   };
   if (threads == 1) return check(0);
   auto second = std::async(std::launch::async, check, 1);
@@ -191,12 +198,11 @@ void SparseGraph::check_rows(const std::vector<std::size_t>& rows, const Assignm
   second.get();
 }
 
-Assignment SparseGraph::solve(const std::function<bool(int, int)>& untested) {
-  return solve(untested, {}, {});
+Assignment SparseGraph::solve(const TestedOf& tested) {
+  return solve(tested, {}, {});
 }
 
-Assignment SparseGraph::solve(const std::function<bool(int, int)>& untested,
-                              const std::function<bool(int, int)>& probe,
+Assignment SparseGraph::solve(const TestedOf& tested, const std::function<bool(int, int)>& probe,
                               const RecordTests& record) {
   std::vector<RowCheck> checks;
   MaxPotentials max_v;
@@ -221,7 +227,7 @@ Assignment SparseGraph::solve(const std::function<bool(int, int)>& untested,
       chunk.assign(
           rows.begin() + static_cast<std::ptrdiff_t>(first),
           rows.begin() + static_cast<std::ptrdiff_t>(std::min(rows.size(), first + kChunk)));
-      check_rows(chunk, a, max_v, untested, probe, checks);
+      check_rows(chunk, a, max_v, tested, probe, checks);
       for (std::size_t i = 0; i < chunk.size(); ++i) {
         const std::size_t r = chunk[i];
         const int row = static_cast<int>(r);

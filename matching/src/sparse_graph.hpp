@@ -28,17 +28,19 @@ class SparseGraph {
   SparseAssignment& solver() { return solver_; }
   const SparseAssignment& solver() const { return solver_; }
 
-  /// The optimum over every pair: solves, adds the untested pairs (`untested(object,
-  /// destination)`) whose bound violates the duals, and repeats until the duals hold everywhere.
-  Assignment solve(const std::function<bool(int, int)>& untested);
+  /// Appends to `objects` every object whose pair with `destination` is tested (open or not).
+  using TestedOf = std::function<void(int destination, std::vector<int>& objects)>;
+  /// The optimum over every pair: solves, adds the untested pairs (those `tested` does not
+  /// list) whose bound violates the duals, and repeats until the duals hold everywhere.
+  Assignment solve(const TestedOf& tested);
   /// Receives one destination's tested pairs: (object, open), in the order tested.
   using RecordTests = std::function<void(int, const std::vector<std::pair<int, bool>>&)>;
   /// solve(), where a pair to add is first tested by `probe` and the answers handed to `record`;
-  /// a pair that is not open is left out. `untested` and `probe` may run on Layout::threads
+  /// a pair that is not open is left out. `tested` and `probe` may run on Layout::threads
   /// threads at once, for different destinations, while nothing changes; `record` runs on the
   /// calling thread, destination by destination.
-  Assignment solve(const std::function<bool(int, int)>& untested,
-                   const std::function<bool(int, int)>& probe, const RecordTests& record);
+  Assignment solve(const TestedOf& tested, const std::function<bool(int, int)>& probe,
+                   const RecordTests& record);
 
   /// Adds the `count` objects nearest to `destination` whose pair is `untested` to its
   /// candidates.
@@ -55,6 +57,7 @@ class SparseGraph {
     std::vector<std::pair<int, bool>> probed;             // (object, open), in the order tested
     bool more = false;                                    // violations left for a later round
     std::vector<SparseAssignment::RowEdge> solver_edges;  // scratch: the row's, by column
+    std::vector<int> tested;                              // scratch: the row's tested objects
   };
   // Untested pairs of row `r` whose bound undercuts the duals, most violated first (at most
   // kAddPerRow of them, each found open by `probe` when given); `more` when there were more.
@@ -66,12 +69,13 @@ class SparseGraph {
   };
   static constexpr long kBlock = 4;
   void max_potentials(const Assignment& a, MaxPotentials& out) const;
+  // `marks` holds an entry per object, none equal to r: row r's tested objects are marked r.
   void violations_of_row(int r, const Assignment& a, const MaxPotentials& max_v,
-                         const std::function<bool(int, int)>& untested,
-                         const std::function<bool(int, int)>& probe, RowCheck& out) const;
+                         const TestedOf& tested, const std::function<bool(int, int)>& probe,
+                         std::vector<int>& marks, RowCheck& out) const;
   // violations_of_row for each of `rows`, on Layout::threads threads when there are many.
   void check_rows(const std::vector<std::size_t>& rows, const Assignment& a,
-                  const MaxPotentials& max_v, const std::function<bool(int, int)>& untested,
+                  const MaxPotentials& max_v, const TestedOf& tested,
                   const std::function<bool(int, int)>& probe, std::vector<RowCheck>& out) const;
 
   // A distance (in normalised units) beyond which every pair's bound is at least `cost`.

@@ -180,6 +180,8 @@ class BipartiteGraph {
   // The certificate's tests of one destination's pairs: open ones at their bound, the rest
   // forbidden; each object at most once.
   void record_tests(int destination, const std::vector<std::pair<int, bool>>& tested);
+  // For the sparse form's certificate: appends a destination's tested objects (open or not).
+  std::function<void(int, std::vector<int>&)> tested_of() const;
   // Slots new to the row, merged into it in object order.
   void merge_slots(int destination, std::vector<Slot> fresh);
   // The solver's costs of one destination's edges (kForbidden: none), as set_cost of each.
