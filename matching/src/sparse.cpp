@@ -14,6 +14,9 @@ namespace nanoplan::matching {
 
 struct SparseAssignment::State {
   static constexpr int kSlack = -2;
+  // level_free_columns: from this many free rows (and a quarter of all), with this many edges
+  // each on average.
+  static constexpr std::size_t kLevelFromRows = 256, kLevelFromEdges = 512;
   std::size_t n = 0, m = 0;
   bool maximum = false;
   double dummy = 0;  // cost of a row's private 'uncovered' column m + r (Maximum mode)
@@ -172,6 +175,40 @@ struct SparseAssignment::State {
         if (raised[static_cast<std::size_t>(e.col)]) loosen(r, e.cost);
       if (maximum && raised[m + r]) loosen(r, dummy);
     }
+  }
+
+  // Many rows free at once, each with many edges (FindPaths' rows, which reach every object):
+  // their cheapest columns are the same few when the costs are nearly a sum of a row's and a
+  // column's part (paths through one gap), and with the free columns at one level each search
+  // finalises every matched column cheaper than the first free one, a third of all rows in the
+  // corridor. Lowering each free column by how much less its least reduced cost from a free row
+  // is than the largest such makes those costs equal, so a search meets a free column at once.
+  // Only a fall of potentials, so feasible; columns left free below the slack level are parked
+  // after the solve (park_free_columns). True when it changed a potential.
+  bool level_free_columns() {
+    std::size_t free_rows = 0, their_edges = 0;
+    for (std::size_t r = 0; r < n; ++r)
+      if (col_of[r] < 0) ++free_rows, their_edges += adj[r].size();
+    if (free_rows < std::max<std::size_t>(kLevelFromRows, n / 4) ||
+        their_edges < free_rows * kLevelFromEdges)
+      return false;
+    std::vector<double> least(m, std::numeric_limits<double>::infinity());
+    for (std::size_t r = 0; r < n; ++r) {
+      if (col_of[r] >= 0) continue;
+      for (const RowEdge& e : adj[r]) {
+        const Column& c = col[static_cast<std::size_t>(e.col)];
+        if (c.row_of < 0) least[e.col] = std::min(least[e.col], e.cost - u[r] - c.v);
+      }
+    }
+    double highest = -std::numeric_limits<double>::infinity();
+    for (double h : least)
+      if (std::isfinite(h)) highest = std::max(highest, h);
+    bool changed = false;
+    for (std::size_t j = 0; j < m; ++j)
+      if (std::isfinite(least[j]) && least[j] < highest)
+        col[j].v -= highest - least[j], changed = true;
+    if (changed) edited = true;
+    return changed;
   }
 
   void unmatch(std::size_t r) {
@@ -476,6 +513,7 @@ void SparseAssignment::set_row(std::size_t r, std::vector<std::pair<int, double>
 
 Assignment SparseAssignment::solve() {
   State& s = *state_;
+  const bool again = s.started;
   if (!s.started) {
     s.started = true;
     if (s.dummy == 0) s.dummy = 1;  // every cost is 0
@@ -487,6 +525,14 @@ Assignment SparseAssignment::solve() {
       s.park_free_columns();
       if (!covered) return empty_assignment(s.n, s.m, AssignmentStatus::Infeasible);
     }
+  }
+  if (again && s.level_free_columns()) {
+    // A column left free below the slack level is parked, the rows that then undercut it
+    // searched again; parking raises potentials, so every row counts as raised.
+    const bool covered = augment_free_rows(s);
+    s.park_free_columns();
+    s.u_mark.clear();
+    if (!covered) return empty_assignment(s.n, s.m, AssignmentStatus::Infeasible);
   }
   if (!augment_free_rows(s)) return empty_assignment(s.n, s.m, AssignmentStatus::Infeasible);
   return assignment_of(s);

@@ -119,6 +119,49 @@ TEST(Sparse, WarmSolvesAfterEveryEditMatchFreshDenseSolves) {
   }
 }
 
+// FindPaths' rows: most rows freed at once by full rows of nearly separable costs (a path through
+// one gap costs the row's part plus the column's), which the solver meets by levelling the free
+// columns (from 256 free rows, a quarter of all, with 512 edges each: these shapes have more).
+// Square, wide and tall, both modes where the shape allows, length-like costs (and squared ones
+// on the wide shape), and a second wave of rows on the warm state; the dense solve of the same
+// matrix is the oracle.
+TEST(Sparse, ManyRowsOpenedAtOnceMatchFreshDenseSolves) {
+  std::mt19937_64 rng(17);
+  const std::pair<std::size_t, std::size_t> shapes[] = {{1100, 1100}, {300, 1200}, {1200, 1100}};
+  for (const auto& [rows, cols] : shapes)
+    for (AssignmentMode mode : {AssignmentMode::Maximum, AssignmentMode::Full})
+      for (bool squared : {false, true}) {
+        if (mode == AssignmentMode::Full && rows > cols) continue;
+        if (squared && rows > 1000) continue;  // both solvers take seconds there
+        CostMatrix m{rows, cols, std::vector<double>(rows * cols, kForbidden)};
+        SparseAssignment s(rows, cols, mode);
+        for (std::size_t r = 0; r < rows; ++r)
+          for (int k = 0; k < 4; ++k) {
+            const std::size_t c = (r + static_cast<std::size_t>(k) * 7 + rng() % 3) % cols;
+            const double x = 1000 + static_cast<double>(rng() % 1000);
+            m.at(r, c) = x, s.set_cost(r, c, x);
+          }
+        expect_same(m, s.solve(), mode);
+        std::vector<double> part(cols);
+        for (double& b : part) b = static_cast<double>(rng() % 300);
+        for (int wave = 0; wave < 2; ++wave) {
+          for (std::size_t r = 0; r < rows; ++r) {
+            if (rng() % 10 == 0) continue;  // a tenth keeps its edges
+            const double own = static_cast<double>(rng() % 200);
+            std::vector<std::pair<int, double>> costs;
+            for (std::size_t c = 0; c < cols; ++c) {
+              const double length = own + part[c] + static_cast<double>(rng() % 4);
+              const double x = squared ? length * length / 100 : length;
+              m.at(r, c) = x;
+              costs.emplace_back(static_cast<int>(c), x);
+            }
+            s.set_costs(r, costs);
+          }
+          expect_same(m, s.solve(), mode);
+        }
+      }
+}
+
 TEST(Sparse, PreconditionsAreChecked) {
   EXPECT_THROW(SparseAssignment(3, 2, AssignmentMode::Full), std::invalid_argument);
   SparseAssignment s(2, 2, AssignmentMode::Maximum);

@@ -58,9 +58,9 @@ class SparseAssignment {
   Assignment solve();
   /// Remembers the row potentials, for raised_rows().
   void mark_row_potentials();
-  /// The rows whose potential rose since mark_row_potentials() (all rows before the first mark):
-  /// column potentials only fall after the first solve, so these are the only rows whose
-  /// u_r + v_c rose for some c.
+  /// The rows whose potential rose since mark_row_potentials() (all rows before the first mark,
+  /// and after a solve that raised a column potential): column potentials only fall otherwise,
+  /// so these are the only rows whose u_r + v_c rose for some c.
   std::vector<std::size_t> raised_rows() const;
   /// Number of edges.
   std::size_t edges() const;
