@@ -5,6 +5,7 @@ nanoplan_library(planner SOURCES
   src/eligibility.cpp
   src/direct_assignment.cpp
   src/detours.cpp
+  src/detour_store.cpp
   src/repair.cpp
   src/reroute.cpp
   src/precedence.cpp

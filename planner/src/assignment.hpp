@@ -4,6 +4,7 @@
 // and the assignment again.
 
 #include "context.hpp"
+#include "detour_store.hpp"
 #include "eligibility.hpp"
 
 #include <nanoplan/matching/bipartite.hpp>
@@ -19,7 +20,7 @@ struct TypeProblem {
   std::string type;
   std::vector<int> objs, dests;    ///< scene indices of its usable objects and destinations
   matching::BipartiteGraph graph;  ///< lazily tested edges, costed by Context::cost_of
-  std::vector<Polyline> paths;     ///< the detours its open edges' path handles point to
+  DetourStore detours;             ///< the detours its open edges' path handles point to
   std::vector<char> searched;      ///< per destination: FindPaths ran for it
   std::vector<char> gave_up;       ///< per destination: the PRM hit its sample cap
   std::vector<int> match;          ///< per destination: the matched object (graph index) or -1

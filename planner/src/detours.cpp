@@ -12,12 +12,10 @@ namespace {
 
 // The edge for a found path: straight when it is one segment, else a stored detour.
 matching::Edge found_edge(Context& ctx, TypeProblem& tp, int c, int r, const Polyline& path) {
-  if (push_kind(path) == StepKind::Direct) {
-    const Scene& s = ctx.scene();
-    return {c, r, ctx.cost_of({s.objects[tp.objs[c]].at, s.destinations[tp.dests[r]].at}), -1};
-  }
-  tp.paths.push_back(path);
-  return {c, r, ctx.cost_of(path), static_cast<int>(tp.paths.size() - 1)};
+  const Point& from = ctx.scene().objects[tp.objs[c]].at;
+  const Point& to = ctx.scene().destinations[tp.dests[r]].at;
+  if (push_kind(path) == StepKind::Direct) return {c, r, ctx.cost_of({from, to}), -1};
+  return {c, r, ctx.cost_of(path), tp.detours.add(path, from, to)};
 }
 
 // An open edge for a found path, unless the repair loop ruled this pair out for good.
@@ -187,8 +185,10 @@ void assign_type(Context& ctx, TypeProblem& tp, std::vector<Step>* direct) {
 Polyline push_path(const Context& ctx, const TypeProblem& tp, int r) {
   const int c = tp.match[r];
   const auto edge = tp.graph.find(c, r);
-  if (edge && edge->path >= 0) return tp.paths[edge->path];
-  return {ctx.scene().objects[tp.objs[c]].at, ctx.scene().destinations[tp.dests[r]].at};
+  const Point& from = ctx.scene().objects[tp.objs[c]].at;
+  const Point& to = ctx.scene().destinations[tp.dests[r]].at;
+  if (edge && edge->path >= 0) return tp.detours.path(edge->path, from, to);
+  return {from, to};
 }
 
 std::vector<MatchedPush> matched_pushes(const Context& ctx,

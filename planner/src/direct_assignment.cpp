@@ -184,14 +184,16 @@ void test_near_tight(Context& ctx, TypeProblem& tp, const matching::Assignment& 
 TypeProblem kept_problem(const Context& ctx, const std::string& type,
                          const std::vector<Push>& kept) {
   std::vector<int> objs, dests;
-  std::vector<Polyline> paths;
+  DetourStore detours;
   std::vector<matching::Edge> edges;
+  const Scene& s = ctx.scene();
   for (const Push& p : kept) {
-    if (ctx.scene().objects[p.object].type != type) continue;
+    if (s.objects[p.object].type != type) continue;
     const int k = static_cast<int>(objs.size());
-    const bool detour = p.path.size() > 2;
-    edges.push_back({k, k, ctx.cost_of(p.path), detour ? static_cast<int>(paths.size()) : -1});
-    if (detour) paths.push_back(p.path);
+    const int handle = p.path.size() > 2 ? detours.add(p.path, s.objects[p.object].at,
+                                                       s.destinations[p.destination].at)
+                                         : -1;
+    edges.push_back({k, k, ctx.cost_of(p.path), handle});
     objs.push_back(p.object), dests.push_back(p.destination);
   }
   const size_t n = objs.size();
@@ -201,7 +203,7 @@ TypeProblem kept_problem(const Context& ctx, const std::string& type,
                      std::move(objs),
                      std::move(dests),
                      std::move(graph),
-                     std::move(paths),
+                     std::move(detours),
                      std::vector<char>(n, 1),
                      std::vector<char>(n, 0),
                      std::vector<int>(n, -1)};

@@ -87,8 +87,10 @@ RoundCounts repair_round(Context& ctx, std::vector<TypeProblem>& problems, int r
       continue;
     }
     const bool detour = push_kind(*path) == StepKind::Detour;
-    tp.graph.open({c, p.row, ctx.cost_of(*path), detour ? static_cast<int>(tp.paths.size()) : -1});
-    if (detour) tp.paths.push_back(*path);
+    const int handle = detour ? tp.detours.add(*path, ctx.scene().objects[tp.objs[c]].at,
+                                               ctx.scene().destinations[tp.dests[p.row]].at)
+                              : -1;
+    tp.graph.open({c, p.row, ctx.cost_of(*path), handle});
     ++ctx.counters().reroutes, ++counts.rerouted;
   }
   return counts;

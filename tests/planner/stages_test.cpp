@@ -16,6 +16,7 @@
 #include <cmath>
 #include <random>
 #include <set>
+#include <string>
 
 using namespace nanoplan;
 using namespace nanoplan::pipeline;
@@ -254,6 +255,63 @@ TEST(Stages, PathAvoidingDiscsGrowsItsWindowPastWhatTheFirstLeftOut) {
 // box's in the box's order, less only points that cannot lie within the margin of the path, and
 // every point within the margin of the path is among them (degenerate paths included).
 #include "resting_index.hpp"
+
+// The detour store against the paths it was given: every handle gives back its path bit for bit,
+// two paths share a handle exactly when their inner parts are the same bits (or, kept whole
+// because the edge's ends are others, the whole paths are), and misuse is refused.
+TEST(DetourStore, GivesBackEveryPathAndSharesInnerParts) {
+  std::mt19937_64 rng(5);
+  auto point = [&rng] {
+    return Point{static_cast<double>(rng() % 8) / 4, static_cast<double>(rng() % 8) / 4};
+  };
+  const std::vector<Polyline> inners = {{},
+                                        {point()},
+                                        {point(), point()},
+                                        {Point{0.0, 1}},
+                                        {Point{-0.0, 1}}};  // -0.0: a part of its own
+  auto bits = [](const Polyline& p) {
+    return std::string(reinterpret_cast<const char*>(p.data()), p.size() * sizeof(Point));
+  };
+  DetourStore store;
+  struct Added {
+    Polyline path;
+    Point from, to;
+    int handle;
+    std::string key;  // what makes two paths one part
+  };
+  std::vector<Added> added;
+  for (int k = 0; k < 400; ++k) {
+    const std::size_t inner = rng() % inners.size();
+    const Point from = point(), to = point();
+    Polyline path = {from};
+    path.insert(path.end(), inners[inner].begin(), inners[inner].end());
+    path.push_back(to);
+    const bool others = rng() % 8 == 0;  // the edge's ends are not the path's: kept whole
+    const Point edge_from = others ? Point{from.x + 100, from.y} : from;
+    const std::string key = others ? "whole" + bits(path) : "inner" + bits(inners[inner]);
+    added.push_back({path, edge_from, to, store.add(path, edge_from, to), key});
+  }
+  std::set<std::string> keys;
+  for (const Added& a : added) {
+    keys.insert(a.key);
+    const Polyline back = store.path(a.handle, a.from, a.to);
+    ASSERT_EQ(bits(back), bits(a.path));
+  }
+  EXPECT_EQ(store.size(), keys.size());
+  for (std::size_t i = 0; i < added.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      EXPECT_EQ(added[i].handle == added[j].handle, added[i].key == added[j].key) << i << " " << j;
+  // A whole path and, right after it, an inner part of the same points are two parts.
+  const Point a{1, 2}, b{3, 4}, e{9, 9};
+  const int whole = store.add({a, b}, e, e);
+  const int inner = store.add({e, a, b, e}, e, e);
+  EXPECT_NE(whole, inner);
+  EXPECT_EQ(store.path(whole, e, e), (Polyline{a, b}));
+  EXPECT_EQ(store.path(inner, e, e), (Polyline{e, a, b, e}));
+  EXPECT_THROW(store.add({point()}, {}, {}), std::invalid_argument);
+  EXPECT_THROW(store.path(-1, {}, {}), std::invalid_argument);
+  EXPECT_THROW(store.path(static_cast<int>(store.size()), {}, {}), std::invalid_argument);
+}
 
 TEST(PointIndex, CorridorQueryIsTheBoxQueryLessPointsFarFromThePath) {
   std::mt19937_64 rng(61);

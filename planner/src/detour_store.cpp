@@ -1,0 +1,47 @@
+#include "detour_store.hpp"
+
+#include <cstring>
+#include <stdexcept>
+
+namespace nanoplan::pipeline {
+
+bool DetourStore::same(const Part& part, bool whole, const Point* begin, std::size_t count) const {
+  if (part.whole != whole || part.count != count) return false;
+  // Bit for bit, as the key compares them (-0.0 and 0.0 are two parts).
+  return count == 0 || std::memcmp(&points_[part.first], begin, count * sizeof(Point)) == 0;
+}
+
+int DetourStore::add(const Polyline& path, const Point& from, const Point& to) {
+  if (path.size() < 2) throw std::invalid_argument("DetourStore::add: a path of one point");
+  const bool whole = path.front() != from || path.back() != to;
+  const Point* begin = whole ? path.data() : path.data() + 1;
+  const std::size_t count = whole ? path.size() : path.size() - 2;
+  if (last_ >= 0 && same(parts_[static_cast<std::size_t>(last_)], whole, begin, count))
+    return last_;
+  std::string key(1 + count * sizeof(Point), '\0');
+  key[0] = whole ? 1 : 0;
+  if (count > 0) std::memcpy(&key[1], begin, count * sizeof(Point));
+  const auto [it, fresh] = handle_of_.emplace(std::move(key), static_cast<int>(parts_.size()));
+  if (fresh) {
+    parts_.push_back(Part{points_.size(), count, whole});
+    points_.insert(points_.end(), begin, begin + count);
+  }
+  return last_ = it->second;
+}
+
+Polyline DetourStore::path(int h, const Point& from, const Point& to) const {
+  if (h < 0 || static_cast<std::size_t>(h) >= parts_.size())
+    throw std::invalid_argument("DetourStore::path: no such handle");
+  const Part& part = parts_[static_cast<std::size_t>(h)];
+  const auto first = points_.begin() + static_cast<std::ptrdiff_t>(part.first);
+  const auto last = first + static_cast<std::ptrdiff_t>(part.count);
+  if (part.whole) return Polyline(first, last);
+  Polyline out;
+  out.reserve(part.count + 2);
+  out.push_back(from);
+  out.insert(out.end(), first, last);
+  out.push_back(to);
+  return out;
+}
+
+}  // namespace nanoplan::pipeline
