@@ -15,7 +15,7 @@ namespace nanoplan::matching {
 struct SparseAssignment::State {
   static constexpr int kSlack = -2;
   // level_free_columns: from this many free rows (and a quarter of all), with this many edges
-  // each on average.
+  // new since the last solve per free row.
   static constexpr std::size_t kLevelFromRows = 256, kLevelFromEdges = 512;
   std::size_t n = 0, m = 0;
   bool maximum = false;
@@ -25,6 +25,7 @@ struct SparseAssignment::State {
   bool edited = false;
   bool warm = false;  // start_from gave the column potentials
   std::size_t searches = 0, edge_count = 0;
+  std::size_t fresh_edges = 0;  // edges added since the last solve (level_free_columns)
   std::vector<std::vector<RowEdge>> adj;
   // Everything a search touches per column, together: one cache line per visit.
   struct Column {
@@ -177,20 +178,21 @@ struct SparseAssignment::State {
     }
   }
 
-  // Many rows free at once, each with many edges (FindPaths' rows, which reach every object):
+  // Many rows free at once, each given many edges since the last solve (FindPaths' rows, which
+  // reach every object; not rows grown a few edges a round by a certificate, as the travel
+  // bound's are, whose searches it made longer):
   // their cheapest columns are the same few when the costs are nearly a sum of a row's and a
   // column's part (paths through one gap), and with the free columns at one level each search
   // finalises every matched column cheaper than the first free one, a third of all rows in the
-  // corridor. Lowering each free column by how much less its least reduced cost from a free row
-  // is than the largest such makes those costs equal, so a search meets a free column at once.
-  // Only a fall of potentials, so feasible; columns left free below the slack level are parked
-  // after the solve (park_free_columns). True when it changed a potential.
+  // corridor. Each free column is lowered by the amount its least reduced cost from a free row
+  // falls short of the largest such: those costs are then equal, and a search meets a free
+  // column at once. Only potentials fall, so all stays feasible; a column left free below the
+  // slack level is parked after the solve (park_free_columns). True when it changed one.
   bool level_free_columns() {
-    std::size_t free_rows = 0, their_edges = 0;
-    for (std::size_t r = 0; r < n; ++r)
-      if (col_of[r] < 0) ++free_rows, their_edges += adj[r].size();
+    std::size_t free_rows = 0;
+    for (std::size_t r = 0; r < n; ++r) free_rows += col_of[r] < 0;
     if (free_rows < std::max<std::size_t>(kLevelFromRows, n / 4) ||
-        their_edges < free_rows * kLevelFromEdges)
+        fresh_edges < free_rows * kLevelFromEdges)
       return false;
     std::vector<double> least(m, std::numeric_limits<double>::infinity());
     for (std::size_t r = 0; r < n; ++r) {
@@ -429,7 +431,7 @@ void SparseAssignment::set_cost(std::size_t r, std::size_t c, double value) {
   if (it == row.end()) {
     if (value == kForbidden) return;
     row.push_back(RowEdge{static_cast<int>(c), value});
-    ++s.edge_count;
+    ++s.edge_count, ++s.fresh_edges;
   } else {
     if (it->cost == value) return;
     if (value == kForbidden) {
@@ -473,7 +475,7 @@ void SparseAssignment::set_costs(std::size_t r, const std::vector<std::pair<int,
     if (k < 0) {
       if (value == kForbidden) continue;
       row.push_back(RowEdge{c, value});
-      ++s.edge_count;
+      ++s.edge_count, ++s.fresh_edges;
     } else {
       RowEdge& e = row[static_cast<std::size_t>(k)];
       if (e.cost == value) continue;
@@ -534,6 +536,7 @@ Assignment SparseAssignment::solve() {
     s.u_mark.clear();
     if (!covered) return empty_assignment(s.n, s.m, AssignmentStatus::Infeasible);
   }
+  s.fresh_edges = 0;
   if (!augment_free_rows(s)) return empty_assignment(s.n, s.m, AssignmentStatus::Infeasible);
   return assignment_of(s);
 }
