@@ -19,11 +19,13 @@ struct Outcome {
   std::string out, err;  ///< standard output and error
 };
 
-/// This process's scratch folder (created on first use).
+/// This process's scratch folder, empty on first use: a folder left by an earlier process of
+/// the same id (ids come round again) would hold files a test expects not to exist.
 inline std::filesystem::path scratch() {
   static std::filesystem::path dir = [] {
     auto d = std::filesystem::temp_directory_path() /
              ("nanoplan-cli-test-" + std::to_string(::getpid()));
+    std::filesystem::remove_all(d);
     std::filesystem::create_directories(d);
     return d;
   }();
