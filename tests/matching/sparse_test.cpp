@@ -121,7 +121,8 @@ TEST(Sparse, WarmSolvesAfterEveryEditMatchFreshDenseSolves) {
 
 // FindPaths' rows: most rows freed at once by full rows of nearly separable costs (a path through
 // one gap costs the row's part plus the column's), which the solver meets by levelling the free
-// columns (from 256 free rows, a quarter of all, with 512 edges each: these shapes have more).
+// columns (from 256 free rows, a quarter of all, given 512 edges each since the last solve:
+// these shapes give more).
 // Square, wide and tall, both modes where the shape allows, length-like costs (and squared ones
 // on the wide shape), and a second wave of rows on the warm state; the dense solve of the same
 // matrix is the oracle.
