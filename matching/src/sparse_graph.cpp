@@ -11,6 +11,7 @@ namespace nanoplan::matching {
 namespace {
 
 constexpr std::size_t kAddPerRow = 16;  // violated pairs a row takes per check, most violated first
+constexpr std::size_t kSortFirst = 64;  // violations a probing row sorts before the rest
 
 struct Box {
   double x, y, extent;  // lower corner and the larger side
@@ -164,9 +165,22 @@ void SparseGraph::violations_of_row(int r, const Assignment& a, const MaxPotenti
   }
   // Most violated first; a refused pair does not count against the row's share, so that a row
   // whose near pairs are mostly blocked does not come back round after round for a few more.
-  std::sort(out.begin(), out.end());
-  std::size_t kept = 0, next = 0;
+  // The first few most violated chosen and sorted, the rest sorted only when the probes reach
+  // it: the order is total (no object twice), so the pairs come in the order a full sort gives,
+  // and a row that takes its share among the first few (lattice: most) sorts no more.
+  std::size_t kept = 0, next = 0, ready = 0;
   for (; next < out.size() && kept < kAddPerRow; ++next) {
+    if (next == ready) {
+      const auto from = out.begin() + static_cast<std::ptrdiff_t>(next);
+      if (next == 0 && out.size() > kSortFirst) {
+        std::nth_element(from, from + kSortFirst, out.end());
+        std::sort(from, from + kSortFirst);
+        ready = kSortFirst;
+      } else {
+        std::sort(from, out.end());
+        ready = out.size();
+      }
+    }
     const bool open = probe(out[next].second, r);
     check.probed.push_back({out[next].second, open});
     if (open) out[kept++] = out[next];
