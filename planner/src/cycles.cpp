@@ -61,20 +61,38 @@ class CycleResolver {
     return n;
   }
 
-  // Keeps a trial when its graph has fewer pushes on cycles and disturbs no never-moved object;
-  // counts toward the budget either way. A kept trial's components are the next pass's (the
-  // pass itself still walks its own, comps_).
-  bool accept(std::vector<Push>& trial, int& counter, const std::vector<int>& changed = {}) {
-    PushGraph tg = changed.empty() ? builder_.build(trial) : builder_.rebuild(g_, trial, changed);
-    builds_ += changed.empty() ? 20 : 1;
+  // Keeps a trial's graph when it has fewer pushes on cycles and disturbs no never-moved object.
+  // A kept trial's components are the next pass's (the pass itself still walks its own, comps_).
+  bool improves(PushGraph& tg) {
     if (!tg.conflicts.empty()) return false;
     auto comps = sequencing::cyclic_components(tg.pg);
     if (nodes_on(comps) >= cyclic_) return false;
     next_comps_ = std::move(comps);
-    pushes_.swap(trial);
     g_ = std::move(tg);
-    ++counter;
     return progress_ = true;
+  }
+
+  // Judges a whole new push list (its graph built afresh, twenty units of the budget).
+  bool accept(std::vector<Push>& trial, int& counter) {
+    PushGraph tg = builder_.build(trial);
+    builds_ += 20;
+    if (!improves(tg)) return false;
+    pushes_.swap(trial);
+    ++counter;
+    return true;
+  }
+
+  // Judges new pushes at `changed` (same objects), tried in place: the graph is rebuilt around
+  // them (one unit) and the old pushes put back unless it improves. Copying every push for each
+  // trial was a third of the resolver's time at 1,666 pushes.
+  bool accept_changed(const std::vector<int>& changed, std::vector<Push> replacement,
+                      int& counter) {
+    for (size_t k = 0; k < changed.size(); ++k) std::swap(pushes_[changed[k]], replacement[k]);
+    PushGraph tg = builder_.rebuild(g_, pushes_, changed);
+    builds_ += 1;
+    if (improves(tg)) return ++counter, true;
+    for (size_t k = 0; k < changed.size(); ++k) std::swap(pushes_[changed[k]], replacement[k]);
+    return false;
   }
 
   // Swaps the destinations of pushes i and j, when both go somewhere with objects of one type.
@@ -89,10 +107,8 @@ class CycleResolver {
     auto pa = ctx_.find_path(a.path.front(), b.path.back());
     auto pb = ctx_.find_path(b.path.front(), a.path.back());
     if (!pa || !pb) return;
-    std::vector<Push> trial = pushes_;
-    trial[i].path = *pa, trial[i].destination = b.destination;
-    trial[j].path = *pb, trial[j].destination = a.destination;
-    accept(trial, res_.exchanges, {i, j});
+    accept_changed({i, j}, {Push{a.object, b.destination, *pa}, Push{b.object, a.destination, *pb}},
+                   res_.exchanges);
   }
 
   // The push length an exchange adds, in straight segments (its detours are found only when it
@@ -118,12 +134,7 @@ class CycleResolver {
 
   // Pairs with arcs both ways (two-cycles) first, then the other pairs of each component.
   void try_exchanges() {
-    std::vector<std::pair<int, int>> arcs = g_.pg.arcs, two_cycles;
-    std::sort(arcs.begin(), arcs.end());
-    for (auto [i, j] : arcs)
-      if (i < j && std::binary_search(arcs.begin(), arcs.end(), std::make_pair(j, i)))
-        two_cycles.push_back({i, j});
-    try_exchanges_of(two_cycles, false);
+    try_exchanges_of(sequencing::two_cycles(g_.pg), false);
     for (const auto& comp : comps_) {
       if (progress_ || trials_ >= 4000) break;
       std::vector<std::pair<int, int>> pairs;  // at most the trials left, in index order
@@ -163,9 +174,9 @@ class CycleResolver {
         auto around =
             find_path_avoiding(ctx_, pushes_[f].path.front(), pushes_[f].path.back(), avoid);
         if (!around) continue;
-        std::vector<Push> trial = pushes_;
-        trial[f].path = *around;
-        if (accept(trial, res_.reroutes, {f})) break;
+        if (accept_changed({f}, {Push{pushes_[f].object, pushes_[f].destination, *around}},
+                           res_.reroutes))
+          break;
       }
     }
   }

@@ -56,7 +56,7 @@ OrderResult order_nearest_next(const PrecedenceGraph& g, const TravelCost& trave
 }
 
 std::vector<std::vector<int>> cyclic_components(const PrecedenceGraph& g) {
-  const Successors succ = successors(g);
+  const Successors succ = successors(g, false);  // components do not depend on the order
   // Iterative Tarjan; a call frame is (node, position of its next successor in succ.to).
   std::vector<int> index(g.nodes, -1), low(g.nodes, 0), stack;
   std::vector<char> on_stack(g.nodes, 0);
@@ -97,6 +97,15 @@ std::vector<std::vector<int>> cyclic_components(const PrecedenceGraph& g) {
     }
   }
   std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<std::pair<int, int>> two_cycles(const PrecedenceGraph& g) {
+  const Successors succ = successors(g);
+  std::vector<std::pair<int, int>> out;
+  for (int i = 0; i < g.nodes; ++i)
+    for (const int* j = std::upper_bound(succ.begin(i), succ.end(i), i); j != succ.end(i); ++j)
+      if (std::binary_search(succ.begin(*j), succ.end(*j), i)) out.push_back({i, *j});
   return out;
 }
 

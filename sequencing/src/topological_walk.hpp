@@ -17,8 +17,10 @@ struct Successors {
   const int* end(int v) const { return to.data() + start[static_cast<std::size_t>(v) + 1]; }
 };
 
-/// The successors of every node of `g`; std::out_of_range when an arc names no node.
-inline Successors successors(const PrecedenceGraph& g) {
+/// The successors of every node of `g`; std::out_of_range when an arc names no node. Unless
+/// `sorted`, each node's run keeps the arcs' order and their repeats (enough for reachability;
+/// the cycle resolver asks for components thousands of times).
+inline Successors successors(const PrecedenceGraph& g, bool sorted = true) {
   const auto n = static_cast<std::size_t>(std::max(0, g.nodes));
   Successors s;
   s.start.assign(n + 1, 0);
@@ -32,6 +34,7 @@ inline Successors successors(const PrecedenceGraph& g) {
   std::vector<int> next(s.start.begin(), s.start.end() - 1);
   for (auto [a, b] : g.arcs)
     if (a != b) s.to[static_cast<std::size_t>(next[static_cast<std::size_t>(a)]++)] = b;
+  if (!sorted) return s;
   // Sort and deduplicate each node's run, moving it down over what the runs before it lost.
   int kept = 0;
   for (std::size_t v = 0; v < n; ++v) {

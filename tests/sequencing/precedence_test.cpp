@@ -221,3 +221,23 @@ TEST(Sequencing, CyclicComponentsAreMutualReachabilityByBruteForce) {
     EXPECT_EQ(cyclic_components(g), expected) << "trial " << t;
   }
 }
+
+// Two-cycles against the arc set: every pair with arcs both ways once, in increasing order,
+// whatever the repeats and self-arcs.
+TEST(Sequencing, TwoCyclesAreThePairsWithArcsBothWays) {
+  std::mt19937_64 rng(23);
+  for (int t = 0; t < 200; ++t) {
+    const int n = 1 + static_cast<int>(rng() % 20);
+    PrecedenceGraph g{n, {}};
+    const int arcs = static_cast<int>(rng() % (4 * n));
+    for (int k = 0; k < arcs; ++k)
+      g.arcs.push_back({static_cast<int>(rng() % n), static_cast<int>(rng() % n)});
+    std::vector<std::vector<char>> arc(n, std::vector<char>(n, 0));
+    for (auto [a, b] : g.arcs) arc[a][b] = 1;
+    std::vector<std::pair<int, int>> expected;
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j)
+        if (arc[i][j] && arc[j][i]) expected.push_back({i, j});
+    EXPECT_EQ(two_cycles(g), expected) << "trial " << t;
+  }
+}

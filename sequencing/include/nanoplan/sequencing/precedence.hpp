@@ -34,6 +34,9 @@ OrderResult order_nearest_next(const PrecedenceGraph& graph, const TravelCost& t
 /// The strongly connected components with more than one node (each sorted), in a fixed order.
 std::vector<std::vector<int>> cyclic_components(const PrecedenceGraph& graph);
 
+/// The node pairs (i, j), i < j, with arcs both ways (two-cycles), each once, in increasing order.
+std::vector<std::pair<int, int>> two_cycles(const PrecedenceGraph& graph);
+
 /// A smallest set of nodes of `component` whose removal leaves it acyclic: exact (dynamic
 /// programming over subsets) up to `exact_limit` nodes, greedy above.
 std::vector<int> feedback_vertex_set(const PrecedenceGraph& graph,
