@@ -76,6 +76,7 @@ PushGraph PrecedenceBuilder::rebuild(const PushGraph& old, const std::vector<Pus
   g.pg.nodes = old.pg.nodes;
   std::vector<char> in_changed(pushes.size(), 0), object_changed(ctx_.scene().objects.size(), 0);
   for (int c : changed) in_changed[c] = 1, object_changed[pushes[c].object] = 1;
+  g.pg.arcs.reserve(old.pg.arcs.size() + 64);
   for (auto arc : old.pg.arcs)
     if (!in_changed[arc.first] && !in_changed[arc.second]) g.pg.arcs.push_back(arc);
   std::vector<char> conflict(pushes.size(), 0);
