@@ -9,6 +9,7 @@
 
 #include <nanoplan/matching/bipartite.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,12 @@ struct TypeProblem {
   std::vector<int> match;          ///< per destination: the matched object (graph index) or -1
   /// per destination: the edges that blocked its straight pushes so far (empty: none yet)
   std::vector<geometry::BlockingHint> hints = {};
+  /// per destination: FindPaths' answer once it ran, or an earlier plan's: (object, path
+  /// handle or -1 for straight) per object reached, in object order (keep_searches hands them
+  /// to later plans)
+  std::vector<std::optional<std::vector<std::pair<int, int>>>> reached = {};
+  /// per destination: `reached` holds an earlier plan's answer, read instead of a search
+  std::vector<char> answer_kept = {};
 };
 
 /// A push the assignment chose, with the type problem and destination row that chose it.
@@ -51,6 +58,10 @@ void find_paths(Context& ctx, TypeProblem& tp, int r, const std::vector<char>* t
 /// the extended assignment (and, with the PRM, new searches while they cover more). The pushes
 /// of the direct assignment are appended to `direct` when given (the figure's panel b).
 void assign_type(Context& ctx, TypeProblem& tp, std::vector<Step>* direct);
+
+/// Hands every problem's FindPaths answers (and the detours behind them) to `ctx` for later
+/// plans of the scene; the problems keep their matches but lose their detours.
+void keep_searches(Context& ctx, std::vector<TypeProblem>& problems);
 
 /// The path of the push matched to destination row `r`.
 Polyline push_path(const Context& ctx, const TypeProblem& tp, int r);

@@ -2,6 +2,8 @@
 // Private to the planner: what every stage of the pipeline reads (the scene, the options, the
 // C-space) and the counters and clocks they add to for the plan's stats.
 
+#include "detour_store.hpp"
+
 #include <nanoplan/geometry/paths.hpp>
 #include <nanoplan/planner/planner.hpp>
 
@@ -66,7 +68,21 @@ class Progress {
 /// The counters and stage clocks that end up in the plan's stats.
 struct Counters {
   long safe_queries = 0, assignment_solves = 0, reroutes = 0, path_searches = 0;
+  long answers_read = 0;  // FindPaths rows answered from an earlier plan instead of searched
   double cspace_ms = 0, graph_ms = 0, assign_ms = 0, direct_ms = 0, paths_ms = 0;
+};
+
+/// One object type's FindPaths answers, kept past the plan that searched them: a later plan of
+/// the scene (the squared fallback, a plan afresh without kept pushes) over the same objects
+/// reads them instead of searching again, since which objects a destination reaches, and
+/// along which shortest paths, does not depend on the cost.
+struct KeptSearches {
+  std::string type;
+  std::vector<int> objs;  ///< the problem's objects (scene indices), which the answers index
+  /// (destination scene index, its answer: (object, path handle or -1 for straight) per object
+  /// reached, in object order)
+  std::vector<std::pair<int, std::vector<std::pair<int, int>>>> rows;
+  DetourStore detours;  ///< the paths behind the handles
 };
 
 /// The scene with its C-space, built once; the visibility graph is built ahead on a second
@@ -121,6 +137,8 @@ class Context {
   double interference(const std::string& a, const std::string& b) const;
   /// A safe path from `from` to `to`: straight when that is safe, else the shortest detour.
   std::optional<Polyline> find_path(const Point& from, const Point& to);
+  /// FindPaths answers of earlier plans of this scene, one entry per object type.
+  std::vector<KeptSearches>& kept_searches() { return kept_searches_; }
 
  private:
   double cost_of_length(double len, size_t turns) const;
@@ -134,6 +152,7 @@ class Context {
   std::future<geometry::VisibilityGraph> graph_ahead_;  // valid until graph() takes it
   std::optional<geometry::CSpace> margin_cspace_;
   std::optional<geometry::VisibilityGraph> margin_graph_;
+  std::vector<KeptSearches> kept_searches_;
 };
 
 }  // namespace nanoplan::pipeline

@@ -63,16 +63,70 @@ FoundPaths search_visibility(const Scene& s, const TypeProblem& tp, int r,
   return found;
 }
 
-// Every path found from row r becomes an open edge, every object not reached a forbidden one.
-void add_paths(Context& ctx, TypeProblem& tp, int r, const FoundPaths& found) {
+// Row r's edges, one per object reached in object order, enter the graph (those the repair
+// loop banned stay closed), every object not reached forbidden; the answer is kept.
+void open_answer(TypeProblem& tp, int r, const std::vector<matching::Edge>& edges) {
   std::vector<matching::Edge> open;
   std::vector<int> unreached;
-  for (size_t c = 0; c < found.size(); ++c)
-    if (!found[c])
-      unreached.push_back(static_cast<int>(c));
-    else if (!tp.graph.banned(static_cast<int>(c), r))
-      open.push_back(found_edge(ctx, tp, static_cast<int>(c), r, found[c]->path));
+  std::vector<std::pair<int, int>> reached;
+  int next = 0;
+  for (const matching::Edge& e : edges) {
+    for (; next < e.object; ++next) unreached.push_back(next);
+    next = e.object + 1;
+    reached.push_back({e.object, e.path});
+    if (!tp.graph.banned(e.object, r)) open.push_back(e);
+  }
+  for (int c = next; c < static_cast<int>(tp.objs.size()); ++c) unreached.push_back(c);
   tp.graph.open_row(r, open, unreached);
+  if (tp.reached.empty()) tp.reached.resize(tp.dests.size());
+  tp.reached[r] = std::move(reached);
+}
+
+// Every path found from row r becomes an edge (a detour kept behind its handle).
+void add_paths(Context& ctx, TypeProblem& tp, int r, const FoundPaths& found) {
+  std::vector<matching::Edge> edges;
+  for (size_t c = 0; c < found.size(); ++c)
+    if (found[c]) edges.push_back(found_edge(ctx, tp, static_cast<int>(c), r, found[c]->path));
+  open_answer(tp, r, edges);
+}
+
+// Row r's answer from an earlier plan of the scene, if adopt_kept_searches left one: its edges
+// costed again (the cost may have changed, the paths not).
+bool open_kept_answer(Context& ctx, TypeProblem& tp, int r) {
+  if (tp.answer_kept.empty() || !tp.answer_kept[r]) return false;
+  tp.answer_kept[r] = 0;
+  tp.searched[r] = 1;
+  ++ctx.counters().answers_read;
+  const Point& to = ctx.scene().destinations[tp.dests[r]].at;
+  std::vector<matching::Edge> edges;
+  for (const auto& [c, handle] : *tp.reached[r]) {
+    const Point& from = ctx.scene().objects[tp.objs[c]].at;
+    edges.push_back({c, r,
+                     handle < 0 ? ctx.cost_of(Polyline{from, to})
+                                : ctx.cost_of(tp.detours.path(handle, from, to)),
+                     handle});
+  }
+  open_answer(tp, r, edges);
+  return true;
+}
+
+// An earlier plan's answers for this problem's objects become its own (with their detours),
+// when it holds no detour yet: their handles then still name the same paths.
+void adopt_kept_searches(Context& ctx, TypeProblem& tp) {
+  if (ctx.options().path_finder != PathFinderKind::Visibility || tp.detours.size() > 0) return;
+  auto& kept = ctx.kept_searches();
+  const auto it = std::find_if(kept.begin(), kept.end(), [&](const KeptSearches& k) {
+    return k.type == tp.type && k.objs == tp.objs;
+  });
+  if (it == kept.end()) return;
+  std::vector<int> row_of(ctx.scene().destinations.size(), -1);
+  for (size_t r = 0; r < tp.dests.size(); ++r) row_of[tp.dests[r]] = static_cast<int>(r);
+  tp.reached.assign(tp.dests.size(), std::nullopt);
+  tp.answer_kept.assign(tp.dests.size(), 0);
+  for (auto& [d, reached] : it->rows)
+    if (row_of[d] >= 0) tp.reached[row_of[d]] = std::move(reached), tp.answer_kept[row_of[d]] = 1;
+  tp.detours = std::move(it->detours);
+  kept.erase(it);
 }
 
 void find_paths_visibility(Context& ctx, TypeProblem& tp, int r) {
@@ -105,7 +159,8 @@ void find_paths_of_rows(Context& ctx, TypeProblem& tp, const std::vector<int>& r
     std::atomic<size_t> next{0};
     auto search = [&] {
       for (size_t k; (k = next++) < count;)
-        found[k] = search_visibility(s, tp, rows[first + k], graph, band, margin);
+        if (tp.answer_kept.empty() || !tp.answer_kept[rows[first + k]])
+          found[k] = search_visibility(s, tp, rows[first + k], graph, band, margin);
     };
     if (count == 1) {
       search();
@@ -114,12 +169,15 @@ void find_paths_of_rows(Context& ctx, TypeProblem& tp, const std::vector<int>& r
       search();
       second.get();
     }
+    size_t searches = 0;
     for (size_t k = 0; k < count; ++k) {
+      if (open_kept_answer(ctx, tp, rows[first + k])) continue;
       tp.searched[rows[first + k]] = 1;
       add_paths(ctx, tp, rows[first + k], found[k]);
+      ++searches;
     }
     ctx.counters().paths_ms += ms_since(t);
-    for (size_t k = 0; k < count; ++k) count_search(ctx);
+    for (size_t k = 0; k < searches; ++k) count_search(ctx);
   }
 }
 
@@ -151,6 +209,10 @@ void search_again_for_the_uncovered(Context& ctx, TypeProblem& tp) {
 
 void find_paths(Context& ctx, TypeProblem& tp, int r, const std::vector<char>* taken) {
   const auto t = Clock::now();
+  if (open_kept_answer(ctx, tp, r)) {
+    ctx.counters().paths_ms += ms_since(t);
+    return;
+  }
   tp.searched[r] = 1;
   if (ctx.options().path_finder == PathFinderKind::Prm)
     find_paths_prm(ctx, tp, r, taken);
@@ -161,6 +223,7 @@ void find_paths(Context& ctx, TypeProblem& tp, int r, const std::vector<char>* t
 }
 
 void assign_type(Context& ctx, TypeProblem& tp, std::vector<Step>* direct) {
+  adopt_kept_searches(ctx, tp);
   const bool geodesic = ctx.options().assignment == AssignmentMode::Geodesic;
   assign_with_lazy_edges(ctx, tp, geodesic);
   if (direct)
@@ -180,6 +243,23 @@ void assign_type(Context& ctx, TypeProblem& tp, std::vector<Step>* direct) {
     find_paths_of_rows(ctx, tp, uncovered);
   if (!uncovered.empty()) assign_with_lazy_edges(ctx, tp, false);
   if (ctx.options().path_finder == PathFinderKind::Prm) search_again_for_the_uncovered(ctx, tp);
+}
+
+void keep_searches(Context& ctx, std::vector<TypeProblem>& problems) {
+  for (TypeProblem& tp : problems) {
+    KeptSearches k{tp.type, tp.objs, {}, {}};
+    for (size_t r = 0; r < tp.reached.size(); ++r)
+      if (tp.reached[r]) k.rows.push_back({tp.dests[r], std::move(*tp.reached[r])});
+    if (k.rows.empty()) continue;
+    k.detours = std::move(tp.detours);
+    auto& kept = ctx.kept_searches();
+    kept.erase(std::remove_if(kept.begin(), kept.end(),
+                              [&](const KeptSearches& old) {
+                                return old.type == k.type && old.objs == k.objs;
+                              }),
+               kept.end());
+    kept.push_back(std::move(k));
+  }
 }
 
 Polyline push_path(const Context& ctx, const TypeProblem& tp, int r) {

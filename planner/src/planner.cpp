@@ -41,8 +41,12 @@ auto stage(Progress& progress, const char* name, F&& f) -> decltype(f()) {
 }
 
 std::string assignment_counts(const Context& ctx) {
-  return std::to_string(ctx.counters().assignment_solves) + " solves, " +
-         std::to_string(ctx.counters().safe_queries) + " safe-segment queries";
+  const Counters& n = ctx.counters();
+  std::string s = std::to_string(n.assignment_solves) + " solves, " +
+                  std::to_string(n.safe_queries) + " safe-segment queries";
+  if (n.path_searches > 0) s += ", " + std::to_string(n.path_searches) + " path searches";
+  if (n.answers_read > 0) s += ", " + std::to_string(n.answers_read) + " read from the plan before";
+  return s;
 }
 
 // A push of an object already on its destination moves nothing: it leaves the plan, and the
@@ -134,6 +138,7 @@ PlanStages plan_with(Context& ctx, Eligibility eligibility, const Eligibility& i
   });
   out.plan.stats.moved_in_place = moved_in_place(sequence.pushes, in_place);
   said.end(std::string("plan ") + to_string(out.plan.status));
+  keep_searches(ctx, problems);  // the squared fallback plans this scene again
   return out;
 }
 

@@ -70,6 +70,70 @@ TEST(Stages, LazyAssignmentEqualsTheDenseSolveOverEveryStraightPush) {
   EXPECT_GE(checked, 12);
 }
 
+// FindPaths' answers kept from a plan of the scene (the squared fallback's case, and a second
+// plan at the same cost) against a fresh context's searches: the same edge states and costs for
+// every pair, the same matches and paths, and no search again for a row that was answered.
+TEST(Stages, KeptSearchesGiveTheGraphThatSearchingAgainGives) {
+  int compared = 0, rows_read = 0;
+  for (std::uint64_t seed = 1; seed <= 2; ++seed)
+    for (const char* layout : {"corridor", "cups", "uniform"})
+      for (CostKind second : {CostKind::SquaredLength, CostKind::Length}) {
+        const Scene s = generated(layout, 60, seed);
+        const std::string what = std::string(layout) + " seed " + std::to_string(seed);
+        Progress quiet({});
+        Context ctx(s, PlannerOptions{}, quiet);
+        const Eligibility el = find_eligibility(ctx);
+        std::vector<TypeProblem> first = type_problems(ctx, el);
+        std::set<std::pair<std::string, int>> answered;  // (type, destination)
+        for (TypeProblem& tp : first) {
+          assign_type(ctx, tp, nullptr);
+          for (size_t r = 0; r < tp.dests.size(); ++r)
+            if (tp.searched[r]) answered.insert({tp.type, tp.dests[r]});
+        }
+        keep_searches(ctx, first);
+        ctx.set_cost(second);
+        const long before = ctx.counters().path_searches;
+        std::vector<TypeProblem> again = type_problems(ctx, el);
+        for (TypeProblem& tp : again) assign_type(ctx, tp, nullptr);
+
+        PlannerOptions fresh_options;
+        fresh_options.cost = second;
+        Context fresh(s, fresh_options, quiet);
+        std::vector<TypeProblem> searched = type_problems(fresh, find_eligibility(fresh));
+        for (TypeProblem& tp : searched) assign_type(fresh, tp, nullptr);
+
+        ASSERT_EQ(again.size(), searched.size()) << what;
+        long new_rows = 0;
+        for (size_t p = 0; p < again.size(); ++p) {
+          const TypeProblem &a = again[p], &b = searched[p];
+          ASSERT_EQ(a.dests, b.dests) << what;
+          ASSERT_EQ(a.objs, b.objs) << what;
+          EXPECT_EQ(a.match, b.match) << what;
+          EXPECT_EQ(a.searched, b.searched) << what;
+          for (size_t r = 0; r < a.dests.size(); ++r) {
+            if (a.searched[r]) {
+              const bool read = answered.count({a.type, a.dests[r]}) > 0;
+              new_rows += !read, rows_read += read;
+            }
+            for (size_t c = 0; c < a.objs.size(); ++c) {
+              const int ci = static_cast<int>(c), ri = static_cast<int>(r);
+              EXPECT_EQ(a.graph.state(ci, ri), b.graph.state(ci, ri)) << what;
+              EXPECT_EQ(a.graph.cost(ci, ri), b.graph.cost(ci, ri)) << what;
+            }
+            if (a.match[r] >= 0) {
+              EXPECT_EQ(push_path(ctx, a, static_cast<int>(r)),
+                        push_path(fresh, b, static_cast<int>(r)))
+                  << what;
+            }
+          }
+        }
+        EXPECT_EQ(ctx.counters().path_searches - before, new_rows) << what;
+        ++compared;
+      }
+  EXPECT_EQ(compared, 12);
+  EXPECT_GT(rows_read, 20);  // the corridor's rows are all searched
+}
+
 TEST(Stages, IncrementalRebuildEqualsAFullBuildAfterExchangesAndReroutes) {
   std::mt19937_64 rng(3);
   int compared = 0, with_arcs = 0;
