@@ -9,7 +9,6 @@
 
 #include <nanoplan/matching/bipartite.hpp>
 
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,11 +26,10 @@ struct TypeProblem {
   std::vector<int> match;          ///< per destination: the matched object (graph index) or -1
   /// per destination: the edges that blocked its straight pushes so far (empty: none yet)
   std::vector<geometry::BlockingHint> hints = {};
-  /// per destination: FindPaths' answer once it ran, or an earlier plan's: (object, path
-  /// handle or -1 for straight) per object reached, in object order (keep_searches hands them
-  /// to later plans)
-  std::vector<std::optional<std::vector<std::pair<int, int>>>> reached = {};
-  /// per destination: `reached` holds an earlier plan's answer, read instead of a search
+  /// per destination: FindPaths' answer once it ran, or an earlier plan's (keep_searches hands
+  /// them to later plans); none where of_object is empty
+  std::vector<RowAnswer> answers = {};
+  /// per destination: `answers` holds an earlier plan's answer, read instead of a search
   std::vector<char> answer_kept = {};
 };
 

@@ -8,6 +8,7 @@
 #include <nanoplan/planner/planner.hpp>
 
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <future>
 #include <optional>
@@ -72,6 +73,14 @@ struct Counters {
   double cspace_ms = 0, graph_ms = 0, assign_ms = 0, direct_ms = 0, paths_ms = 0;
 };
 
+/// One FindPaths answer, two bytes an object: of_object[c] is 0 where the search did not reach
+/// object c, else 1 + the place of its path's handle in `handles` (-1: the straight segment).
+/// A destination's paths share few handles; a row with more than 65,535 is not kept.
+struct RowAnswer {
+  std::vector<int> handles;
+  std::vector<std::uint16_t> of_object;
+};
+
 /// One object type's FindPaths answers, kept past the plan that searched them: a later plan of
 /// the scene (the squared fallback, a plan afresh without kept pushes) over the same objects
 /// reads them instead of searching again, since which objects a destination reaches, and
@@ -79,10 +88,8 @@ struct Counters {
 struct KeptSearches {
   std::string type;
   std::vector<int> objs;  ///< the problem's objects (scene indices), which the answers index
-  /// (destination scene index, its answer: (object, path handle or -1 for straight) per object
-  /// reached, in object order)
-  std::vector<std::pair<int, std::vector<std::pair<int, int>>>> rows;
-  DetourStore detours;  ///< the paths behind the handles
+  std::vector<std::pair<int, RowAnswer>> rows;  ///< (destination scene index, its answer)
+  DetourStore detours;                          ///< the paths behind the handles
 };
 
 /// The scene with its C-space, built once; the visibility graph is built ahead on a second

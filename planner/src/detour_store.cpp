@@ -30,18 +30,23 @@ int DetourStore::add(const Polyline& path, const Point& from, const Point& to) {
 }
 
 Polyline DetourStore::path(int h, const Point& from, const Point& to) const {
+  Polyline out;
+  path_into(h, from, to, out);
+  return out;
+}
+
+void DetourStore::path_into(int h, const Point& from, const Point& to, Polyline& out) const {
   if (h < 0 || static_cast<std::size_t>(h) >= parts_.size())
     throw std::invalid_argument("DetourStore::path: no such handle");
   const Part& part = parts_[static_cast<std::size_t>(h)];
   const auto first = points_.begin() + static_cast<std::ptrdiff_t>(part.first);
   const auto last = first + static_cast<std::ptrdiff_t>(part.count);
-  if (part.whole) return Polyline(first, last);
-  Polyline out;
+  out.clear();
+  if (part.whole) return out.assign(first, last);
   out.reserve(part.count + 2);
   out.push_back(from);
   out.insert(out.end(), first, last);
   out.push_back(to);
-  return out;
 }
 
 }  // namespace nanoplan::pipeline

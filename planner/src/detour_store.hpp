@@ -22,6 +22,9 @@ class DetourStore {
   /// The path of handle `h` as add() was given it. \pre h came from add() with the same ends
   /// (the handle of a shared inner part does not know them; h itself is checked).
   Polyline path(int h, const Point& from, const Point& to) const;
+  /// path(h, from, to) into `out`, whose memory is reused (a kept FindPaths answer is read
+  /// back one path per object).
+  void path_into(int h, const Point& from, const Point& to, Polyline& out) const;
   /// Number of distinct handles (inner parts kept).
   std::size_t size() const { return parts_.size(); }
 

@@ -63,23 +63,37 @@ FoundPaths search_visibility(const Scene& s, const TypeProblem& tp, int r,
   return found;
 }
 
+// Row r's answer in two bytes an object, or none (empty) when its paths have too many handles.
+RowAnswer compact_answer(const std::vector<matching::Edge>& edges, std::size_t objects) {
+  RowAnswer answer;
+  for (const matching::Edge& e : edges) answer.handles.push_back(e.path);
+  std::sort(answer.handles.begin(), answer.handles.end());
+  answer.handles.erase(std::unique(answer.handles.begin(), answer.handles.end()),
+                       answer.handles.end());
+  if (answer.handles.size() > 65535) return {};
+  answer.of_object.assign(objects, 0);
+  for (const matching::Edge& e : edges)
+    answer.of_object[static_cast<std::size_t>(e.object)] = static_cast<std::uint16_t>(
+        1 + std::lower_bound(answer.handles.begin(), answer.handles.end(), e.path) -
+        answer.handles.begin());
+  return answer;
+}
+
 // Row r's edges, one per object reached in object order, enter the graph (those the repair
 // loop banned stay closed), every object not reached forbidden; the answer is kept.
 void open_answer(TypeProblem& tp, int r, const std::vector<matching::Edge>& edges) {
   std::vector<matching::Edge> open;
   std::vector<int> unreached;
-  std::vector<std::pair<int, int>> reached;
   int next = 0;
   for (const matching::Edge& e : edges) {
     for (; next < e.object; ++next) unreached.push_back(next);
     next = e.object + 1;
-    reached.push_back({e.object, e.path});
     if (!tp.graph.banned(e.object, r)) open.push_back(e);
   }
   for (int c = next; c < static_cast<int>(tp.objs.size()); ++c) unreached.push_back(c);
   tp.graph.open_row(r, open, unreached);
-  if (tp.reached.empty()) tp.reached.resize(tp.dests.size());
-  tp.reached[r] = std::move(reached);
+  if (tp.answers.empty()) tp.answers.resize(tp.dests.size());
+  tp.answers[r] = compact_answer(edges, tp.objs.size());
 }
 
 // Every path found from row r becomes an edge (a detour kept behind its handle).
@@ -98,13 +112,18 @@ bool open_kept_answer(Context& ctx, TypeProblem& tp, int r) {
   tp.searched[r] = 1;
   ++ctx.counters().answers_read;
   const Point& to = ctx.scene().destinations[tp.dests[r]].at;
+  const RowAnswer& answer = tp.answers[r];
   std::vector<matching::Edge> edges;
-  for (const auto& [c, handle] : *tp.reached[r]) {
+  Polyline path;
+  for (size_t c = 0; c < answer.of_object.size(); ++c) {
+    if (answer.of_object[c] == 0) continue;
+    const int handle = answer.handles[answer.of_object[c] - 1u];
     const Point& from = ctx.scene().objects[tp.objs[c]].at;
-    edges.push_back({c, r,
-                     handle < 0 ? ctx.cost_of(Polyline{from, to})
-                                : ctx.cost_of(tp.detours.path(handle, from, to)),
-                     handle});
+    if (handle < 0)
+      path.assign({from, to});
+    else
+      tp.detours.path_into(handle, from, to, path);
+    edges.push_back({static_cast<int>(c), r, ctx.cost_of(path), handle});
   }
   open_answer(tp, r, edges);
   return true;
@@ -121,10 +140,10 @@ void adopt_kept_searches(Context& ctx, TypeProblem& tp) {
   if (it == kept.end()) return;
   std::vector<int> row_of(ctx.scene().destinations.size(), -1);
   for (size_t r = 0; r < tp.dests.size(); ++r) row_of[tp.dests[r]] = static_cast<int>(r);
-  tp.reached.assign(tp.dests.size(), std::nullopt);
+  tp.answers.assign(tp.dests.size(), {});
   tp.answer_kept.assign(tp.dests.size(), 0);
-  for (auto& [d, reached] : it->rows)
-    if (row_of[d] >= 0) tp.reached[row_of[d]] = std::move(reached), tp.answer_kept[row_of[d]] = 1;
+  for (auto& [d, answer] : it->rows)
+    if (row_of[d] >= 0) tp.answers[row_of[d]] = std::move(answer), tp.answer_kept[row_of[d]] = 1;
   tp.detours = std::move(it->detours);
   kept.erase(it);
 }
@@ -248,8 +267,9 @@ void assign_type(Context& ctx, TypeProblem& tp, std::vector<Step>* direct) {
 void keep_searches(Context& ctx, std::vector<TypeProblem>& problems) {
   for (TypeProblem& tp : problems) {
     KeptSearches k{tp.type, tp.objs, {}, {}};
-    for (size_t r = 0; r < tp.reached.size(); ++r)
-      if (tp.reached[r]) k.rows.push_back({tp.dests[r], std::move(*tp.reached[r])});
+    for (size_t r = 0; r < tp.answers.size(); ++r)
+      if (!tp.answers[r].of_object.empty())
+        k.rows.push_back({tp.dests[r], std::move(tp.answers[r])});
     if (k.rows.empty()) continue;
     k.detours = std::move(tp.detours);
     auto& kept = ctx.kept_searches();
