@@ -30,6 +30,24 @@ bool acyclic_without(const PrecedenceGraph& g, std::uint32_t removed) {
              h, [](int, int) { return 0.0; }, rank, false)
       .ok;
 }
+// A graph of 1 to `most` nodes with fewer than `per_node` times as many random arcs, repeats
+// and self-arcs among them.
+PrecedenceGraph random_graph(std::mt19937_64& rng, int most, int per_node) {
+  const int n = 1 + static_cast<int>(rng() % static_cast<unsigned>(most));
+  PrecedenceGraph g{n, {}};
+  const int arcs = static_cast<int>(rng() % static_cast<unsigned>(per_node * n));
+  for (int k = 0; k < arcs; ++k)
+    g.arcs.push_back({static_cast<int>(rng() % n), static_cast<int>(rng() % n)});
+  return g;
+}
+
+// arcs[a][b] is 1 when the graph has an arc from a to b.
+std::vector<std::vector<char>> arc_matrix(const PrecedenceGraph& g) {
+  std::vector<std::vector<char>> arcs(g.nodes, std::vector<char>(g.nodes, 0));
+  for (auto [a, b] : g.arcs) arcs[a][b] = 1;
+  return arcs;
+}
+
 }  // namespace
 
 TEST(Sequencing, NearestNextPicksTheClosestReadyPushAndRespectsArcs) {
@@ -196,14 +214,10 @@ TEST(Sequencing, NearestNextChecksItsRanks) {
 TEST(Sequencing, CyclicComponentsAreMutualReachabilityByBruteForce) {
   std::mt19937_64 rng(16);
   for (int t = 0; t < 200; ++t) {
-    const int n = 1 + static_cast<int>(rng() % 25);
-    PrecedenceGraph g{n, {}};
-    const int arcs = static_cast<int>(rng() % (3 * n));
-    for (int k = 0; k < arcs; ++k)
-      g.arcs.push_back({static_cast<int>(rng() % n), static_cast<int>(rng() % n)});
-    std::vector<std::vector<char>> reach(n, std::vector<char>(n, 0));
+    const PrecedenceGraph g = random_graph(rng, 25, 3);
+    const int n = g.nodes;
+    std::vector<std::vector<char>> reach = arc_matrix(g);
     for (int i = 0; i < n; ++i) reach[i][i] = 1;
-    for (auto [a, b] : g.arcs) reach[a][b] = 1;
     for (int k = 0; k < n; ++k)
       for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j)
@@ -227,16 +241,11 @@ TEST(Sequencing, CyclicComponentsAreMutualReachabilityByBruteForce) {
 TEST(Sequencing, TwoCyclesAreThePairsWithArcsBothWays) {
   std::mt19937_64 rng(23);
   for (int t = 0; t < 200; ++t) {
-    const int n = 1 + static_cast<int>(rng() % 20);
-    PrecedenceGraph g{n, {}};
-    const int arcs = static_cast<int>(rng() % (4 * n));
-    for (int k = 0; k < arcs; ++k)
-      g.arcs.push_back({static_cast<int>(rng() % n), static_cast<int>(rng() % n)});
-    std::vector<std::vector<char>> arc(n, std::vector<char>(n, 0));
-    for (auto [a, b] : g.arcs) arc[a][b] = 1;
+    const PrecedenceGraph g = random_graph(rng, 20, 4);
+    const std::vector<std::vector<char>> arc = arc_matrix(g);
     std::vector<std::pair<int, int>> expected;
-    for (int i = 0; i < n; ++i)
-      for (int j = i + 1; j < n; ++j)
+    for (int i = 0; i < g.nodes; ++i)
+      for (int j = i + 1; j < g.nodes; ++j)
         if (arc[i][j] && arc[j][i]) expected.push_back({i, j});
     EXPECT_EQ(two_cycles(g), expected) << "trial " << t;
   }
