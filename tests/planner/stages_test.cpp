@@ -71,17 +71,25 @@ TEST(Stages, LazyAssignmentEqualsTheDenseSolveOverEveryStraightPush) {
 }
 
 // FindPaths' answers kept from a plan of the scene (the squared fallback's case, and a second
-// plan at the same cost) against a fresh context's searches: the same edge states and costs for
-// every pair, the same matches and paths, and no search again for a row that was answered.
+// plan at the same cost; in paper and geodesic mode) against a fresh context's searches: the
+// same edge states and costs for every pair, the same matches and paths, and no search again
+// for a row that was answered.
 TEST(Stages, KeptSearchesGiveTheGraphThatSearchingAgainGives) {
   int compared = 0, rows_read = 0;
+  const std::pair<CostKind, AssignmentMode> variants[] = {
+      {CostKind::SquaredLength, AssignmentMode::Paper},
+      {CostKind::Length, AssignmentMode::Paper},
+      {CostKind::SquaredLength, AssignmentMode::Geodesic}};
   for (std::uint64_t seed = 1; seed <= 2; ++seed)
     for (const char* layout : {"corridor", "cups", "uniform"})
-      for (CostKind second : {CostKind::SquaredLength, CostKind::Length}) {
+      for (const auto& [second, mode] : variants) {
         const Scene s = generated(layout, 60, seed);
-        const std::string what = std::string(layout) + " seed " + std::to_string(seed);
+        const std::string what = std::string(layout) + " seed " + std::to_string(seed) +
+                                 (mode == AssignmentMode::Geodesic ? " geodesic" : "");
         Progress quiet({});
-        Context ctx(s, PlannerOptions{}, quiet);
+        PlannerOptions first_options;
+        first_options.assignment = mode;
+        Context ctx(s, first_options, quiet);
         const Eligibility el = find_eligibility(ctx);
         std::vector<TypeProblem> first = type_problems(ctx, el);
         std::set<std::pair<std::string, int>> answered;  // (type, destination)
@@ -96,7 +104,7 @@ TEST(Stages, KeptSearchesGiveTheGraphThatSearchingAgainGives) {
         std::vector<TypeProblem> again = type_problems(ctx, el);
         for (TypeProblem& tp : again) assign_type(ctx, tp, nullptr);
 
-        PlannerOptions fresh_options;
+        PlannerOptions fresh_options = first_options;
         fresh_options.cost = second;
         Context fresh(s, fresh_options, quiet);
         std::vector<TypeProblem> searched = type_problems(fresh, find_eligibility(fresh));
@@ -130,7 +138,7 @@ TEST(Stages, KeptSearchesGiveTheGraphThatSearchingAgainGives) {
         EXPECT_EQ(ctx.counters().path_searches - before, new_rows) << what;
         ++compared;
       }
-  EXPECT_EQ(compared, 12);
+  EXPECT_EQ(compared, 18);
   EXPECT_GT(rows_read, 20);  // the corridor's rows are all searched
 }
 
