@@ -263,6 +263,63 @@ bool CSpace::segment_is_safe(const Point& p, const Point& q, BlockingHint& hint)
   return false;
 }
 
+// The points p for which pq properly crosses edge ab (a and b strictly on either side of line
+// pq, p and q strictly on either side of line ab) are the open cone from q over ab, beyond ab:
+// convex, so a box lies in it when its four corners do.
+bool CSpace::box_is_hidden(const Shadows& shadows, const Box& box) const {
+  const Impl& m = *impl_;
+  const Point& from = shadows.from;
+  const Point corners[4] = {box.min, {box.max.x, box.min.y}, box.max, {box.min.x, box.max.y}};
+  for (int k = 0; k < shadows.count; ++k) {
+    const std::uint32_t g = shadows.edges[k];
+    if (g >= m.pts.size()) continue;
+    const Point &a = m.pts[g], &b = m.pts[m.next(g)];
+    const int side = shadows.side[k];
+    if (side == 0) continue;
+    const auto crosses = [&](const Point& p) {
+      return orient(a, b, p) == -side && orient(p, from, a) * orient(p, from, b) < 0;
+    };
+    if (std::all_of(corners, corners + 4, crosses)) return true;
+  }
+  return false;
+}
+
+// Which edges shadow the most matters only for how much box_is_hidden proves, never for what
+// it answers: the angles are measured in double.
+Shadows CSpace::shadows_near(const Point& from) const {
+  constexpr int kRings = 3;  // cells of the index around from's own
+  const Impl& m = *impl_;
+  Shadows out;
+  out.from = from, out.count = 0;
+  if (m.nx == 0) return out;
+  std::vector<std::uint32_t> near;
+  const int cx = m.cell_x(from.x), cy = m.cell_y(from.y);
+  for (int y = std::max(0, cy - kRings); y <= std::min(m.ny - 1, cy + kRings); ++y)
+    for (int x = std::max(0, cx - kRings); x <= std::min(m.nx - 1, cx + kRings); ++x) {
+      const std::size_t c = static_cast<std::size_t>(y) * m.nx + x;
+      near.insert(near.end(), m.edge_cell_items.begin() + m.edge_cell_start[c],
+                  m.edge_cell_items.begin() + m.edge_cell_start[c + 1]);
+    }
+  std::sort(near.begin(), near.end());
+  near.erase(std::unique(near.begin(), near.end()), near.end());
+  std::vector<std::pair<double, std::uint32_t>> spans;
+  for (const std::uint32_t g : near) {
+    const Point &a = m.pts[g], &b = m.pts[m.next(g)];
+    const double ax = a.x - from.x, ay = a.y - from.y, bx = b.x - from.x, by = b.y - from.y;
+    const double span = std::atan2(std::fabs(ax * by - ay * bx), ax * bx + ay * by);
+    if (span > 0) spans.emplace_back(-span, g);
+  }
+  const std::size_t keep = std::min<std::size_t>(spans.size(), Shadows::kEdges);
+  std::partial_sort(spans.begin(), spans.begin() + static_cast<std::ptrdiff_t>(keep), spans.end());
+  for (std::size_t k = 0; k < keep; ++k) {
+    const std::uint32_t g = spans[k].second;
+    const int side = orient(m.pts[g], m.pts[m.next(g)], from);
+    if (side == 0) continue;  // from on the edge's line: no shadow
+    out.edges[out.count] = g, out.side[out.count++] = static_cast<signed char>(side);
+  }
+  return out;
+}
+
 std::uint32_t CSpace::Impl::segment_blocker(const Point& p, const Point& q) const {
   if (!inside_workspace(p) || !inside_workspace(q)) return kNotFree;
   if (!point_free(p) || !point_free(q)) return kNotFree;

@@ -325,13 +325,14 @@ Assignment BipartiteGraph::solve() {
   return solver_->solve();
 }
 
-Assignment BipartiteGraph::solve(const std::function<bool(int, int)>& is_open) {
+Assignment BipartiteGraph::solve(const std::function<bool(int, int)>& is_open,
+                                 const HiddenFrom& hidden) {
   if (!sparse_ || !is_open) return solve();
   solved_ = true;
   const auto record = [this](int d, const std::vector<std::pair<int, bool>>& tested) {
     record_tests(d, tested);
   };
-  return sparse_->solve(tested_of(), is_open, record);
+  return sparse_->solve(tested_of(), is_open, record, hidden);
 }
 
 std::vector<Match> BipartiteGraph::assign(AssignmentStatus* status) {

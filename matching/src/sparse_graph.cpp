@@ -66,18 +66,34 @@ SparseGraph::SparseGraph(int objects, int destinations, BipartiteGraph::LowerBou
                          Layout layout)
     : bound_(std::move(bound)),
       largest_bound_(largest_bound(layout)),
-      layout_(std::move(layout)),
+      layout_(layout),  // a copy: the boxes of the grid's cells need the sites as they were
       scale_and_slack_(normalise(layout_)),
       objects_grid_(layout_.objects),
       solver_(static_cast<std::size_t>(destinations), static_cast<std::size_t>(objects),
               AssignmentMode::Maximum) {
   if (!usable(objects, destinations, layout_))
     throw std::invalid_argument("SparseGraph: layout does not match the graph");
+  box_sites(layout.objects);
   solver_.reserve_cost(largest_bound_);
   add_candidate_rows(solver_, layout_, objects_grid_, bound_,
                      static_cast<std::size_t>(layout_.candidates));
   const std::vector<double> start = coarse_column_potentials(layout_, bound_, largest_bound_);
   if (!start.empty()) solver_.start_from(start);
+}
+
+void SparseGraph::box_sites(const std::vector<Site>& objects) {
+  const SiteBox none{{HUGE_VAL, HUGE_VAL}, {-HUGE_VAL, -HUGE_VAL}};
+  cell_box_.assign(objects_grid_.cells(), none);
+  block_box_.assign(objects_grid_.blocks(kBlock), none);
+  const auto widen = [](SiteBox& b, const Site& p) {
+    b.min = {std::min(b.min.x, p.x), std::min(b.min.y, p.y)};
+    b.max = {std::max(b.max.x, p.x), std::max(b.max.y, p.y)};
+  };
+  for (std::size_t c = 0; c < objects.size(); ++c) {
+    const std::size_t cell = objects_grid_.cell_of_site(static_cast<int>(c));
+    widen(cell_box_[cell], objects[c]);
+    widen(block_box_[objects_grid_.block_of_cell(cell, kBlock)], objects[c]);
+  }
 }
 
 double SparseGraph::reach(double cost) const {
@@ -103,9 +119,9 @@ void SparseGraph::max_potentials(const Assignment& a, MaxPotentials& out) const 
 }
 
 void SparseGraph::violations_of_row(int r, const Assignment& a, const MaxPotentials& max_v,
-                                    const TestedOf& tested,
-                                    const std::function<bool(int, int)>& probe,
+                                    const TestedOf& tested, const Tests& tests,
                                     std::vector<int>& marks, RowCheck& check) const {
+  const std::function<bool(int, int)>& probe = tests.probe;
   std::vector<std::pair<double, int>>& out = check.violated;
   out.clear(), check.probed.clear();
   // The row's tested objects marked once, each pair then told apart by one read: a row behind
@@ -136,12 +152,22 @@ void SparseGraph::violations_of_row(int r, const Assignment& a, const MaxPotenti
   };
   // A column can violate only within reach(u + v): the largest v of all sets the radius, the
   // largest of a block or a cell prunes it (most columns' potentials lie far below the largest).
+  // A block or cell hidden from the destination holds no open pair: behind a wall, rows whose
+  // potentials reach every object would otherwise probe thousands (cups).
+  // Only rows that reach many blocks ask (Layout::hidden_from_blocks).
+  int blocks_near = 0;
+  const auto hidden = [&](const SiteBox& box) {
+    return blocks_near >= layout_.hidden_from_blocks && tests.hidden && tests.hidden(r, box);
+  };
   const auto near_enough = [&](std::size_t block, double d) {
-    return d < reach(u + max_v.block[block]);
+    if (!(d < reach(u + max_v.block[block]))) return false;
+    ++blocks_near;
+    return !hidden(block_box_[block]);
   };
   objects_grid_.for_each_cell_near(
       q, reach(u + max_v.all), kBlock, near_enough, [&](std::size_t cell, double d) {
         if (!(d < reach(u + max_v.cell[cell]))) return;
+        int cell_hidden = -1;  // asked when the cell's first violation comes: most have none
         for (const int* it = objects_grid_.begin(cell); it != objects_grid_.end(cell); ++it) {
           const int c = *it;
           const double v = a.col_potential[static_cast<std::size_t>(c)];
@@ -153,6 +179,8 @@ void SparseGraph::violations_of_row(int r, const Assignment& a, const MaxPotenti
           const double reduced = lb - u - v;
           if (!(reduced < -tolerance(u, v, lb))) continue;
           if (solver_cost(c) == lb) continue;
+          if (cell_hidden < 0) cell_hidden = hidden(cell_box_[cell]);
+          if (cell_hidden) return;
           out.push_back({reduced, c});
         }
       });
@@ -190,8 +218,7 @@ void SparseGraph::violations_of_row(int r, const Assignment& a, const MaxPotenti
 }
 
 void SparseGraph::check_rows(const std::vector<std::size_t>& rows, const Assignment& a,
-                             const MaxPotentials& max_v, const TestedOf& tested,
-                             const std::function<bool(int, int)>& probe,
+                             const MaxPotentials& max_v, const TestedOf& tested, const Tests& tests,
                              std::vector<RowCheck>& out) const {
   out.resize(rows.size());
   // Rows are independent while nothing changes: each reads its own pairs' states and tests its
@@ -204,7 +231,7 @@ void SparseGraph::check_rows(const std::vector<std::size_t>& rows, const Assignm
     std::vector<int> marks(layout_.objects.size(), -1);  // rows differ: no mark is stale
     for (std::size_t b = thread * kRowsInTurn; b < rows.size(); b += threads * kRowsInTurn)
       for (std::size_t i = b; i < std::min(rows.size(), b + kRowsInTurn); ++i)
-        violations_of_row(static_cast<int>(rows[i]), a, max_v, tested, probe, marks, out[i]);
+        violations_of_row(static_cast<int>(rows[i]), a, max_v, tested, tests, marks, out[i]);
   };
   if (threads == 1) return check(0);
   auto second = std::async(std::launch::async, check, 1);
@@ -217,7 +244,8 @@ Assignment SparseGraph::solve(const TestedOf& tested) {
 }
 
 Assignment SparseGraph::solve(const TestedOf& tested, const std::function<bool(int, int)>& probe,
-                              const RecordTests& record) {
+                              const RecordTests& record, const HiddenFrom& hidden) {
+  const Tests tests{probe, hidden};
   std::vector<RowCheck> checks;
   MaxPotentials max_v;
   std::vector<std::size_t> truncated;  // rows that had more violations than they took
@@ -241,7 +269,7 @@ Assignment SparseGraph::solve(const TestedOf& tested, const std::function<bool(i
       chunk.assign(
           rows.begin() + static_cast<std::ptrdiff_t>(first),
           rows.begin() + static_cast<std::ptrdiff_t>(std::min(rows.size(), first + kChunk)));
-      check_rows(chunk, a, max_v, tested, probe, checks);
+      check_rows(chunk, a, max_v, tested, tests, checks);
       for (std::size_t i = 0; i < chunk.size(); ++i) {
         const std::size_t r = chunk[i];
         const int row = static_cast<int>(r);

@@ -36,11 +36,12 @@ class SparseGraph {
   /// Receives one destination's tested pairs: (object, open), in the order tested.
   using RecordTests = std::function<void(int, const std::vector<std::pair<int, bool>>&)>;
   /// solve(), where a pair to add is first tested by `probe` and the answers handed to `record`;
-  /// a pair that is not open is left out. `tested` and `probe` may run on Layout::threads
-  /// threads at once, for different destinations, while nothing changes; `record` runs on the
-  /// calling thread, destination by destination.
+  /// a pair that is not open is left out, and so, untested, is every pair whose object lies in
+  /// a cell or block of the objects' grid `hidden` from the destination. `tested`, `probe` and
+  /// `hidden` may run on Layout::threads threads at once, for different destinations, while
+  /// nothing changes; `record` runs on the calling thread, destination by destination.
   Assignment solve(const TestedOf& tested, const std::function<bool(int, int)>& probe,
-                   const RecordTests& record);
+                   const RecordTests& record, const HiddenFrom& hidden = {});
 
   /// Adds the `count` objects nearest to `destination` whose pair is `untested` to its
   /// candidates.
@@ -70,20 +71,30 @@ class SparseGraph {
   static constexpr long kBlock = 4;
   void max_potentials(const Assignment& a, MaxPotentials& out) const;
   // `marks` holds an entry per object, none equal to r: row r's tested objects are marked r.
+  // The probe and `hidden` of solve().
+  struct Tests {
+    const std::function<bool(int, int)>& probe;
+    const HiddenFrom& hidden;
+  };
   void violations_of_row(int r, const Assignment& a, const MaxPotentials& max_v,
-                         const TestedOf& tested, const std::function<bool(int, int)>& probe,
-                         std::vector<int>& marks, RowCheck& out) const;
+                         const TestedOf& tested, const Tests& tests, std::vector<int>& marks,
+                         RowCheck& out) const;
   // violations_of_row for each of `rows`, on Layout::threads threads when there are many.
   void check_rows(const std::vector<std::size_t>& rows, const Assignment& a,
-                  const MaxPotentials& max_v, const TestedOf& tested,
-                  const std::function<bool(int, int)>& probe, std::vector<RowCheck>& out) const;
+                  const MaxPotentials& max_v, const TestedOf& tested, const Tests& tests,
+                  std::vector<RowCheck>& out) const;
 
   // A distance (in normalised units) beyond which every pair's bound is at least `cost`.
   double reach(double cost) const;
 
+  // The box of the objects' own coordinates in every cell and every block of the grid: what
+  // `hidden` is asked about (the normalised sites are rounded; these boxes hold the real ones).
+  void box_sites(const std::vector<Site>& objects);
+
   BipartiteGraph::LowerBound bound_;
   double largest_bound_;  // over every pair, from the layout's extent
-  Layout layout_;         // sites normalised: moved to the union box's corner and scaled
+  std::vector<SiteBox> cell_box_, block_box_;
+  Layout layout_;  // sites normalised: moved to the union box's corner and scaled
   std::pair<double, double> scale_and_slack_;  // the scale, and the sites' rounding
   SiteGrid objects_grid_;
   SparseAssignment solver_;

@@ -14,6 +14,13 @@
 
 namespace nanoplan::pipeline {
 
+/// The edges near one destination that hide boxes of objects from it (shadows.count -1: not
+/// yet found), with how many boxes were asked about and how many they hid.
+struct RowShadows {
+  geometry::Shadows shadows;
+  std::uint32_t asked = 0, hidden = 0;
+};
+
 /// One object type's assignment problem: the graph's destinations and objects are indices into
 /// `dests` and `objs` (which hold scene indices).
 struct TypeProblem {
@@ -26,6 +33,8 @@ struct TypeProblem {
   std::vector<int> match;          ///< per destination: the matched object (graph index) or -1
   /// per destination: the edges that blocked its straight pushes so far (empty: none yet)
   std::vector<geometry::BlockingHint> hints = {};
+  /// per destination: the C-space edges that hide objects from it, and how often they did
+  std::vector<RowShadows> shadows = {};
   /// per destination: FindPaths' answer once it ran, or an earlier plan's (keep_searches hands
   /// them to later plans); none where of_object is empty
   std::vector<RowAnswer> answers = {};

@@ -278,6 +278,10 @@ std::vector<TypeProblem> type_problems(const Context& ctx, const Eligibility& el
   return out;
 }
 
+// A destination's shadows are asked about this many boxes before their use is judged, and keep
+// being asked while they hide at least one box in kShadowPays.
+constexpr std::uint32_t kShadowTrial = 64, kShadowPays = 16;
+
 void assign_with_lazy_edges(Context& ctx, TypeProblem& tp, bool geodesic) {
   const int nd = static_cast<int>(tp.dests.size());
   if (nd == 0) return;
@@ -307,11 +311,26 @@ void assign_with_lazy_edges(Context& ctx, TypeProblem& tp, bool geodesic) {
                           " safe-segment queries");
     return straight_push_open(ctx, tp, c, r);
   };
+  // The C-space edges near a destination hide whole cells of objects from it: the certificate
+  // skips those without a query. A destination whose edges hide almost nothing (the lattice's
+  // frame, far from every trap) stops asking: the answer only saves queries, it decides nothing.
+  if (tp.shadows.size() != tp.dests.size()) tp.shadows.assign(tp.dests.size(), {});
+  const auto hidden = [&](int r, const matching::SiteBox& b) {
+    RowShadows& row = tp.shadows[static_cast<size_t>(r)];
+    if (row.asked >= kShadowTrial && row.hidden * kShadowPays < row.asked) return false;
+    if (row.shadows.count < 0)
+      row.shadows = ctx.cspace().shadows_near(ctx.scene().destinations[tp.dests[r]].at);
+    ++row.asked;
+    if (!ctx.cspace().box_is_hidden(row.shadows, Box{{b.min.x, b.min.y}, {b.max.x, b.max.y}}))
+      return false;
+    ++row.hidden;
+    return true;
+  };
   while (true) {
     auto t = Clock::now();
     const matching::Assignment a = !certify   ? tp.graph.solve_over_candidates()
                                    : geodesic ? tp.graph.solve()
-                                              : tp.graph.solve(is_open);
+                                              : tp.graph.solve(is_open, hidden);
     ++n.assignment_solves;
     n.assign_ms += ms_since(t);
     n.safe_queries += certificate_queries.exchange(0);

@@ -456,3 +456,73 @@ TEST(Oracle, MarginRegionsKeepTheClearanceAndStayInTheirBand) {
   EXPECT_LT(hulls, vertices / 100);
   EXPECT_LT(band_vertices, plain_vertices);
 }
+
+// A box the shadows hide holds no point a safe segment reaches: its corners, random points in
+// it and on its sides, and the scene's own objects in it, each against the brute-force query.
+// Shadows from the scene's destinations (as the planner asks) and from region vertices (paths
+// along the boundary); boxes around objects, around pairs of them, of zero width, and random.
+TEST(Oracle, HiddenBoxesHoldNoSafeSegment) {
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> unit(0, 1);
+  long hidden = 0, boxes = 0, checked = 0;
+  auto check_scene = [&](const Scene& s, const std::string& name) {
+    std::vector<ObstacleShape> shapes;
+    for (const auto& o : s.obstacles) shapes.push_back({o.polygon, o.clearance});
+    CSpaceOptions co;
+    co.max_arc_angle_deg = std::max(s.options.max_arc_angle_deg, 5.0);
+    co.workspace = s.workspace;
+    const CSpace cs(shapes, co);
+    std::vector<Point> sources;
+    for (const auto& d : s.destinations) sources.push_back(d.at);
+    for (const Region& r : cs.regions())
+      for (size_t k = 0; k < r.outer.size(); k += 7) sources.push_back(r.outer[k]);
+    std::vector<Point> sites;
+    for (const auto& o : s.objects) sites.push_back(o.at);
+    for (size_t i = 0; i < sources.size() && i < 60; ++i) {
+      const Point from = sources[i];
+      const Shadows shadows = cs.shadows_near(from);
+      ASSERT_GE(shadows.count, 0);
+      ASSERT_TRUE(shadows.from == from);
+      for (int b = 0; b < 40 && !sites.empty(); ++b) {
+        const Point p = sites[rng() % sites.size()], q = sites[rng() % sites.size()];
+        const double w = (unit(rng) < 0.3 ? 0 : unit(rng)) * (std::fabs(p.x - from.x) + 1e-300);
+        Box box{{std::min(p.x, q.x), std::min(p.y, q.y)}, {std::max(p.x, q.x), std::max(p.y, q.y)}};
+        if (b % 2) box = Box{{p.x - w, p.y}, {p.x + w, p.y + w}};
+        ++boxes;
+        if (!cs.box_is_hidden(shadows, box)) continue;
+        ++hidden;
+        std::vector<Point> inside = {
+            box.min, box.max, {box.min.x, box.max.y}, {box.max.x, box.min.y}};
+        for (int k = 0; k < 12; ++k) {
+          const double tx = unit(rng), ty = k % 3 == 0 ? 0 : unit(rng);
+          inside.push_back(
+              {box.min.x + tx * (box.max.x - box.min.x), box.min.y + ty * (box.max.y - box.min.y)});
+        }
+        for (const Point& o : sites)
+          if (o.x >= box.min.x && o.x <= box.max.x && o.y >= box.min.y && o.y <= box.max.y)
+            inside.push_back(o);
+        for (const Point& x : inside) {
+          const bool in_box =
+              x.x >= box.min.x && x.x <= box.max.x && x.y >= box.min.y && x.y <= box.max.y;
+          if (!in_box) continue;  // rounding of the interpolation
+          ASSERT_FALSE(cs.segment_is_safe_brute_force(x, from))
+              << name << ": a safe segment into a hidden box, from " << from.x << "," << from.y
+              << " to " << x.x << "," << x.y;
+          ++checked;
+        }
+      }
+    }
+  };
+  for (const char* layout : {"cups", "corridor", "uniform"})
+    for (std::uint64_t seed : {3, 4}) {
+      GenerateOptions g = default_generate_options();
+      g.layout = layout, g.objects = 300, g.obstacles = layout == std::string("uniform") ? 40 : 30;
+      g.seed = seed;
+      check_scene(generate_scene(g), std::string(layout) + " " + std::to_string(seed));
+    }
+  for (std::uint64_t seed = 1; seed <= 60; ++seed)
+    check_scene(degenerate_scene(seed), "degenerate " + std::to_string(seed));
+  EXPECT_GT(hidden, boxes / 20);  // the shadows do hide boxes
+  EXPECT_GT(checked, hidden * 4);
+  std::printf("%ld of %ld boxes hidden, %ld points checked\n", hidden, boxes, checked);
+}

@@ -599,11 +599,11 @@ bool blocked_pair(std::uint64_t salt, int o, int d) {
 
 // The planner's loop: solve with the certificate testing the pairs it brings in, test the used
 // edges, forbid the blocked ones, until a solve changes nothing.
-Assignment solve_testing_used_edges(BipartiteGraph& g,
-                                    const std::function<bool(int, int)>& is_open) {
+Assignment solve_testing_used_edges(BipartiteGraph& g, const std::function<bool(int, int)>& is_open,
+                                    const HiddenFrom& hidden = {}) {
   Assignment b;
   for (bool changed = true; changed;) {
-    b = g.solve(is_open);
+    b = g.solve(is_open, hidden);
     changed = false;
     for (std::size_t r = 0; r < b.col_of_row.size(); ++r) {
       const int c = b.col_of_row[r], d = static_cast<int>(r);
@@ -647,6 +647,62 @@ TEST(SparseGraph, CertificateThatTestsItsPairsReachesTheOptimumOverTheOpenPairs)
   }
   EXPECT_GT(refused, 1000u);  // the certificate met blocked pairs and left them out
   EXPECT_GT(admitted, 100u);
+}
+
+// A wall along x = the objects' median x blocks every pair across it (and the pseudo-random
+// rule two pairs in five on either side); `hidden` reports the boxes wholly across the wall from
+// a destination. The certificate asks `is_open` about no pair across the wall that a hidden box
+// held, and reaches the dense optimum over the open pairs all the same.
+TEST(SparseGraph, CertificateSkipsHiddenBoxesAndKeepsTheOptimum) {
+  std::mt19937_64 rng(35);
+  std::atomic<std::size_t> hidden_boxes{0}, asked_across{0}, asked_across_before{0};
+  for (int trial = 0; trial < 40; ++trial) {
+    Layout layout = random_layout(trial, 10, BoundGrowth::Linear, rng);
+    layout.objects = sites_of(static_cast<Shape>(trial % 7), 300 + rng() % 200, rng);
+    layout.destinations = sites_of(static_cast<Shape>(trial % 7), 250 + rng() % 200, rng);
+    layout.hidden_from_blocks = trial % 4 == 3 ? 16 : 0;  // the default asks in big rows only
+    std::vector<double> xs;
+    for (const Site& p : layout.objects) xs.push_back(p.x);
+    std::nth_element(xs.begin(), xs.begin() + static_cast<std::ptrdiff_t>(xs.size() / 2), xs.end());
+    const double wall = xs[xs.size() / 2];
+    const auto side = [wall](double x) { return x < wall ? -1 : x > wall ? 1 : 0; };
+    const std::uint64_t salt = rng();
+    const auto across = [&](int o, int d) {
+      return side(layout.objects[static_cast<std::size_t>(o)].x) *
+                 side(layout.destinations[static_cast<std::size_t>(d)].x) <
+             0;
+    };
+    const auto blocked = [&](int o, int d) { return across(o, d) || blocked_pair(salt, o, d); };
+    const auto hidden = [&](int d, const SiteBox& box) {
+      const int s = side(layout.destinations[static_cast<std::size_t>(d)].x);
+      const bool h = (s < 0 && box.min.x > wall) || (s > 0 && box.max.x < wall);
+      if (h) ++hidden_boxes;
+      return h;
+    };
+    std::atomic<std::size_t>* count = &asked_across;
+    const auto is_open = [&](int o, int d) {
+      if (across(o, d)) ++*count;
+      return !blocked(o, d);
+    };
+    GraphPair g = graphs(layout, false), plain = graphs(layout, false);
+    ASSERT_TRUE(g.sparse.sparse());
+    for (int d = 0; d < static_cast<int>(layout.destinations.size()); ++d)
+      for (int o = 0; o < static_cast<int>(layout.objects.size()); ++o)
+        if (blocked(o, d)) g.dense.forbid(o, d);
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    const Assignment b = solve_testing_used_edges(g.sparse, is_open, hidden);
+    const Assignment a = g.dense.solve();
+    ASSERT_EQ(a.matched, b.matched);
+    ASSERT_NEAR(a.cost, b.cost, 1e-9 * std::fabs(a.cost) + 1e-300);
+    for (std::size_t r = 0; r < b.col_of_row.size(); ++r)
+      ASSERT_FALSE(b.col_of_row[r] >= 0 && blocked(b.col_of_row[r], static_cast<int>(r)));
+    count = &asked_across_before;  // the same problem without `hidden`, for the comparison
+    solve_testing_used_edges(plain.sparse, is_open);
+  }
+  EXPECT_GT(hidden_boxes, 1000u);
+  EXPECT_LT(asked_across * 4, asked_across_before.load());
+  std::printf("%zu hidden boxes; pairs across the wall asked: %zu with them, %zu without\n",
+              hidden_boxes.load(), asked_across.load(), asked_across_before.load());
 }
 
 // The certificate checks its rows on two threads: the same tests, the same answers in the same

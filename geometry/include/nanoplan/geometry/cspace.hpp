@@ -49,6 +49,15 @@ struct BlockingHint {
   int count = 0;                     ///< how many are set
 };
 
+/// Boundary edges near a point that hide much of the plane from it (CSpace::shadows_near).
+struct Shadows {
+  static constexpr int kEdges = 12;  ///< edges kept, the widest seen from the point first
+  Point from;                        ///< the point they hide things from
+  std::uint32_t edges[kEdges] = {};  ///< their indices in the C-space's boundary
+  signed char side[kEdges] = {};     ///< the orientation of (edge, point): 1 left, -1 right
+  int count = -1;                    ///< how many are set; -1 until shadows_near fills it
+};
+
 /// Builds and queries the C-space of a set of obstacles. Immutable once built; queries are
 /// const and may run from several threads.
 class CSpace {
@@ -73,6 +82,14 @@ class CSpace {
   /// segment_is_safe(p, q), the same answer whatever the hint holds, faster when it holds an
   /// edge that blocks pq (tried first); remembers the edge that blocked pq.
   bool segment_is_safe(const Point& p, const Point& q, BlockingHint& hint) const;
+  /// The boundary edges near `from` (within a few cells of the index) that span the widest
+  /// angles seen from it, for box_is_hidden.
+  Shadows shadows_near(const Point& from) const;
+  /// True when no segment from `shadows.from` to a point of the closed box is safe, shown by
+  /// one of the edges of `shadows` that every such segment properly crosses (false proves
+  /// nothing): many points are then known blocked at once, none of them queried.
+  /// \pre `shadows` came from this C-space's shadows_near (edge indices out of range are skipped).
+  bool box_is_hidden(const Shadows& shadows, const Box& box) const;
   /// The same answer from every edge of every region, without the index (the test oracle).
   bool segment_is_safe_brute_force(const Point& p, const Point& q) const;
   /// True when every segment of the polyline is safe.

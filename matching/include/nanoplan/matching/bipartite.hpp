@@ -19,6 +19,16 @@ struct Site {
   double y = 0;  ///< y coordinate
 };
 
+/// The least and the greatest coordinates of a few objects' sites: a closed box holding them all.
+struct SiteBox {
+  Site min;  ///< least x and least y
+  Site max;  ///< greatest x and greatest y
+};
+
+/// True only when no object whose site lies in the box is open to `destination` (false
+/// proves nothing): the certificate then leaves those pairs untested without asking.
+using HiddenFrom = std::function<bool(int destination, const SiteBox& box)>;
+
 /// How an untested pair's lower bound follows the distance d between its sites (the largest
 /// bound of any pair is then known, which keeps a maximum assignment maximum).
 enum class BoundGrowth {
@@ -39,6 +49,10 @@ struct Layout {
   /// Each object's nearest destinations join the candidates too (false: only each destination's
   /// nearest objects; the certificate brings in whatever else the optimum needs).
   bool both_ways = true;
+  /// Blocks of the objects' grid (4 x 4 cells, about 32 objects) a destination's check reaches
+  /// before it asks a HiddenFrom: a row near its few candidates would spend more asking than
+  /// the tests it saves (0: always ask).
+  int hidden_from_blocks = 16;
 };
 
 /// How the sparse graph's certificate was reached (zero for a dense graph).
@@ -157,8 +171,11 @@ class BipartiteGraph {
   /// `is_open` and admits it tested: open at its bound when true, forbidden when false (so that
   /// the certified optimum uses no pair still to test that the certificate brought in).
   /// `is_open` may run on Layout::threads threads at once, for different destinations, and must
-  /// not change the graph. A dense graph ignores `is_open`.
-  Assignment solve(const std::function<bool(int object, int destination)>& is_open);
+  /// not change the graph. A dense graph ignores `is_open`. With `hidden` (which runs as
+  /// `is_open` does), the objects of a box hidden from a destination are not passed to `is_open`:
+  /// their pairs stay untested, and the certificate treats them as forbidden.
+  Assignment solve(const std::function<bool(int object, int destination)>& is_open,
+                   const HiddenFrom& hidden = {});
   /// A sparse graph's optimum over its candidate edges only, without the certificate: cheaper,
   /// for rounds whose edges are tested before the answer counts. solve() for a dense graph.
   Assignment solve_over_candidates();
