@@ -269,6 +269,9 @@ bool CSpace::segment_is_safe(const Point& p, const Point& q, BlockingHint& hint)
 bool CSpace::box_is_hidden(const Shadows& shadows, const Box& box) const {
   const Impl& m = *impl_;
   const Point& from = shadows.from;
+  const bool finite = std::isfinite(box.min.x) && std::isfinite(box.min.y) &&
+                      std::isfinite(box.max.x) && std::isfinite(box.max.y);
+  if (!finite || box.min.x > box.max.x || box.min.y > box.max.y) return false;  // no box
   const Point corners[4] = {box.min, {box.max.x, box.min.y}, box.max, {box.min.x, box.max.y}};
   for (int k = 0; k < shadows.count; ++k) {
     const std::uint32_t g = shadows.edges[k];

@@ -489,6 +489,11 @@ TEST(Oracle, HiddenBoxesHoldNoSafeSegment) {
         Box box{{std::min(p.x, q.x), std::min(p.y, q.y)}, {std::max(p.x, q.x), std::max(p.y, q.y)}};
         if (b % 2) box = Box{{p.x - w, p.y}, {p.x + w, p.y + w}};
         ++boxes;
+        const Box inverted{box.max, box.min}, endless{box.min, {HUGE_VAL, box.max.y}};
+        if (box.min.x < box.max.x && box.min.y < box.max.y) {
+          ASSERT_FALSE(cs.box_is_hidden(shadows, inverted)) << name;
+        }
+        ASSERT_FALSE(cs.box_is_hidden(shadows, endless)) << name;
         if (!cs.box_is_hidden(shadows, box)) continue;
         ++hidden;
         std::vector<Point> inside = {

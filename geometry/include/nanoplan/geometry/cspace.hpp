@@ -87,7 +87,8 @@ class CSpace {
   Shadows shadows_near(const Point& from) const;
   /// True when no segment from `shadows.from` to a point of the closed box is safe, shown by
   /// one of the edges of `shadows` that every such segment properly crosses (false proves
-  /// nothing): many points are then known blocked at once, none of them queried.
+  /// nothing): many points are then known blocked at once, none of them queried. False for a
+  /// box with a non-finite coordinate or its least corner above its greatest.
   /// \pre `shadows` came from this C-space's shadows_near (edge indices out of range are skipped).
   bool box_is_hidden(const Shadows& shadows, const Box& box) const;
   /// The same answer from every edge of every region, without the index (the test oracle).
