@@ -70,12 +70,12 @@ class SparseGraph {
   };
   static constexpr long kBlock = 4;
   void max_potentials(const Assignment& a, MaxPotentials& out) const;
-  // `marks` holds an entry per object, none equal to r: row r's tested objects are marked r.
   // The probe and `hidden` of solve().
   struct Tests {
     const std::function<bool(int, int)>& probe;
     const HiddenFrom& hidden;
   };
+  // `marks` holds an entry per object, none equal to r: row r's tested objects are marked r.
   void violations_of_row(int r, const Assignment& a, const MaxPotentials& max_v,
                          const TestedOf& tested, const Tests& tests, std::vector<int>& marks,
                          RowCheck& out) const;

@@ -313,7 +313,7 @@ void assign_with_lazy_edges(Context& ctx, TypeProblem& tp, bool geodesic) {
   };
   // The C-space edges near a destination hide whole cells of objects from it: the certificate
   // skips those without a query. A destination whose edges hide almost nothing (the lattice's
-  // frame, far from every trap) stops asking: the answer only saves queries, it decides nothing.
+  // four small obstacles) stops asking: the answer only saves queries, it decides nothing.
   if (tp.shadows.size() != tp.dests.size()) tp.shadows.assign(tp.dests.size(), {});
   const auto hidden = [&](int r, const matching::SiteBox& b) {
     RowShadows& row = tp.shadows[static_cast<size_t>(r)];
