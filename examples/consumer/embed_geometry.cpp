@@ -1,5 +1,5 @@
-// The geometry kernel alone: a C-space from plain polygons, exact safe-segment queries and the
-// shortest path around the obstacles.
+// The geometry kernel alone: a C-space from plain polygons, exact safe-segment queries, a box
+// of points proved blocked at once, and the shortest path around the obstacles.
 #include <nanoplan/geometry/cspace.hpp>
 #include <nanoplan/geometry/paths.hpp>
 
@@ -14,6 +14,11 @@ int main() {
   CSpace cspace(obstacles, default_cspace_options());
   Point from{-5, 5}, to{25, 5};
   std::printf("straight push safe: %s\n", cspace.segment_is_safe(from, to) ? "yes" : "no");
+  // Every point of the box behind the square, seen from `from`, is blocked: one proof for all.
+  const Shadows shadows = cspace.shadows_near(from);
+  const Box behind{{12, 4}, {13, 6}};
+  std::printf("box behind the square hidden: %s\n",
+              cspace.box_is_hidden(shadows, behind) ? "yes" : "no");
   VisibilityGraph graph(cspace);
   auto paths = graph.shortest_paths(to, {from});
   if (!paths[0]) return 1;
