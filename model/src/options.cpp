@@ -33,6 +33,7 @@ constexpr Range kPrmGrowth{1, 100, true};
 constexpr Range kTurnPenalty{0, 1e15, false};
 constexpr Range kMargin{0, 1e15, false};
 constexpr long long kMaxPrmSamples = 10'000'000, kMaxRepairRounds = 1000, kMaxOrderWork = 1'000'000;
+constexpr long long kMaxFindPathsNearest = 1'000'000'000;
 
 // Reads `value` as the option's type, or says why not.
 class OptionText {
@@ -152,6 +153,13 @@ const OptionRow kOptions[] = {
      [](PlannerOptions& o, const OptionText& t) {
        o.order_work = static_cast<int>(t.integer(0, kMaxOrderWork));
      }},
+    {"find_paths_nearest",
+     "0 to 1e9: FindPaths' first search from a destination settles this many nearest objects, "
+     "further searches only those the optimum could use; 0 searches to every object at once "
+     "(default 256)",
+     [](PlannerOptions& o, const OptionText& t) {
+       o.find_paths_nearest = static_cast<int>(t.integer(0, kMaxFindPathsNearest));
+     }},
     {"fallback",
      "chains, squared or none: when destinations stay empty on a precedence cycle or a planner "
      "limit, squared plans again with squared length, objects already in place free to move, and "
@@ -213,6 +221,8 @@ std::vector<std::pair<std::string, std::string>> changed_planner_options(const P
   if (o.solver != d.solver) out.push_back({"solver", to_string(o.solver)});
   if (o.order != d.order) out.push_back({"order", to_string(o.order)});
   if (o.order_work != d.order_work) out.push_back({"order_work", std::to_string(o.order_work)});
+  if (o.find_paths_nearest != d.find_paths_nearest)
+    out.push_back({"find_paths_nearest", std::to_string(o.find_paths_nearest)});
   if (o.fallback != d.fallback) out.push_back({"fallback", to_string(o.fallback)});
   if (o.margin != d.margin) out.push_back({"margin", number(o.margin)});
   if (o.lattice != d.lattice) out.push_back({"lattice", o.lattice ? "true" : "false"});
@@ -241,6 +251,8 @@ void PlannerOptions::validate() const {
   if (order != OrderKind::Improved && order != OrderKind::NearestNext)
     fail("order is not an OrderKind");
   if (order_work < 0 || order_work > kMaxOrderWork) fail("order_work must be in [0, 1000000]");
+  if (find_paths_nearest < 0 || find_paths_nearest > kMaxFindPathsNearest)
+    fail("find_paths_nearest must be in [0, 1000000000]");
   if (fallback != FallbackKind::None && fallback != FallbackKind::Squared &&
       fallback != FallbackKind::Chains)
     fail("fallback is not a FallbackKind");

@@ -40,6 +40,9 @@ struct TypeProblem {
   std::vector<RowAnswer> answers = {};
   /// per destination: `answers` holds an earlier plan's answer, read instead of a search
   std::vector<char> answer_kept = {};
+  /// per destination: the objects its search stopped short of (ascending), forbidden until
+  /// search_further reaches them
+  std::vector<std::vector<int>> unsearched = {};
 };
 
 /// A push the assignment chose, with the type problem and destination row that chose it.
@@ -60,6 +63,11 @@ void assign_with_lazy_edges(Context& ctx, TypeProblem& tp, bool geodesic);
 /// skipped by the PRM): every found path becomes an open edge, an unreachable object a
 /// forbidden one.
 void find_paths(Context& ctx, TypeProblem& tp, int r, const std::vector<char>* taken = nullptr);
+
+/// After a solve with duals `a`: each destination whose search stopped short of some objects is
+/// searched further, to those whose straight cost (which no path undercuts) lies below the duals'
+/// u + v: only they could join an optimum over every object. True when any was searched.
+bool search_further(Context& ctx, TypeProblem& tp, const matching::Assignment& a);
 
 /// Stages 2 and 3 for one type: the direct assignment, FindPaths for uncovered destinations,
 /// the extended assignment (and, with the PRM, new searches while they cover more). The pushes

@@ -79,6 +79,7 @@ struct Counters {
 struct RowAnswer {
   std::vector<int> handles;
   std::vector<std::uint16_t> of_object;
+  std::vector<int> unsearched;  ///< objects the search stopped short of (see search_further)
 };
 
 /// One object type's FindPaths answers, kept past the plan that searched them: a later plan of

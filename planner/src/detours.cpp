@@ -44,19 +44,48 @@ void find_paths_prm(Context& ctx, TypeProblem& tp, int r, const std::vector<char
 
 using FoundPaths = std::vector<std::optional<geometry::FoundPath>>;
 
-// FindPaths' search from destination row r to every object. With a margin, each detour comes
-// from its C-space where that path keeps the clearance's route (Context::with_margin), else from
-// the clearance's C-space. It only reads the scene and the graphs (built before: their queries
-// are const), so several rows may be searched at once.
-FoundPaths search_visibility(const Scene& s, const TypeProblem& tp, int r,
+// One FindPaths search from destination row `row`: to every object when `objects` is empty, else
+// to those (graph indices, ascending); it stops once `nearest` of them are settled.
+struct SearchJob {
+  int row = -1;
+  std::vector<int> objects;
+  std::size_t nearest = SIZE_MAX;
+};
+
+// A destination's first search: to its nearest objects only, as many as the options ask, while
+// the problem's searched rows (with the `more` about to be) are at most one in kNearestWhile: a
+// few uncovered destinations need few of the objects, and the further searches reach them (cups
+// 10,000: 5 rows). Where most destinations are uncovered they compete for the same objects
+// across one gap, and nearly every row would be searched again (the corridor of 2,000: 5,200
+// searches instead of 1,850, 13.4 -> 19.1 s). Unless detours keep a margin: each then comes from
+// a full search of both graphs (Context::with_margin).
+constexpr std::size_t kNearestWhile = 16;
+
+SearchJob first_search(const Context& ctx, const TypeProblem& tp, int r, std::size_t more) {
+  const PlannerOptions& o = ctx.options();
+  const std::size_t rows =
+      more + static_cast<std::size_t>(std::count(tp.searched.begin(), tp.searched.end(), 1));
+  const bool nearest =
+      o.find_paths_nearest > 0 && !(o.margin > 0) && rows * kNearestWhile <= tp.dests.size();
+  return {r, {}, nearest ? static_cast<std::size_t>(o.find_paths_nearest) : SIZE_MAX};
+}
+
+// The search of `job`. With a margin, each detour comes from its C-space where that path keeps
+// the clearance's route (Context::with_margin), else from the clearance's C-space. It only reads
+// the scene and the graphs (built before: their queries are const), so several rows may be
+// searched at once.
+FoundPaths search_visibility(const Scene& s, const TypeProblem& tp, const SearchJob& job,
                              const geometry::VisibilityGraph& graph,
                              const geometry::VisibilityGraph* band, double margin) {
-  const Point& from = s.destinations[tp.dests[r]].at;
+  const Point& from = s.destinations[tp.dests[job.row]].at;
   std::vector<Point> targets;
-  for (int o : tp.objs) targets.push_back(s.objects[o].at);
-  auto found = graph.shortest_paths(from, targets);
+  if (job.objects.empty())
+    for (int o : tp.objs) targets.push_back(s.objects[o].at);
+  else
+    for (int c : job.objects) targets.push_back(s.objects[tp.objs[c]].at);
+  auto found = graph.shortest_paths(from, targets, job.nearest);
   if (band) {
-    auto wide = band->shortest_paths(from, targets);
+    auto wide = band->shortest_paths(from, targets, job.nearest);
     for (size_t c = 0; c < found.size(); ++c)
       found[c] = Context::with_margin(std::move(wide[c]), std::move(found[c]), margin);
   }
@@ -80,8 +109,10 @@ RowAnswer compact_answer(const std::vector<matching::Edge>& edges, std::size_t o
 }
 
 // Row r's edges, one per object reached in object order, enter the graph (those the repair
-// loop banned stay closed), every object not reached forbidden; the answer is kept.
-void open_answer(TypeProblem& tp, int r, const std::vector<matching::Edge>& edges) {
+// loop banned stay closed), every object not reached forbidden; the answer is kept, with the
+// objects the search stopped short of (`unsearched`, forbidden until search_further reaches them).
+void open_answer(TypeProblem& tp, int r, const std::vector<matching::Edge>& edges,
+                 std::vector<int> unsearched) {
   std::vector<matching::Edge> open;
   std::vector<int> unreached;
   int next = 0;
@@ -94,14 +125,51 @@ void open_answer(TypeProblem& tp, int r, const std::vector<matching::Edge>& edge
   tp.graph.open_row(r, open, unreached);
   if (tp.answers.empty()) tp.answers.resize(tp.dests.size());
   tp.answers[r] = compact_answer(edges, tp.objs.size());
+  if (tp.unsearched.empty()) tp.unsearched.resize(tp.dests.size());
+  tp.unsearched[r] = std::move(unsearched);
 }
 
-// Every path found from row r becomes an edge (a detour kept behind its handle).
-void add_paths(Context& ctx, TypeProblem& tp, int r, const FoundPaths& found) {
+// Every path the first search of row r found becomes an edge (a detour kept behind its handle).
+// A search that settled all the nearest it was asked for stopped short of the other objects.
+void add_paths(Context& ctx, TypeProblem& tp, const SearchJob& job, const FoundPaths& found) {
+  const int r = job.row;
   std::vector<matching::Edge> edges;
   for (size_t c = 0; c < found.size(); ++c)
     if (found[c]) edges.push_back(found_edge(ctx, tp, static_cast<int>(c), r, found[c]->path));
-  open_answer(tp, r, edges);
+  std::vector<int> unsearched;
+  if (edges.size() >= job.nearest && edges.size() < found.size())
+    for (size_t c = 0; c < found.size(); ++c)
+      if (!found[c]) unsearched.push_back(static_cast<int>(c));
+  open_answer(tp, r, edges, std::move(unsearched));
+}
+
+// A further search of row r, to objects its first search stopped short of: each path found an
+// open edge, each object it could not reach forbidden for good, the row's answer grown by them.
+void widen_answer(Context& ctx, TypeProblem& tp, const SearchJob& job, const FoundPaths& found) {
+  const int r = job.row;
+  std::vector<matching::Edge> open, edges;
+  std::vector<int> unreached;
+  for (size_t k = 0; k < job.objects.size(); ++k) {
+    const int c = job.objects[k];
+    if (!found[k]) {
+      unreached.push_back(c);
+      continue;
+    }
+    edges.push_back(found_edge(ctx, tp, c, r, found[k]->path));
+    if (!tp.graph.banned(c, r)) open.push_back(edges.back());
+  }
+  tp.graph.open_row(r, open, unreached);
+  std::vector<int>& left = tp.unsearched[r];
+  std::vector<int> still;
+  std::set_difference(left.begin(), left.end(), job.objects.begin(), job.objects.end(),
+                      std::back_inserter(still));
+  left = std::move(still);
+  RowAnswer& answer = tp.answers[r];
+  if (answer.of_object.empty()) return;  // too many handles to keep
+  for (size_t c = 0; c < answer.of_object.size(); ++c)
+    if (answer.of_object[c] != 0)
+      edges.push_back({static_cast<int>(c), r, 0, answer.handles[answer.of_object[c] - 1u]});
+  answer = compact_answer(edges, tp.objs.size());
 }
 
 // Row r's answer from an earlier plan of the scene, if adopt_kept_searches left one: its edges
@@ -125,7 +193,7 @@ bool open_kept_answer(Context& ctx, TypeProblem& tp, int r) {
       tp.detours.path_into(handle, from, to, path);
     edges.push_back({static_cast<int>(c), r, ctx.cost_of(path), handle});
   }
-  open_answer(tp, r, edges);
+  open_answer(tp, r, edges, answer.unsearched);
   return true;
 }
 
@@ -148,38 +216,35 @@ void adopt_kept_searches(Context& ctx, TypeProblem& tp) {
   kept.erase(it);
 }
 
-void find_paths_visibility(Context& ctx, TypeProblem& tp, int r) {
-  const geometry::VisibilityGraph& graph = ctx.graph();
-  add_paths(ctx, tp, r,
-            search_visibility(ctx.scene(), tp, r, graph, ctx.margin_graph(), ctx.options().margin));
-}
-
 void count_search(Context& ctx) {
   ++ctx.counters().path_searches;
   if (ctx.progress().wanted())
     ctx.progress().tick(std::to_string(ctx.counters().path_searches) + " path searches");
 }
 
-// FindPaths over the visibility graph for many rows: the searches of a batch of rows run on two
-// threads, each taking the next row of the batch, and their paths enter the graph in row order,
-// so the graph is the one that searching them one after another gives. Each search reaches
-// every object (10,000 objects: 0.3 s a row; the corridor searches every destination).
-// Batches keep the paths held at once few and let progress be reported between them.
-void find_paths_of_rows(Context& ctx, TypeProblem& tp, const std::vector<int>& rows) {
+// FindPaths over the visibility graph: the searches of a batch of jobs run on two threads, each
+// taking the next job of the batch, and their paths enter the graph in job order, so the graph
+// is the one that searching them one after another gives. A first search whose row holds an
+// earlier plan's answer reads it instead. A search to every object costs 0.3 s at 10,000
+// objects (cups); batches keep the paths held at once few and let progress be reported between.
+void run_searches(Context& ctx, TypeProblem& tp, const std::vector<SearchJob>& jobs) {
   constexpr size_t kBatch = 32;
   const Scene& s = ctx.scene();
   const double margin = ctx.options().margin;
-  for (size_t first = 0; first < rows.size(); first += kBatch) {
+  const auto kept = [&](const SearchJob& job) {
+    return job.objects.empty() && !tp.answer_kept.empty() && tp.answer_kept[job.row];
+  };
+  for (size_t first = 0; first < jobs.size(); first += kBatch) {
     const auto t = Clock::now();
     const geometry::VisibilityGraph& graph = ctx.graph();
     const geometry::VisibilityGraph* band = ctx.margin_graph();
-    const size_t count = std::min(kBatch, rows.size() - first);
+    const size_t count = std::min(kBatch, jobs.size() - first);
     std::vector<FoundPaths> found(count);
     std::atomic<size_t> next{0};
     auto search = [&] {
       for (size_t k; (k = next++) < count;)
-        if (tp.answer_kept.empty() || !tp.answer_kept[rows[first + k]])
-          found[k] = search_visibility(s, tp, rows[first + k], graph, band, margin);
+        if (!kept(jobs[first + k]))
+          found[k] = search_visibility(s, tp, jobs[first + k], graph, band, margin);
     };
     if (count == 1) {
       search();
@@ -190,9 +255,15 @@ void find_paths_of_rows(Context& ctx, TypeProblem& tp, const std::vector<int>& r
     }
     size_t searches = 0;
     for (size_t k = 0; k < count; ++k) {
-      if (open_kept_answer(ctx, tp, rows[first + k])) continue;
-      tp.searched[rows[first + k]] = 1;
-      add_paths(ctx, tp, rows[first + k], found[k]);
+      const SearchJob& job = jobs[first + k];
+      if (!job.objects.empty()) {
+        widen_answer(ctx, tp, job, found[k]);
+      } else if (!open_kept_answer(ctx, tp, job.row)) {
+        tp.searched[job.row] = 1;
+        add_paths(ctx, tp, job, found[k]);
+      } else {
+        continue;
+      }
       ++searches;
     }
     ctx.counters().paths_ms += ms_since(t);
@@ -227,18 +298,35 @@ void search_again_for_the_uncovered(Context& ctx, TypeProblem& tp) {
 }  // namespace
 
 void find_paths(Context& ctx, TypeProblem& tp, int r, const std::vector<char>* taken) {
+  if (ctx.options().path_finder != PathFinderKind::Prm)
+    return run_searches(ctx, tp, {first_search(ctx, tp, r, 1)});
   const auto t = Clock::now();
   if (open_kept_answer(ctx, tp, r)) {
     ctx.counters().paths_ms += ms_since(t);
     return;
   }
   tp.searched[r] = 1;
-  if (ctx.options().path_finder == PathFinderKind::Prm)
-    find_paths_prm(ctx, tp, r, taken);
-  else
-    find_paths_visibility(ctx, tp, r);
+  find_paths_prm(ctx, tp, r, taken);
   ctx.counters().paths_ms += ms_since(t);
   count_search(ctx);
+}
+
+bool search_further(Context& ctx, TypeProblem& tp, const matching::Assignment& a) {
+  std::vector<SearchJob> jobs;
+  const Scene& s = ctx.scene();
+  for (size_t r = 0; r < tp.unsearched.size(); ++r) {
+    if (tp.unsearched[r].empty()) continue;
+    const Point& to = s.destinations[tp.dests[r]].at;
+    const double u = a.row_potential[r];
+    SearchJob job{static_cast<int>(r), {}, SIZE_MAX};
+    for (int c : tp.unsearched[r])
+      if (!tp.graph.banned(c, static_cast<int>(r)) &&
+          ctx.straight_cost(s.objects[tp.objs[c]].at, to) < u + a.col_potential[c])
+        job.objects.push_back(c);
+    if (!job.objects.empty()) jobs.push_back(std::move(job));
+  }
+  run_searches(ctx, tp, jobs);
+  return !jobs.empty();
 }
 
 void assign_type(Context& ctx, TypeProblem& tp, std::vector<Step>* direct) {
@@ -256,10 +344,13 @@ void assign_type(Context& ctx, TypeProblem& tp, std::vector<Step>* direct) {
   std::vector<int> uncovered;
   for (size_t r = 0; r < tp.match.size(); ++r)
     if (tp.match[r] < 0 && !tp.searched[r]) uncovered.push_back(static_cast<int>(r));
-  if (ctx.options().path_finder == PathFinderKind::Prm)
+  if (ctx.options().path_finder == PathFinderKind::Prm) {
     for (int r : uncovered) find_paths(ctx, tp, r);
-  else
-    find_paths_of_rows(ctx, tp, uncovered);
+  } else {
+    std::vector<SearchJob> jobs;
+    for (int r : uncovered) jobs.push_back(first_search(ctx, tp, r, uncovered.size()));
+    run_searches(ctx, tp, jobs);
+  }
   if (!uncovered.empty()) assign_with_lazy_edges(ctx, tp, false);
   if (ctx.options().path_finder == PathFinderKind::Prm) search_again_for_the_uncovered(ctx, tp);
 }
@@ -268,8 +359,10 @@ void keep_searches(Context& ctx, std::vector<TypeProblem>& problems) {
   for (TypeProblem& tp : problems) {
     KeptSearches k{tp.type, tp.objs, {}, {}};
     for (size_t r = 0; r < tp.answers.size(); ++r)
-      if (!tp.answers[r].of_object.empty())
+      if (!tp.answers[r].of_object.empty()) {
+        if (r < tp.unsearched.size()) tp.answers[r].unsearched = std::move(tp.unsearched[r]);
         k.rows.push_back({tp.dests[r], std::move(tp.answers[r])});
+      }
     if (k.rows.empty()) continue;
     k.detours = std::move(tp.detours);
     auto& kept = ctx.kept_searches();

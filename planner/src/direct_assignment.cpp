@@ -359,6 +359,8 @@ void assign_with_lazy_edges(Context& ctx, TypeProblem& tp, bool geodesic) {
       certify = !tp.graph.sparse();
     } else if (!certify) {
       certify = true;
+    } else if (search_further(ctx, tp, a)) {
+      certify = !tp.graph.sparse();
     } else {
       tp.match = a.col_of_row;
       return;

@@ -25,6 +25,7 @@ TEST(Model, ADefaultConstructedOptionsStructHoldsTheDocumentedDefaults) {
   EXPECT_EQ(o.cost, CostKind::Length);
   EXPECT_EQ(o.turn_penalty, 0.0);
   EXPECT_EQ(o.fallback, FallbackKind::Chains);
+  EXPECT_EQ(o.find_paths_nearest, 256);
   EXPECT_NO_THROW(o.validate());
   Scene s;
   EXPECT_EQ(s.options.max_arc_angle_deg, 22.5);
@@ -48,6 +49,8 @@ TEST(Model, ValidateNamesTheFieldOutOfRange) {
   EXPECT_NE(problem(o).find("prm_growth"), std::string::npos);
   o = {}, o.turn_penalty = -1;
   EXPECT_NE(problem(o).find("turn_penalty"), std::string::npos);
+  o = {}, o.find_paths_nearest = -1;
+  EXPECT_NE(problem(o).find("find_paths_nearest"), std::string::npos);
   o = {}, o.cost = static_cast<CostKind>(7);
   EXPECT_NE(problem(o).find("cost"), std::string::npos);
 }
@@ -72,7 +75,7 @@ TEST(Model, EveryNameRoundTripsAndNamesAreDistinct) {
 
 TEST(Model, TheOptionTableSetsEveryOptionAndRefusesBadValues) {
   const auto& names = planner_option_names();
-  ASSERT_EQ(names.size(), 16u);
+  ASSERT_EQ(names.size(), 17u);
   for (const auto& n : names) EXPECT_FALSE(planner_option_help(n).empty()) << n;
   PlannerOptions o;
   set_planner_option(o, "max_arc_angle_deg", "180", "f", "p");
@@ -91,6 +94,7 @@ TEST(Model, TheOptionTableSetsEveryOptionAndRefusesBadValues) {
   set_planner_option(o, "fallback", "none", "f", "p");
   set_planner_option(o, "margin", "2.5", "f", "p");
   set_planner_option(o, "lattice", "false", "f", "p");
+  set_planner_option(o, "find_paths_nearest", "0", "f", "p");
   EXPECT_EQ(o.max_arc_angle_deg, 180);
   EXPECT_EQ(o.assignment, AssignmentMode::Geodesic);
   EXPECT_EQ(o.path_finder, PathFinderKind::Prm);
@@ -107,6 +111,7 @@ TEST(Model, TheOptionTableSetsEveryOptionAndRefusesBadValues) {
   EXPECT_EQ(o.fallback, FallbackKind::None);
   EXPECT_EQ(o.margin, 2.5);
   EXPECT_FALSE(o.lattice);
+  EXPECT_EQ(o.find_paths_nearest, 0);
   EXPECT_NO_THROW(o.validate());
   auto error = [](const char* name, const char* value) -> std::string {
     PlannerOptions x;
@@ -130,6 +135,8 @@ TEST(Model, TheOptionTableSetsEveryOptionAndRefusesBadValues) {
             "s.json: options.fallback: fallback must be \"chains\", \"squared\" or \"none\", got "
             "\"maybe\"");
   EXPECT_EQ(error("order_work", "1000001"), "s.json: options.order_work: order_work out of range");
+  EXPECT_EQ(error("find_paths_nearest", "-1"),
+            "s.json: options.find_paths_nearest: find_paths_nearest out of range");
   EXPECT_EQ(error("speed", "1"), "s.json: options.speed: unknown option \"speed\"");
   EXPECT_EQ(error("seed", "-1"), "s.json: options.seed: seed out of range");
   EXPECT_EQ(error("max_arc_angle_deg", "x"),

@@ -142,6 +142,114 @@ TEST(Stages, KeptSearchesGiveTheGraphThatSearchingAgainGives) {
   EXPECT_GT(rows_read, 20);  // the corridor's rows are all searched
 }
 
+// The optimum of a type problem's assignment: how many destinations it covers and at what cost,
+// each matched edge open.
+std::pair<std::size_t, double> assigned(const std::vector<TypeProblem>& problems) {
+  std::size_t matched = 0;
+  double cost = 0;
+  for (const TypeProblem& tp : problems)
+    for (size_t r = 0; r < tp.match.size(); ++r) {
+      if (tp.match[r] < 0) continue;
+      EXPECT_EQ(tp.graph.state(tp.match[r], static_cast<int>(r)), matching::EdgeState::Open);
+      ++matched, cost += tp.graph.cost(tp.match[r], static_cast<int>(r));
+    }
+  return {matched, cost};
+}
+
+// Each pair that `partial` holds forbidden on a row both searched, and not as one its search
+// stopped short of, is forbidden in `whole` too: its object is truly out of reach. The number of
+// rows compared.
+int expect_forbidden_only_out_of_reach(const std::vector<TypeProblem>& partial,
+                                       const std::vector<TypeProblem>& whole,
+                                       const std::string& what) {
+  int rows = 0;
+  for (size_t p = 0; p < partial.size() && p < whole.size(); ++p) {
+    const TypeProblem &a = partial[p], &b = whole[p];
+    for (size_t r = 0; r < a.dests.size(); ++r) {
+      if (!a.searched[r] || !b.searched[r]) continue;
+      std::vector<char> left(a.objs.size(), 0);
+      if (r < a.unsearched.size())
+        for (int c : a.unsearched[r]) left[static_cast<size_t>(c)] = 1;
+      for (size_t c = 0; c < a.objs.size(); ++c) {
+        const int ci = static_cast<int>(c), ri = static_cast<int>(r);
+        if (a.graph.state(ci, ri) == matching::EdgeState::Forbidden && !left[c])
+          EXPECT_EQ(b.graph.state(ci, ri), matching::EdgeState::Forbidden) << what;
+      }
+      ++rows;
+    }
+  }
+  return rows;
+}
+
+// FindPaths' first search stopped at a destination's nearest objects, the further searches
+// where the duals ask, against searching every object at once (find_paths_nearest 0): the same
+// optimum in paper and geodesic mode, for length and squared length, and again in a second plan
+// that reads the first plan's answers at the other cost (the squared fallback's case), whose rows
+// must still know which objects their searches stopped short of.
+TEST(Stages, SearchesStoppedAtTheNearestObjectsKeepTheOptimum) {
+  int compared = 0, stopped_short = 0, searched_further = 0, rows_compared = 0;
+  long answers_read = 0;
+  const std::pair<CostKind, AssignmentMode> variants[] = {
+      {CostKind::Length, AssignmentMode::Paper},
+      {CostKind::SquaredLength, AssignmentMode::Paper},
+      {CostKind::Length, AssignmentMode::Geodesic}};
+  Progress quiet({});
+  const auto solve = [&](Context& ctx) {
+    std::vector<TypeProblem> problems = type_problems(ctx, find_eligibility(ctx));
+    for (TypeProblem& tp : problems) assign_type(ctx, tp, nullptr);
+    return problems;
+  };
+  for (std::uint64_t seed = 1; seed <= 3; ++seed)
+    for (const auto& [layout, objects] :
+         {std::pair{"corridor", 60}, std::pair{"cups", 120}, std::pair{"uniform", 160}})
+      for (const auto& [cost, mode] : variants)
+        for (int nearest : {1, 5}) {
+          const Scene s = generated(layout, objects, seed);
+          const std::string what = std::string(layout) + " seed " + std::to_string(seed) +
+                                   " nearest " + std::to_string(nearest) +
+                                   (mode == AssignmentMode::Geodesic ? " geodesic" : "");
+          PlannerOptions all, few;
+          all.cost = few.cost = cost, all.assignment = few.assignment = mode;
+          all.find_paths_nearest = 0, few.find_paths_nearest = nearest;
+          Context whole(s, all, quiet), partial(s, few, quiet);
+          const std::vector<TypeProblem> a = solve(whole);
+          std::vector<TypeProblem> b = solve(partial);
+          rows_compared += expect_forbidden_only_out_of_reach(b, a, what);
+          const auto [matched, optimum] = assigned(a);
+          const auto [matched_b, cost_b] = assigned(b);
+          EXPECT_EQ(matched, matched_b) << what;
+          EXPECT_NEAR(optimum, cost_b, 1e-9 * std::max(1.0, optimum)) << what;
+          long rows = 0;
+          for (const TypeProblem& tp : b) {
+            rows += std::count(tp.searched.begin(), tp.searched.end(), 1);
+            for (const auto& left : tp.unsearched) stopped_short += !left.empty();
+          }
+          searched_further += partial.counters().path_searches > rows;
+          if (mode == AssignmentMode::Geodesic) continue;
+          // A second plan at the other cost reading the first plan's answers.
+          const CostKind other =
+              cost == CostKind::Length ? CostKind::SquaredLength : CostKind::Length;
+          keep_searches(partial, b);
+          partial.set_cost(other);
+          PlannerOptions fresh_options = all;
+          fresh_options.cost = other;
+          Context fresh(s, fresh_options, quiet);
+          const std::vector<TypeProblem> f = solve(fresh), k = solve(partial);
+          rows_compared += expect_forbidden_only_out_of_reach(k, f, what + " kept");
+          answers_read += partial.counters().answers_read;
+          const auto [matched_f, optimum_f] = assigned(f);
+          const auto [matched_k, cost_k] = assigned(k);
+          EXPECT_EQ(matched_f, matched_k) << what << " kept";
+          EXPECT_NEAR(optimum_f, cost_k, 1e-9 * std::max(1.0, optimum_f)) << what << " kept";
+          ++compared;
+        }
+  EXPECT_EQ(compared, 36);
+  EXPECT_GT(rows_compared, 1500);
+  EXPECT_GT(answers_read, 300);     // the second plans read the first plans' answers
+  EXPECT_GT(stopped_short, 100);    // rows whose optimum needed none of the objects left
+  EXPECT_GT(searched_further, 20);  // problems whose duals asked for more
+}
+
 TEST(Stages, IncrementalRebuildEqualsAFullBuildAfterExchangesAndReroutes) {
   std::mt19937_64 rng(3);
   int compared = 0, with_arcs = 0;

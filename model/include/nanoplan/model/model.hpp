@@ -74,6 +74,9 @@ struct PlannerOptions {
   double margin = 0;  ///< >= 0: detours keep this much more than the clearance where there is room
   bool lattice =
       true;  ///< plan a trap grid (objects and a full block of sites on one grid) by grid moves
+  /// FindPaths' first search from a destination settles this many nearest objects, later ones
+  /// only those the optimum could use; in [0, 1e9] (0: every object at once)
+  int find_paths_nearest = 256;
 
   /// Throws std::invalid_argument naming the first field out of its range.
   void validate() const;
