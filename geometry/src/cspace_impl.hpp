@@ -4,6 +4,7 @@
 // separate translation units.
 
 #include <nanoplan/geometry/cspace.hpp>
+#include <nanoplan/model/polygon.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -11,8 +12,16 @@
 
 namespace nanoplan::geometry {
 
-/// Exact orientation of (a, b, c): +1 left turn, -1 right turn, 0 collinear.
-int orient(const Point& a, const Point& b, const Point& c);
+/// orient() where the doubles cannot decide: CGAL's filtered exact predicate.
+int orient_exactly(const Point& a, const Point& b, const Point& c);
+
+/// Exact orientation of (a, b, c): +1 left turn, -1 right turn, 0 collinear. The static filter
+/// (which decides most calls) is inline: the safe-segment queries make millions, and the call
+/// itself cost them a tenth (BM_SafeSegmentQueries at 1,000 obstacles: 0.50 -> 0.46 s).
+inline int orient(const Point& a, const Point& b, const Point& c) {
+  if (const int certain = certain_orientation(a, b, c)) return certain;
+  return orient_exactly(a, b, c);
+}
 
 /// Exactly: are the closed segments ab and pq (either may be a point) at least c > 0 apart?
 bool keeps_clearance(const Point& a, const Point& b, const Point& p, const Point& q, double c);

@@ -82,6 +82,10 @@ struct TurnEvent {
   double g;
 };
 
+// Up to this many (face, target) pairs a search finds a face's targets by binary search, beyond
+// it by an array over every face (Search::locate_targets).
+constexpr std::size_t kBinarySearchedTargets = 64;
+
 class Search {
  public:
   Search(const Mesh& m, const Point& source, const std::vector<Point>& targets)
@@ -159,6 +163,15 @@ class Search {
     }
     std::sort(face_targets_.begin(), face_targets_.end());
     std::sort(vertex_targets_.begin(), vertex_targets_.end());
+    // Many targets: each face's as a range of one array. Every cone step asks its face, and a
+    // binary search of the pairs took a fifth of a search to every object; for a few targets
+    // the search stays (an array over every face cost a single query 8 % more).
+    if (face_targets_.size() <= kBinarySearchedTargets) return true;
+    face_start_.assign(m_.fv.size() + 1, 0);
+    for (const auto& [f, t] : face_targets_) ++face_start_[static_cast<std::size_t>(f) + 1];
+    for (std::size_t f = 0; f < m_.fv.size(); ++f) face_start_[f + 1] += face_start_[f];
+    in_face_.clear();
+    for (const auto& [f, t] : face_targets_) in_face_.push_back(t);
     return true;
   }
 
@@ -169,7 +182,10 @@ class Search {
   }
   template <class F>
   void for_targets_in(int face, F&& f) const {
-    for_each_of(face_targets_, face, f);
+    if (face_start_.empty()) return for_each_of(face_targets_, face, f);
+    const auto k = static_cast<std::size_t>(face);
+    for (int i = face_start_[k]; i < face_start_[k + 1]; ++i)
+      f(in_face_[static_cast<std::size_t>(i)]);
   }
 
   void push_target(int t, int root, double g) {
@@ -188,12 +204,14 @@ class Search {
 
   // The cone `c` leaves face f across its edge k into the neighbour there, if that is free.
   void push_cone(Cone c, int f, int k) {
-    const int g = m_.fn[f][k];
+    const Mesh::FaceLinks& from = m_.links[f];
+    const int g = from.n[k];
     if (g < 0) return;
-    c.face = g, c.edge = m_.fm[f][k];
+    c.face = g, c.edge = from.m[k];
     const Point& r = pos(c.root);
-    const Point& a = m_.pts[m_.fv[g][(c.edge + 1) % 3]];  // left end seen from the root
-    const Point& b = m_.pts[m_.fv[g][(c.edge + 2) % 3]];
+    const auto& gv = m_.links[g].v;
+    const Point& a = m_.pts[gv[(c.edge + 1) % 3]];  // left end seen from the root
+    const Point& b = m_.pts[gv[(c.edge + 2) % 3]];
     const Point lo = orient(pos(c.la), pos(c.lb), a) <= 0 ? a : cut(pos(c.la), pos(c.lb), a, b);
     const Point hi = orient(pos(c.ra), pos(c.rb), b) >= 0 ? b : cut(pos(c.ra), pos(c.rb), a, b);
     const double h = targets_.size() == 1 ? through_interval(r, lo, hi, targets_[0])
@@ -221,7 +239,9 @@ class Search {
   void expand(Cone c) {
     for (;;) {
       ++answer_.cones;
-      const int f = c.face, i = c.edge, apex = m_.fv[f][i];
+      const int f = c.face, i = c.edge;
+      const Mesh::FaceLinks& face = m_.links[f];
+      const int apex = face.v[i];
       const Point& r = pos(c.root);
       const Point& pc = m_.pts[apex];
       const int sl = orient(pos(c.la), pos(c.lb), pc), sr = orient(pos(c.ra), pos(c.rb), pc);
@@ -240,8 +260,8 @@ class Search {
       }
       if (sl >= 0 && sr <= 0) return;
       const int k = sl < 0 ? (i + 2) % 3 : (i + 1) % 3;
-      if (m_.fn[f][k] < 0) return;
-      c.face = m_.fn[f][k], c.edge = m_.fm[f][k];
+      if (face.n[k] < 0) return;
+      c.face = face.n[k], c.edge = face.m[k];
     }
   }
 
@@ -331,6 +351,7 @@ class Search {
   const std::vector<Point>& targets_;
   const int nv_;  // the source's index, after the mesh vertices
   std::vector<std::pair<int, int>> face_targets_, vertex_targets_;  // (face or vertex, target)
+  std::vector<int> face_start_, in_face_;  // face f's targets: in_face_[face_start_[f] ...]
   std::vector<double> tentative_, g_;
   std::vector<char> settled_;
   std::vector<int> parent_;

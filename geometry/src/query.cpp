@@ -27,10 +27,7 @@ bool enters_wedge(const Point& u, const Point& v, const Point& w, const Point& t
 }
 }  // namespace
 
-int orient(const Point& a, const Point& b, const Point& c) {
-  // The static filter decides most calls without building CGAL points (a quarter of a fine-arc
-  // graph search went there); CGAL's filtered predicate decides the rest exactly.
-  if (const int certain = certain_orientation(a, b, c)) return certain;
+int orient_exactly(const Point& a, const Point& b, const Point& c) {
   switch (CGAL::orientation(cg(a), cg(b), cg(c))) {
     case CGAL::LEFT_TURN:
       return 1;
