@@ -225,7 +225,7 @@ void count_search(Context& ctx) {
 // FindPaths over the visibility graph: the searches of a batch of jobs run on two threads, each
 // taking the next job of the batch, and their paths enter the graph in job order, so the graph
 // is the one that searching them one after another gives. A first search whose row holds an
-// earlier plan's answer reads it instead. A search to every object costs 0.3 s at 10,000
+// earlier plan's answer reads it instead. A search to every object costs 0.2 s at 10,000
 // objects (cups); batches keep the paths held at once few and let progress be reported between.
 void run_searches(Context& ctx, TypeProblem& tp, const std::vector<SearchJob>& jobs) {
   constexpr size_t kBatch = 32;
