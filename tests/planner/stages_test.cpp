@@ -172,8 +172,9 @@ int expect_forbidden_only_out_of_reach(const std::vector<TypeProblem>& partial,
         for (int c : a.unsearched[r]) left[static_cast<size_t>(c)] = 1;
       for (size_t c = 0; c < a.objs.size(); ++c) {
         const int ci = static_cast<int>(c), ri = static_cast<int>(r);
-        if (a.graph.state(ci, ri) == matching::EdgeState::Forbidden && !left[c])
+        if (a.graph.state(ci, ri) == matching::EdgeState::Forbidden && !left[c]) {
           EXPECT_EQ(b.graph.state(ci, ri), matching::EdgeState::Forbidden) << what;
+        }
       }
       ++rows;
     }
