@@ -17,7 +17,7 @@ int orient_exactly(const Point& a, const Point& b, const Point& c);
 
 /// Exact orientation of (a, b, c): +1 left turn, -1 right turn, 0 collinear. The static filter
 /// (which decides most calls) is inline: the safe-segment queries make millions, and the call
-/// itself cost them a tenth (BM_SafeSegmentQueries at 1,000 obstacles: 0.50 -> 0.46 s).
+/// itself cost them 8 % (BM_SafeSegmentQueries at 1,000 obstacles: 0.50 -> 0.46 s).
 inline int orient(const Point& a, const Point& b, const Point& c) {
   if (const int certain = certain_orientation(a, b, c)) return certain;
   return orient_exactly(a, b, c);

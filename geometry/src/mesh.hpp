@@ -30,8 +30,8 @@ struct Mesh {
   std::vector<std::array<int, 3>> fn;  // free neighbour across the edge opposite fv[k], or -1
   std::vector<std::array<int, 3>> fm;  // that edge's index in the neighbour
   std::vector<char> free;              // the face's interior is free space
-  // fv, fn and fm of each face in one record, which the search reads (one cache line a face step
-  // instead of three; mesh_search.cpp).
+  // fv, fn and fm of each face in one record of 28 bytes, which the search reads: one place in
+  // memory a face step instead of three (mesh_search.cpp).
   struct FaceLinks {
     std::array<int, 3> v, n;
     std::array<std::int8_t, 3> m;
