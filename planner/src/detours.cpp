@@ -53,18 +53,22 @@ struct SearchJob {
 };
 
 // A destination's first search: to its nearest objects only, as many as the options ask, while
-// the problem's searched rows (with the `more` about to be) are at most one in kNearestWhile: a
-// few uncovered destinations need few of the objects, and the further searches reach them (cups
-// 10,000: 5 rows). Where most destinations are uncovered they compete for the same objects
-// across one gap, and nearly every row would be searched again (the corridor of 2,000: 5,200
-// searches instead of 1,850, 13.4 -> 19.1 s). Unless detours keep a margin: each then comes from
-// a full search of both graphs (Context::with_margin).
+// the problem's searched rows (`rows`, counting those about to be) are at most one in
+// kNearestWhile: a few uncovered destinations need few of the objects, and the further searches
+// reach them (cups 10,000: 5 rows). Where most destinations are uncovered they compete for the same
+// objects across one gap, and nearly every row would be searched again (the corridor of 2,000:
+// 5,200 searches instead of 1,850, 13.4 -> 19.1 s). Unless detours keep a margin: each then comes
+// from a full search of both graphs (Context::with_margin).
 constexpr std::size_t kNearestWhile = 16;
 
-SearchJob first_search(const Context& ctx, const TypeProblem& tp, int r, std::size_t more) {
+// How many of the problem's destinations FindPaths has searched (once per batch of rows: counted
+// per row, 200,000 uncovered destinations would take 4 * 10^10 steps).
+std::size_t searched_rows(const TypeProblem& tp) {
+  return static_cast<std::size_t>(std::count(tp.searched.begin(), tp.searched.end(), 1));
+}
+
+SearchJob first_search(const Context& ctx, const TypeProblem& tp, int r, std::size_t rows) {
   const PlannerOptions& o = ctx.options();
-  const std::size_t rows =
-      more + static_cast<std::size_t>(std::count(tp.searched.begin(), tp.searched.end(), 1));
   const bool nearest =
       o.find_paths_nearest > 0 && !(o.margin > 0) && rows * kNearestWhile <= tp.dests.size();
   return {r, {}, nearest ? static_cast<std::size_t>(o.find_paths_nearest) : SIZE_MAX};
@@ -299,7 +303,7 @@ void search_again_for_the_uncovered(Context& ctx, TypeProblem& tp) {
 
 void find_paths(Context& ctx, TypeProblem& tp, int r, const std::vector<char>* taken) {
   if (ctx.options().path_finder != PathFinderKind::Prm)
-    return run_searches(ctx, tp, {first_search(ctx, tp, r, 1)});
+    return run_searches(ctx, tp, {first_search(ctx, tp, r, 1 + searched_rows(tp))});
   const auto t = Clock::now();
   if (open_kept_answer(ctx, tp, r)) {
     ctx.counters().paths_ms += ms_since(t);
@@ -348,7 +352,8 @@ void assign_type(Context& ctx, TypeProblem& tp, std::vector<Step>* direct) {
     for (int r : uncovered) find_paths(ctx, tp, r);
   } else {
     std::vector<SearchJob> jobs;
-    for (int r : uncovered) jobs.push_back(first_search(ctx, tp, r, uncovered.size()));
+    const std::size_t rows = uncovered.size() + searched_rows(tp);
+    for (int r : uncovered) jobs.push_back(first_search(ctx, tp, r, rows));
     run_searches(ctx, tp, jobs);
   }
   if (!uncovered.empty()) assign_with_lazy_edges(ctx, tp, false);
