@@ -7,7 +7,6 @@
 #include <nanoplan/geometry/paths.hpp>
 
 #include <array>
-#include <cstdint>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -30,14 +29,7 @@ struct Mesh {
   std::vector<std::array<int, 3>> fn;  // free neighbour across the edge opposite fv[k], or -1
   std::vector<std::array<int, 3>> fm;  // that edge's index in the neighbour
   std::vector<char> free;              // the face's interior is free space
-  // fv, fn and fm of each face in one record of 28 bytes, which the search reads: one place in
-  // memory a face step instead of three (mesh_search.cpp).
-  struct FaceLinks {
-    std::array<int, 3> v, n;
-    std::array<std::int8_t, 3> m;
-  };
-  std::vector<FaceLinks> links;
-  std::vector<int> fan_start, fan;  // faces around each vertex, counter-clockwise (-1: none)
+  std::vector<int> fan_start, fan;     // faces around each vertex, counter-clockwise (-1: none)
   // Free edges between two blocked faces (where regions share a boundary: a corridor of zero
   // width that segments may run along), as adjacency lists of their end vertices.
   std::vector<int> pinch_start, pinch;

@@ -395,12 +395,6 @@ Mesh build_mesh(const CSpace& cs) {
     find_pinches(cdt, cs, m);
     build_fans(cdt, m);
     find_pieces(m);
-    m.links.resize(m.fv.size());
-    for (std::size_t f = 0; f < m.fv.size(); ++f) {
-      Mesh::FaceLinks& l = m.links[f];
-      l.v = m.fv[f], l.n = m.fn[f];
-      for (int k = 0; k < 3; ++k) l.m[k] = static_cast<std::int8_t>(m.fm[f][k]);
-    }
     m.usable = true;
     // Exact when every boundary edge lies on the triangulation and crossings added no vertex.
     handles.push_back(workspace);

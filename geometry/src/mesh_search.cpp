@@ -204,14 +204,12 @@ class Search {
 
   // The cone `c` leaves face f across its edge k into the neighbour there, if that is free.
   void push_cone(Cone c, int f, int k) {
-    const Mesh::FaceLinks& from = m_.links[f];
-    const int g = from.n[k];
+    const int g = m_.fn[f][k];
     if (g < 0) return;
-    c.face = g, c.edge = from.m[k];
+    c.face = g, c.edge = m_.fm[f][k];
     const Point& r = pos(c.root);
-    const auto& gv = m_.links[g].v;
-    const Point& a = m_.pts[gv[(c.edge + 1) % 3]];  // left end seen from the root
-    const Point& b = m_.pts[gv[(c.edge + 2) % 3]];
+    const Point& a = m_.pts[m_.fv[g][(c.edge + 1) % 3]];  // left end seen from the root
+    const Point& b = m_.pts[m_.fv[g][(c.edge + 2) % 3]];
     const Point lo = orient(pos(c.la), pos(c.lb), a) <= 0 ? a : cut(pos(c.la), pos(c.lb), a, b);
     const Point hi = orient(pos(c.ra), pos(c.rb), b) >= 0 ? b : cut(pos(c.ra), pos(c.rb), a, b);
     const double h = targets_.size() == 1 ? through_interval(r, lo, hi, targets_[0])
@@ -239,9 +237,7 @@ class Search {
   void expand(Cone c) {
     for (;;) {
       ++answer_.cones;
-      const int f = c.face, i = c.edge;
-      const Mesh::FaceLinks& face = m_.links[f];
-      const int apex = face.v[i];
+      const int f = c.face, i = c.edge, apex = m_.fv[f][i];
       const Point& r = pos(c.root);
       const Point& pc = m_.pts[apex];
       const int sl = orient(pos(c.la), pos(c.lb), pc), sr = orient(pos(c.ra), pos(c.rb), pc);
@@ -260,8 +256,8 @@ class Search {
       }
       if (sl >= 0 && sr <= 0) return;
       const int k = sl < 0 ? (i + 2) % 3 : (i + 1) % 3;
-      if (face.n[k] < 0) return;
-      c.face = face.n[k], c.edge = face.m[k];
+      if (m_.fn[f][k] < 0) return;
+      c.face = m_.fn[f][k], c.edge = m_.fm[f][k];
     }
   }
 
