@@ -22,6 +22,7 @@ nanoplan_test(model/model_test.cpp nanoplan::model)
 nanoplan_test(model/polygon_test.cpp nanoplan::model PkgConfig::GMPXX)
 nanoplan_test(geometry/cspace_test.cpp nanoplan::geometry)
 nanoplan_test(geometry/mesh_search_test.cpp nanoplan::geometry nanoplan::scenes)
+target_include_directories(mesh_search_test PRIVATE ${PROJECT_SOURCE_DIR}/geometry/src)  # Mesh::locate
 nanoplan_test(geometry/oracle_test.cpp nanoplan::geometry nanoplan::scenes PkgConfig::GMPXX)
 nanoplan_test(geometry/clearance_test.cpp nanoplan::geometry PkgConfig::GMPXX)
 target_include_directories(clearance_test PRIVATE ${PROJECT_SOURCE_DIR}/geometry/src)  # private predicate

@@ -49,7 +49,10 @@ struct Mesh {
     return at.faces.empty() && !(at.vertex >= 0 && corner[at.vertex]) && cspace->point_is_free(p);
   }
 
+  /// Where p lies (remembered: FindPaths asks for the same objects from every destination).
   MeshLocation locate(const Point& p) const;
+  /// Where each point lies, as locate() says; the unknown ones walked to in spatial order.
+  std::vector<MeshLocation> locate_all(const std::vector<Point>& points) const;
   int piece_of_face(int f) const { return piece[f]; }
   int piece_of_vertex(int v) const { return piece[fv.size() + v]; }
 };

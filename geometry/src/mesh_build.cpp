@@ -415,24 +415,30 @@ Mesh build_mesh(const CSpace& cs) {
   return m;
 }
 
-MeshLocation Mesh::locate(const Point& p) const {
-  MeshLocation out;
-  const Box& b = locator->box;
-  if (!(p.x > b.min.x && p.x < b.max.x && p.y > b.min.y && p.y < b.max.y)) {
-    out.outside = true;
-    return out;
-  }
-  std::lock_guard<std::mutex> lock(locator->mutex);
+namespace {
+
+bool in_box(const Box& b, const Point& p) {
+  return p.x > b.min.x && p.x < b.max.x && p.y > b.min.y && p.y < b.max.y;
+}
+
+MeshLocator::Key key_of(const Point& p) {
   MeshLocator::Key key{};
   std::memcpy(&key.x, &p.x, sizeof key.x), std::memcpy(&key.y, &p.y, sizeof key.y);
-  if (auto it = locator->known.find(key); it != locator->known.end()) return it->second;
-  if (locator->known.size() >= MeshLocator::kKnownAtMost) locator->known.clear();
-  const Cdt& cdt = locator->cdt;
+  return key;
+}
+
+// Where p lies, by CGAL's walk from `hint` (then the face the walk ended in); the caller holds
+// the locator's mutex. The answer does not depend on the hint: a point on an edge or a vertex
+// gets every free face around it, in face order.
+MeshLocation walk_to(const Mesh& m, const Point& p, Fh& hint) {
+  MeshLocation out;
+  const Cdt& cdt = m.locator->cdt;
   Cdt::Locate_type lt;
   int li = 0;
-  Fh f = cdt.locate(K::Point_2(p.x, p.y), lt, li);
+  const Fh f = cdt.locate(K::Point_2(p.x, p.y), lt, li, hint);
+  hint = f;
   auto add = [&](Fh h) {
-    if (!cdt.is_infinite(h) && free[h->info()]) out.faces.push_back(h->info());
+    if (!cdt.is_infinite(h) && m.free[h->info()]) out.faces.push_back(h->info());
   };
   switch (lt) {
     case Cdt::VERTEX: {
@@ -451,9 +457,54 @@ MeshLocation Mesh::locate(const Point& p) const {
     default:
       out.outside = true;
   }
-  // In face order, not the walk's: the answer must not depend on which points came before.
   std::sort(out.faces.begin(), out.faces.end());
-  locator->known.emplace(key, out);
+  return out;
+}
+
+void remember(const MeshLocator& locator, const Point& p, const MeshLocation& at) {
+  if (locator.known.size() >= MeshLocator::kKnownAtMost) locator.known.clear();
+  locator.known.emplace(key_of(p), at);
+}
+
+}  // namespace
+
+MeshLocation Mesh::locate(const Point& p) const {
+  if (!in_box(locator->box, p)) return MeshLocation{true, {}, -1};
+  std::lock_guard<std::mutex> lock(locator->mutex);
+  if (auto it = locator->known.find(key_of(p)); it != locator->known.end()) return it->second;
+  Fh hint;
+  MeshLocation out = walk_to(*this, p, hint);
+  remember(*locator, p, out);
+  return out;
+}
+
+std::vector<MeshLocation> Mesh::locate_all(const std::vector<Point>& points) const {
+  std::vector<MeshLocation> out(points.size());
+  std::vector<std::size_t> unknown;
+  std::lock_guard<std::mutex> lock(locator->mutex);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!in_box(locator->box, points[i]))
+      out[i].outside = true;
+    else if (auto it = locator->known.find(key_of(points[i])); it != locator->known.end())
+      out[i] = it->second;
+    else
+      unknown.push_back(i);
+  }
+  // In spatial order, each walk starting where the last ended: the first search to every object
+  // walked 10,000 times from one corner of the triangulation (100 ms at uniform 10,000).
+  std::vector<K::Point_2> at;
+  for (std::size_t i : unknown) at.emplace_back(points[i].x, points[i].y);
+  std::vector<std::size_t> order(unknown.size());
+  std::iota(order.begin(), order.end(), 0);
+  using Traits =
+      CGAL::Spatial_sort_traits_adapter_2<K, CGAL::Pointer_property_map<K::Point_2>::type>;
+  CGAL::spatial_sort(order.begin(), order.end(), Traits(CGAL::make_property_map(at)));
+  Fh hint;
+  for (std::size_t k : order) {
+    const std::size_t i = unknown[k];
+    out[i] = walk_to(*this, points[i], hint);
+    remember(*locator, points[i], out[i]);
+  }
   return out;
 }
 

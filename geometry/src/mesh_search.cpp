@@ -154,8 +154,9 @@ class Search {
   // Each target in every free face that holds it; false when one lies beyond the mesh or where
   // only the graph can reach it.
   bool locate_targets() {
+    const std::vector<MeshLocation> located = m_.locate_all(targets_);
     for (size_t t = 0; t < targets_.size(); ++t) {
-      MeshLocation at = m_.locate(targets_[t]);
+      const MeshLocation& at = located[t];
       if (at.outside || m_.pinched(at, targets_[t])) return false;
       if (targets_[t] == source_) push_target(static_cast<int>(t), nv_, 0);
       for (int f : at.faces) face_targets_.push_back({f, static_cast<int>(t)});

@@ -7,8 +7,12 @@
 #include <nanoplan/scenes/degenerate.hpp>
 #include <nanoplan/scenes/generate.hpp>
 
+#include "cspace_impl.hpp"
+#include "mesh.hpp"
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -287,4 +291,79 @@ TEST(MeshSearch, PullsPathsTautOnAnInexactMesh) {
   ASSERT_TRUE(mesh[0] && graph[0]);
   EXPECT_TRUE(cs.path_is_safe(mesh[0]->path));
   EXPECT_LE(mesh[0]->length, graph[0]->length * (1 + 1e-12));
+}
+
+namespace {
+
+// Where p lies by brute force over every face: the free faces whose closed triangle holds it
+// (exact orientations; faces are counter-clockwise) and the mesh vertex at it.
+MeshLocation brute_location(const Mesh& m, const Point& p) {
+  MeshLocation at;
+  for (size_t v = 0; v < m.pts.size() && at.vertex < 0; ++v)
+    if (m.pts[v] == p) at.vertex = static_cast<int>(v);
+  for (size_t f = 0; f < m.fv.size(); ++f) {
+    if (!m.free[f]) continue;
+    const Point &a = m.pts[m.fv[f][0]], &b = m.pts[m.fv[f][1]], &c = m.pts[m.fv[f][2]];
+    if (orient(a, b, p) >= 0 && orient(b, c, p) >= 0 && orient(c, a, p) >= 0)
+      at.faces.push_back(static_cast<int>(f));
+  }
+  return at;
+}
+
+}  // namespace
+
+// Mesh::locate_all walks to the points it has not seen in spatial order, each walk starting
+// where the last ended; locate walks from scratch. Both must give what brute force over every
+// face gives, whatever the order and whatever was located before: generated and degenerate
+// scenes, query points, mesh vertices and midpoints of mesh edges (some exactly on the edge).
+TEST(MeshSearch, LocatesPointsAsBruteForceDoes) {
+  std::mt19937_64 rng(9);
+  int meshes = 0, compared = 0, on_vertices = 0, on_edges = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    GenerateOptions o = default_generate_options();
+    o.layout = seed % 2 ? "uniform" : "cups", o.objects = 12, o.seed = seed;
+    const Scene s = seed <= 10 ? generate_scene(o) : degenerate_scene(seed);
+    const CSpace cs = cspace_of(s);
+    const Mesh m = build_mesh(cs);
+    if (!m.usable || m.fv.empty()) continue;
+    ++meshes;
+    std::vector<Point> pts = query_points(s, cs, rng);
+    // Faces that touch the corners of the mesh's box lie beyond what locate answers for.
+    double lo_x = INFINITY, hi_x = -INFINITY;
+    for (const Point& p : m.pts) lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x);
+    for (int k = 0; k < 30; ++k) {
+      const auto& t = m.fv[rng() % m.fv.size()];
+      if (std::any_of(t.begin(), t.end(),
+                      [&](int v) { return m.pts[v].x == lo_x || m.pts[v].x == hi_x; }))
+        continue;
+      const Point &a = m.pts[t[k % 3]], &b = m.pts[t[(k + 1) % 3]];
+      pts.push_back(a), pts.push_back(Point{(a.x + b.x) / 2, (a.y + b.y) / 2});
+    }
+    std::shuffle(pts.begin(), pts.end(), rng);
+    // A third located one at a time first: locate_all then meets known and unknown points.
+    const size_t first = pts.size() / 3;
+    std::vector<MeshLocation> single;
+    for (size_t i = 0; i < first; ++i) single.push_back(m.locate(pts[i]));
+    const std::vector<MeshLocation> all = m.locate_all(pts);
+    ASSERT_EQ(all.size(), pts.size());
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const MeshLocation expected = brute_location(m, pts[i]);
+      const std::string what = "seed " + std::to_string(seed) + " at " + coords(pts[i]);
+      EXPECT_FALSE(all[i].outside) << what;
+      EXPECT_EQ(all[i].faces, expected.faces) << what;
+      EXPECT_EQ(all[i].vertex, expected.vertex) << what;
+      if (i < first) {
+        EXPECT_EQ(single[i].faces, expected.faces) << what;
+        EXPECT_EQ(single[i].vertex, expected.vertex) << what;
+      }
+      ++compared;
+      on_vertices += expected.vertex >= 0;
+      on_edges += expected.vertex < 0 && expected.faces.size() == 2;
+    }
+  }
+  std::printf("%d meshes, %d points located, %d on vertices, %d on edges\n", meshes, compared,
+              on_vertices, on_edges);
+  EXPECT_GT(meshes, 30);
+  EXPECT_GT(on_vertices, 100);  // the cases a walk's hint could change
+  EXPECT_GT(on_edges, 20);
 }
