@@ -70,6 +70,17 @@ double SiteGrid::distance_to_cells(Site q, long cx0, long cx1, long cy0, long cy
   return std::sqrt(dx * dx + dy * dy);
 }
 
+double SiteGrid::unvisited_distance(Site q, long qx, long qy, long s) const {
+  // The cells beyond each side of the square, as four blocks of whole rows or columns.
+  double d = HUGE_VAL;
+  if (qx - s > 0) d = std::min(d, distance_to_cells(q, 0, qx - s - 1, 0, ny_ - 1));
+  if (qx + s < nx_ - 1) d = std::min(d, distance_to_cells(q, qx + s + 1, nx_ - 1, 0, ny_ - 1));
+  if (qy - s > 0) d = std::min(d, distance_to_cells(q, 0, nx_ - 1, 0, qy - s - 1));
+  if (qy + s < ny_ - 1) d = std::min(d, distance_to_cells(q, 0, nx_ - 1, qy + s + 1, ny_ - 1));
+  // Less the rounding of the cells' edges, so that no unvisited site is nearer than this.
+  return std::max(0.0, d - 1e-9 * cell_);
+}
+
 std::vector<int> SiteGrid::nearest(Site q, std::size_t k) const {
   const std::vector<Site>& sites = *sites_;
   k = std::min(k, sites.size());
@@ -98,11 +109,14 @@ std::vector<int> SiteGrid::nearest(Site q, std::size_t k) const {
       visit(qx + s, cy);
     }
     if (met.size() < k) continue;
-    // Every cell not visited yet is at least s cells away from q's (clamped) cell.
-    const double gap = static_cast<double>(s) * cell_;
+    // Every cell not visited yet is at least s cells away from q's (clamped) cell, and beyond
+    // the visited square's sides: a site far outside the grid (an object far from a lattice's
+    // block of destinations) is farther from all of them than the ring count says, and would
+    // otherwise visit every cell, ring by ring.
+    const double gap = static_cast<double>(s) * cell_, beyond = unvisited_distance(q, qx, qy, s);
     const auto kth = met.begin() + static_cast<std::ptrdiff_t>(k - 1);
     std::nth_element(met.begin(), kth, met.end());
-    if (kth->first <= gap * gap) break;
+    if (kth->first <= gap * gap || kth->first < beyond * beyond) break;
   }
   const std::size_t keep = std::min(k, met.size());
   std::partial_sort(met.begin(), met.begin() + static_cast<std::ptrdiff_t>(keep), met.end());

@@ -78,6 +78,9 @@ class SiteGrid {
   long clamp_y(double t) const;
   // From q to the cells [cx0, cx1] x [cy0, cy1] (0 inside).
   double distance_to_cells(Site q, long cx0, long cx1, long cy0, long cy1) const;
+  // A lower bound on the distance from q to every cell outside the square of s rings around
+  // (qx, qy), q's clamped cell; infinite when that square covers the grid.
+  double unvisited_distance(Site q, long qx, long qy, long s) const;
 
   double x0_ = 0, y0_ = 0, cell_ = 1;
   long nx_ = 1, ny_ = 1;

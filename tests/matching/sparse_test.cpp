@@ -753,7 +753,24 @@ TEST(SiteGrid, NearestSitesAreTheBruteForceOnesOnEveryShape) {
   for (int trial = 0; trial < 70; ++trial) {
     const Shape shape = kGridShapes[trial % 5];
     const std::vector<Site> sites = sites_of(shape, 1 + rng() % 400, rng);
-    const std::vector<Site> probes = sites_of(shape, 30, rng);
+    std::vector<Site> probes = sites_of(shape, 30, rng);
+    // And five far beyond the sites' box, each way (objects far from a lattice's block of
+    // destinations): the walk stops on the distance to the cells it has not visited.
+    double lo_x = HUGE_VAL, lo_y = HUGE_VAL, hi_x = -HUGE_VAL, hi_y = -HUGE_VAL;
+    for (const Site& p : sites)
+      lo_x = std::min(lo_x, p.x), lo_y = std::min(lo_y, p.y), hi_x = std::max(hi_x, p.x),
+      hi_y = std::max(hi_y, p.y);
+    const double w = std::max({hi_x - lo_x, hi_y - lo_y, 1.0});
+    for (int f = 0; f < 5; ++f) {
+      const double t = std::uniform_real_distribution<double>(-1, 2)(rng);
+      const double far = w * (1 + static_cast<double>(rng() % 4));
+      const Site edge[] = {{lo_x - far, lo_y + t * w},
+                           {hi_x + far, lo_y + t * w},
+                           {lo_x + t * w, lo_y - far},
+                           {lo_x + t * w, hi_y + far},
+                           {lo_x - far, hi_y + far}};
+      probes.push_back(edge[f]);
+    }
     const SiteGrid grid(sites);
     for (const Site& q : probes) {
       const std::size_t k = rng() % 70;
@@ -769,7 +786,7 @@ TEST(SiteGrid, NearestSitesAreTheBruteForceOnesOnEveryShape) {
       ++queries;
     }
   }
-  EXPECT_EQ(queries, 70u * 30u);
+  EXPECT_EQ(queries, 70u * 35u);
 }
 
 // The certificate's range query: block by block, with blocks and cells pruned by the largest
