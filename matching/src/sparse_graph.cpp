@@ -11,7 +11,8 @@ namespace nanoplan::matching {
 namespace {
 
 constexpr std::size_t kAddPerRow = 16;  // violated pairs a row takes per check, most violated first
-constexpr std::size_t kSortFirst = 64;  // violations a probing row sorts before the rest
+constexpr unsigned kDoublingsAtMost = 4;  // a row truncated k rounds running takes 16 * 2^k
+constexpr std::size_t kSortFirst = 64;    // violations a probing row sorts before the rest
 
 struct Box {
   double x, y, extent;  // lower corner and the larger side
@@ -184,11 +185,12 @@ void SparseGraph::violations_of_row(int r, const Assignment& a, const MaxPotenti
           out.push_back({reduced, c});
         }
       });
+  const std::size_t share = check.share;
   if (!probe) {
-    check.more = out.size() > kAddPerRow;
+    check.more = out.size() > share;
     if (!check.more) return;
-    std::partial_sort(out.begin(), out.begin() + kAddPerRow, out.end());
-    out.resize(kAddPerRow);
+    std::partial_sort(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(share), out.end());
+    out.resize(share);
     return;
   }
   // Most violated first; a refused pair does not count against the row's share, so that a row
@@ -197,7 +199,7 @@ void SparseGraph::violations_of_row(int r, const Assignment& a, const MaxPotenti
   // it: the order is total (no object twice), so the pairs come in the order a full sort gives,
   // and a row that takes its share among the first few (lattice: most) sorts no more.
   std::size_t kept = 0, next = 0, ready = 0;
-  for (; next < out.size() && kept < kAddPerRow; ++next) {
+  for (; next < out.size() && kept < share; ++next) {
     if (next == ready) {
       const auto from = out.begin() + static_cast<std::ptrdiff_t>(next);
       if (next == 0 && out.size() > kSortFirst) {
@@ -221,6 +223,8 @@ void SparseGraph::check_rows(const std::vector<std::size_t>& rows, const Assignm
                              const MaxPotentials& max_v, const TestedOf& tested, const Tests& tests,
                              std::vector<RowCheck>& out) const {
   out.resize(rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    out[i].share = kAddPerRow << std::min<unsigned>(truncations_[rows[i]], kDoublingsAtMost);
   // Rows are independent while nothing changes: each reads its own pairs' states and tests its
   // own pairs, so a second thread gives the same checks (in cups most of the time is here).
   // Blocks of rows in turn: balanced when the destinations' order follows their place, and
@@ -246,6 +250,7 @@ Assignment SparseGraph::solve(const TestedOf& tested) {
 Assignment SparseGraph::solve(const TestedOf& tested, const std::function<bool(int, int)>& probe,
                               const RecordTests& record, const HiddenFrom& hidden) {
   const Tests tests{probe, hidden};
+  truncations_.resize(solver_.rows(), 0);
   std::vector<RowCheck> checks;
   MaxPotentials max_v;
   std::vector<std::size_t> truncated;  // rows that had more violations than they took
@@ -275,6 +280,10 @@ Assignment SparseGraph::solve(const TestedOf& tested, const std::function<bool(i
         const int row = static_cast<int>(r);
         if (!checks[i].probed.empty()) record(row, checks[i].probed);
         if (checks[i].more) truncated.push_back(r);
+        truncations_[r] =
+            checks[i].more
+                ? static_cast<unsigned char>(std::min<unsigned>(truncations_[r] + 1, 255))
+                : 0;
         std::vector<std::pair<int, double>> bounds;
         for (const auto& [reduced, c] : checks[i].violated) bounds.emplace_back(c, bound_(c, row));
         solver_.set_costs(r, bounds);

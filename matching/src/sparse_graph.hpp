@@ -54,9 +54,10 @@ class SparseGraph {
  private:
   // What the certificate finds in one row: the pairs to add and the tests that chose them.
   struct RowCheck {
-    std::vector<std::pair<double, int>> violated;         // (reduced cost, object), to add
-    std::vector<std::pair<int, bool>> probed;             // (object, open), in the order tested
-    bool more = false;                                    // violations left for a later round
+    std::vector<std::pair<double, int>> violated;  // (reduced cost, object), to add
+    std::vector<std::pair<int, bool>> probed;      // (object, open), in the order tested
+    bool more = false;                             // violations left for a later round
+    std::size_t share = 0;                         // how many it may add this round (set by solve)
     std::vector<SparseAssignment::RowEdge> solver_edges;  // scratch: the row's, by column
     std::vector<int> tested;                              // scratch: the row's tested objects
   };
@@ -99,6 +100,7 @@ class SparseGraph {
   SiteGrid objects_grid_;
   SparseAssignment solver_;
   std::size_t rounds_ = 0, added_ = 0;
+  std::vector<unsigned char> truncations_;  // per row: rounds in a row it had more than it took
 };
 
 }  // namespace nanoplan::matching
