@@ -130,9 +130,12 @@ bool test_used_edges(Context& ctx, TypeProblem& tp, const matching::Assignment& 
   return blocked;
 }
 
-// The dense solver keeps a cost per pair and scans them all in every search; from about a
-// million pairs the sparse one, which keeps a few per destination, is faster and far smaller.
-constexpr size_t kSparseFromPairs = 1000000;
+// The dense solver keeps a cost per pair and scans them all in every search; the sparse one
+// keeps a few per destination and certifies. Around 200 x 200 pairs the two take as long; from
+// 300 x 300 the sparse one is faster and its lazy loop needs far fewer solves (assignment stage,
+// dense against sparse: uniform 300 11 -> 6 ms, 500 75 -> 19 ms; cups 400 91 -> 44 ms; lattice
+// 1,000 into 333 traps 142 -> 34 ms, 54 solves -> 4; the same steps in those plans).
+constexpr size_t kSparseFromPairs = 65536;
 
 bool use_sparse(const PlannerOptions& o, size_t pairs) {
   return o.solver == SolverKind::Sparse ||
