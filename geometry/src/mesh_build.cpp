@@ -469,13 +469,7 @@ void remember(const MeshLocator& locator, const Point& p, const MeshLocation& at
 }  // namespace
 
 MeshLocation Mesh::locate(const Point& p) const {
-  if (!in_box(locator->box, p)) return MeshLocation{true, {}, -1};
-  std::lock_guard<std::mutex> lock(locator->mutex);
-  if (auto it = locator->known.find(key_of(p)); it != locator->known.end()) return it->second;
-  Fh hint;
-  MeshLocation out = walk_to(*this, p, hint);
-  remember(*locator, p, out);
-  return out;
+  return std::move(locate_all({p}).front());
 }
 
 std::vector<MeshLocation> Mesh::locate_all(const std::vector<Point>& points) const {
