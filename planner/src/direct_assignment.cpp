@@ -7,13 +7,15 @@
 #include <algorithm>
 #include <atomic>
 #include <future>
+#include <limits>
 #include <map>
 #include <thread>
 
 namespace nanoplan::pipeline {
 namespace {
 
-constexpr size_t kPretested = 8;    // nearest objects tested per destination before solving
+constexpr size_t kPretested = 8;  // nearest objects tested per destination before solving
+constexpr size_t kAllCandidates = std::numeric_limits<size_t>::max();
 constexpr size_t kLookahead = 128;  // cheapest alternatives tested when a used edge is blocked
 // (measured on the 1000 x 1000 reference scene: 16 -> 1.6 s, 64 -> 0.86 s, 128 -> 0.78 s,
 // 256 -> 0.79 s; the tests trade re-solves for cheap safe-segment queries)
@@ -96,9 +98,19 @@ std::vector<std::vector<int>> cheapest_untested_rows(const TypeProblem& tp, std:
 
 // Before the first (cold) solve, each destination's nearest few objects: most of the edges an
 // optimal assignment uses are among them, and a blocked edge known now costs nothing, where found
-// later it costs a warm re-solve.
+// later it costs a warm re-solve. A sparse graph's destination with one of those blocked gets
+// every candidate tested: among obstacles its solve would otherwise take the nearest untested
+// ones, mostly blocked too (cups 10,000: 6,031 untested edges used, 4,954 blocked, whose rows a
+// warm re-solve of 0.75 s searched again).
 void pretest_nearest(Context& ctx, TypeProblem& tp, bool geodesic) {
-  test_rows(ctx, tp, cheapest_untested_rows(tp, kPretested, nullptr), geodesic);
+  const std::vector<std::vector<char>> open =
+      test_rows(ctx, tp, cheapest_untested_rows(tp, kPretested, nullptr), geodesic);
+  if (geodesic || !tp.graph.sparse()) return;
+  std::vector<std::vector<int>> rest(open.size());
+  for (std::size_t r = 0; r < open.size(); ++r)
+    if (std::find(open[r].begin(), open[r].end(), 0) != open[r].end())
+      rest[r] = tp.graph.cheapest_untested(static_cast<int>(r), kAllCandidates, nullptr);
+  test_rows(ctx, tp, rest, false);
 }
 
 // The solver tries a blocked row's cheapest reduced costs next, so test a few of those now rather
