@@ -15,7 +15,7 @@ namespace nanoplan::pipeline {
 namespace {
 
 constexpr size_t kPretested = 8;  // nearest objects tested per destination before solving
-constexpr size_t kAllCandidates = std::numeric_limits<size_t>::max();
+constexpr size_t kAllCandidates = std::numeric_limits<size_t>::max();  // of a sparse row
 constexpr size_t kLookahead = 128;  // cheapest alternatives tested when a used edge is blocked
 // (measured on the 1000 x 1000 reference scene: 16 -> 1.6 s, 64 -> 0.86 s, 128 -> 0.78 s,
 // 256 -> 0.79 s; the tests trade re-solves for cheap safe-segment queries)
