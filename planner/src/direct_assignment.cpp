@@ -15,6 +15,10 @@ namespace nanoplan::pipeline {
 namespace {
 
 constexpr size_t kPretested = 8;  // nearest objects tested per destination before solving
+// The same for a sparse graph, whose rows hold more candidates (measured against 8, back to
+// back: cups 10,000 7.29 -> 6.75 s, uniform 10,000 2.51 -> 2.39 s, cups 5,000 + 500 3.83 ->
+// 3.74 s; 32: uniform 10,000 2.58 -> 2.81 s)
+constexpr size_t kPretestedSparse = 16;
 constexpr size_t kAllCandidates = std::numeric_limits<size_t>::max();  // of a sparse row
 constexpr size_t kLookahead = 128;  // cheapest alternatives tested when a used edge is blocked
 // (measured on the 1000 x 1000 reference scene: 16 -> 1.6 s, 64 -> 0.86 s, 128 -> 0.78 s,
@@ -96,16 +100,18 @@ std::vector<std::vector<int>> cheapest_untested_rows(const TypeProblem& tp, std:
   return pairs;
 }
 
-// Before the first (cold) solve, each destination's nearest few objects: most of the edges an
-// optimal assignment uses are among them, and a blocked edge known now costs nothing, where found
-// later it costs a warm re-solve. A sparse graph's destination with one of those blocked gets
-// every candidate tested: among obstacles its solve would otherwise take the nearest untested
-// ones, mostly blocked too (cups 10,000: 6,031 untested edges used, 4,954 blocked, whose rows a
-// warm re-solve of 0.75 s searched again).
+// Before the first (cold) solve, each destination's nearest few objects (8, or 16 in a sparse
+// graph): most of the edges an optimal assignment uses are among them, and a blocked edge known
+// now costs nothing, where found later it costs a warm re-solve. A sparse graph's destination
+// with one of those blocked gets every candidate tested: among obstacles its solve would
+// otherwise take the nearest untested ones, mostly blocked too (cups 10,000: 6,031 untested
+// edges used, 4,954 blocked, whose rows a warm re-solve of 0.75 s searched again).
 void pretest_nearest(Context& ctx, TypeProblem& tp, bool geodesic) {
-  const std::vector<std::vector<char>> open =
-      test_rows(ctx, tp, cheapest_untested_rows(tp, kPretested, nullptr), geodesic);
-  if (geodesic || !tp.graph.sparse()) return;
+  const bool sparse = !geodesic && tp.graph.sparse();
+  const std::vector<std::vector<char>> open = test_rows(
+      ctx, tp, cheapest_untested_rows(tp, sparse ? kPretestedSparse : kPretested, nullptr),
+      geodesic);
+  if (!sparse) return;
   std::vector<std::vector<int>> rest(open.size());
   for (std::size_t r = 0; r < open.size(); ++r)
     if (std::find(open[r].begin(), open[r].end(), 0) != open[r].end())
