@@ -59,12 +59,16 @@ void add_candidate_rows(SparseAssignment& solver, const Layout& layout,
   // (ten destinations among 200,000 objects) would otherwise search its long row per edge.
   const std::size_t destinations = layout.destinations.size();
   std::vector<std::vector<int>> near(destinations);
-  for (std::size_t d = 0; d < destinations; ++d)
-    near[d] = objects_grid.nearest(layout.destinations[d], k);
+  const Site shift = layout.shift;
+  for (std::size_t d = 0; d < destinations; ++d) {
+    const Site& q = layout.destinations[d];
+    near[d] = objects_grid.nearest(Site{q.x + shift.x, q.y + shift.y}, k);
+  }
   if (layout.both_ways) {
     const SiteGrid destinations_grid(layout.destinations);
     for (std::size_t o = 0; o < layout.objects.size(); ++o)
-      for (int d : destinations_grid.nearest(layout.objects[o], k))
+      for (int d : destinations_grid.nearest(
+               Site{layout.objects[o].x - shift.x, layout.objects[o].y - shift.y}, k))
         near[static_cast<std::size_t>(d)].push_back(static_cast<int>(o));
   }
   for (std::size_t d = 0; d < destinations; ++d) {
@@ -84,7 +88,7 @@ std::vector<double> coarse_column_potentials(const Layout& layout,
   const std::vector<int> dests = sample_of(curve_order(layout.destinations));
   Layout coarse;
   coarse.growth = layout.growth, coarse.candidates = layout.candidates;
-  coarse.both_ways = layout.both_ways;
+  coarse.both_ways = layout.both_ways, coarse.shift = layout.shift;
   for (int o : objs) coarse.objects.push_back(layout.objects[static_cast<std::size_t>(o)]);
   for (int d : dests)
     coarse.destinations.push_back(layout.destinations[static_cast<std::size_t>(d)]);

@@ -17,10 +17,10 @@
 
 namespace nanoplan::matching {
 
-/// Gives each destination row of `solver` its candidates at their bound: its `k` nearest objects
-/// and (Layout::both_ways) the objects that have it among their `k` nearest destinations. \pre the
-/// solver's rows and columns are the layout's destinations and objects, none of its rows has edges
-/// yet.
+/// Gives each destination row of `solver` its candidates at their bound: the `k` objects nearest
+/// to it moved by Layout::shift and (Layout::both_ways) the objects that have it among the `k`
+/// destinations nearest to them moved back. \pre the solver's rows and columns are the layout's
+/// destinations and objects, none of its rows has edges yet.
 void add_candidate_rows(SparseAssignment& solver, const Layout& layout,
                         const SiteGrid& objects_grid, const BipartiteGraph::LowerBound& bound,
                         std::size_t k);

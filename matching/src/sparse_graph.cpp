@@ -45,6 +45,10 @@ std::pair<double, double> normalise(Layout& layout) {
       largest = std::max({largest, std::fabs(s.x), std::fabs(s.y)});
       s = Site{(s.x - lo_x) * factor, (s.y - lo_y) * factor};
     }
+  // A shift past twice the box's extent sends every query beyond its sites; clamped there, so
+  // that a tiny box's large factor cannot overflow it.
+  const auto scaled = [factor](double d) { return std::clamp(d * factor, -2.0, 2.0); };
+  layout.shift = Site{scaled(layout.shift.x), scaled(layout.shift.y)};
   return {factor, 4 * std::ldexp(largest, -52) * factor + 1e-15};
 }
 
@@ -60,7 +64,8 @@ bool SparseGraph::usable(int objects, int destinations, const Layout& layout) {
   return layout.candidates > 0 && layout.objects.size() == static_cast<std::size_t>(objects) &&
          layout.destinations.size() == static_cast<std::size_t>(destinations) &&
          SiteGrid::usable(layout.objects) && SiteGrid::usable(layout.destinations) &&
-         std::isfinite(union_box(layout).extent);
+         std::isfinite(union_box(layout).extent) && std::isfinite(layout.shift.x) &&
+         std::isfinite(layout.shift.y);
 }
 
 SparseGraph::SparseGraph(int objects, int destinations, BipartiteGraph::LowerBound bound,

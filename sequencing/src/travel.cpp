@@ -25,6 +25,15 @@ void check_travel_problem(const TravelProblem& p) {
 
 namespace {
 
+// The mean of the pushes' displacements (end less start).
+Site mean_push(const TravelProblem& p) {
+  double x = 0, y = 0;
+  for (std::size_t i = 0; i < p.starts.size(); ++i)
+    x += p.ends[i].x - p.starts[i].x, y += p.ends[i].y - p.starts[i].y;
+  const double n = static_cast<double>(std::max<std::size_t>(1, p.starts.size()));
+  return Site{x / n, y / n};
+}
+
 // The least-cost assignment of distinct predecessors (row 0: the tip's start `from`, row i + 1:
 // the end of push i) to the starts of the pushes, a push never its own predecessor. `free_first`
 // makes row 0 cost nothing; otherwise it costs its distance, and a sparse graph may be used.
@@ -47,6 +56,12 @@ double predecessor_assignment(const TravelProblem& p, const Site& from, bool fre
     // building without saving rounds (10,000 + 1,000 obstacles: sequencing 734 -> 546 ms, the
     // reference scene 61 -> 45 ms, cups 5,000 2,016 -> 1,988 ms; the same bounds).
     layout.both_ways = false;
+    // The starts' candidates are the ends nearest to them moved by the mean push (the mean end
+    // less the mean start): where pushes all go one way, the ends nearest to a start are those
+    // of the few pushes that end near it, and its predecessor in the bound lies about a push's
+    // length away (the corridor of 2,000 across one gap: sequencing 1.8 -> 0.5 s; cups 10,000
+    // 1.58 -> 1.45 s; the same where the pushes go every way).
+    layout.shift = mean_push(p);
     g.emplace(n + 1, n, bound, matching::AssignmentMode::Maximum, std::move(layout));
   } else {
     g.emplace(n + 1, n, bound, matching::AssignmentMode::Maximum);

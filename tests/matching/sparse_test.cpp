@@ -515,6 +515,101 @@ TEST(SparseGraph, OneWayCandidatesReachTheDenseOptimum) {
   EXPECT_GT(added, 100u);  // one way, the certificate brought in what the other way would have
 }
 
+// Candidates sought around each destination moved by a shift: objects and destinations in two
+// clouds one gap apart (every optimal partner across the gap, far from the nearest sites), the
+// shift across the gap, the wrong way, past the box (clamped) and none, one way and both ways,
+// squared too: always the dense optimum. The candidates do follow the shift: with it, each
+// destination's first candidates are the objects across the gap, none of them near it.
+TEST(SparseGraph, ShiftedCandidatesReachTheDenseOptimum) {
+  std::mt19937_64 rng(26);
+  std::uniform_real_distribution<double> unit(0, 1);
+  const Site shifts[] = {{-60, 0}, {60, 5}, {1e30, -1e30}, {0, 0}};
+  for (int trial = 0; trial < 32; ++trial) {
+    const std::size_t no = 60 + rng() % 80, nd = 40 + rng() % 80;
+    Layout layout;
+    for (std::size_t o = 0; o < no; ++o)
+      layout.objects.push_back({unit(rng) * 40, unit(rng) * 100});
+    for (std::size_t d = 0; d < nd; ++d)
+      layout.destinations.push_back({60 + unit(rng) * 40, unit(rng) * 100});
+    layout.growth = trial % 3 == 2 ? BoundGrowth::Quadratic : BoundGrowth::Linear;
+    layout.candidates = 1 + trial % 4;
+    layout.both_ways = trial % 2 == 0;
+    layout.shift = shifts[(trial / 2) % 4];
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    GraphPair g = graphs(layout, layout.growth == BoundGrowth::Quadratic);
+    ASSERT_TRUE(g.sparse.sparse());
+    expect_same_optimum(g.dense, g.sparse);
+    const Assignment a = g.dense.solve();
+    for (int d = 0; d < 5; ++d) {
+      const int o = a.col_of_row[static_cast<std::size_t>(d)];
+      if (o >= 0) g.dense.forbid(o, d), g.sparse.forbid(o, d);
+    }
+    expect_same_optimum(g.dense, g.sparse);
+  }
+  Layout nan_shift{{{0, 0}, {1, 0}}, {{0, 1}}, BoundGrowth::Linear, 1};
+  nan_shift.shift = Site{std::nan(""), 0};
+  GraphPair g = graphs(nan_shift, false);
+  EXPECT_FALSE(g.sparse.sparse());  // the dense form, as without a finite extent
+  expect_same_optimum(g.dense, g.sparse);
+}
+
+// With the shift across the gap the candidates are the sites there: each destination's first
+// candidates (no certificate yet) are the objects nearest to it moved by the shift, and both ways
+// each object is also a candidate of the destinations nearest to it moved back.
+TEST(SparseGraph, ShiftedCandidatesAreTheObjectsNearestTheShiftedDestination) {
+  std::mt19937_64 rng(27);
+  std::uniform_real_distribution<double> unit(0, 1);
+  Layout layout;
+  for (int o = 0; o < 400; ++o) layout.objects.push_back({unit(rng) * 40, unit(rng) * 100});
+  for (int d = 0; d < 300; ++d)
+    layout.destinations.push_back({60 + unit(rng) * 40, unit(rng) * 100});
+  layout.candidates = 4, layout.shift = Site{-60, 0};
+  const auto bound = [&](int o, int d) {
+    const Site &p = layout.objects[static_cast<std::size_t>(o)],
+               &q = layout.destinations[static_cast<std::size_t>(d)];
+    return std::hypot(p.x - q.x, p.y - q.y);
+  };
+  // The k nearest of `sites` to `at`, brute force, ascending.
+  const auto nearest = [](const std::vector<Site>& sites, Site at, std::size_t k) {
+    std::vector<std::pair<double, int>> by_distance;
+    for (std::size_t i = 0; i < sites.size(); ++i)
+      by_distance.push_back({std::hypot(sites[i].x - at.x, sites[i].y - at.y), int(i)});
+    std::sort(by_distance.begin(), by_distance.end());
+    std::vector<int> out;
+    for (std::size_t i = 0; i < k; ++i) out.push_back(by_distance[i].second);
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  const SiteGrid grid(layout.objects);
+  for (const bool both_ways : {false, true}) {
+    layout.both_ways = both_ways;
+    SparseAssignment solver(layout.destinations.size(), layout.objects.size(),
+                            AssignmentMode::Maximum);
+    add_candidate_rows(solver, layout, grid, bound, 4);
+    std::vector<std::vector<int>> rows(layout.destinations.size());
+    for (std::size_t d = 0; d < rows.size(); ++d)
+      solver.for_each_edge(d, [&](std::size_t c, double) { rows[d].push_back(int(c)); });
+    for (std::size_t d = 0; d < rows.size(); ++d) {
+      const Site& q = layout.destinations[d];
+      const std::vector<int> want = nearest(layout.objects, {q.x - 60, q.y}, 4);
+      std::vector<int> got = rows[d];
+      std::sort(got.begin(), got.end());
+      if (!both_ways) {
+        EXPECT_EQ(got, want) << d;
+      }
+      for (int o : want) EXPECT_TRUE(std::binary_search(got.begin(), got.end(), o)) << d;
+    }
+    if (!both_ways) continue;
+    for (std::size_t o = 0; o < layout.objects.size(); ++o) {
+      const Site& p = layout.objects[o];
+      for (int d : nearest(layout.destinations, {p.x + 60, p.y}, 4)) {
+        const std::vector<int>& row = rows[static_cast<std::size_t>(d)];
+        EXPECT_NE(std::find(row.begin(), row.end(), int(o)), row.end()) << o << " " << d;
+      }
+    }
+  }
+}
+
 // From 512 sites a side the sparse graph starts its solver from a coarser copy's duals
 // (coarse_start.hpp), twice nested at these sizes: the certified optimum is still the dense one, on
 // uniform, clustered and duplicated sites (ties everywhere), with as many objects as destinations

@@ -189,6 +189,32 @@ TEST(TravelBound, TheSparseCertifiedSolverAgreesWithTheDenseOne) {
   }
 }
 
+// Pushes that all go one way, across a gap (their starts in one half, their ends in the other):
+// the sparse solver seeks each start's candidates a mean push away (travel.cpp), and its
+// certified bound is still the dense one.
+TEST(TravelBound, PushesThatAllGoOneWayKeepTheDenseBound) {
+  TravelBoundOptions dense, sparse;
+  dense.dense_up_to = 1 << 30, sparse.dense_up_to = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    TravelProblem p = random_problem(200 + 100 * static_cast<int>(seed % 3), 0, true, seed, 1000);
+    for (std::size_t i = 0; i < p.starts.size(); ++i) {
+      p.starts[i].x *= 0.4;
+      p.ends[i].x = 600 + 0.4 * p.ends[i].x;
+      if (seed > 3) std::swap(p.starts[i], p.ends[i]);  // the other way
+    }
+    const double d = travel_lower_bound(p, dense);
+    EXPECT_NEAR(travel_lower_bound(p, sparse), d, 1e-9 * d) << seed;
+    TravelBoundOptions few = sparse;
+    few.candidates = 2;
+    EXPECT_NEAR(travel_lower_bound(p, few), d, 1e-9 * d) << seed;
+    // Without a robot start, within the reach from the starts' box centre (as above).
+    p.robot_start.reset();
+    const double fd = travel_lower_bound(p, dense), fs = travel_lower_bound(p, sparse);
+    EXPECT_LE(fs, fd * (1 + 1e-12)) << seed;
+    EXPECT_GE(fs, fd - 1000 * std::sqrt(0.5) * (1 + 1e-9)) << seed;
+  }
+}
+
 TEST(TravelBound, PreconditionsAreChecked) {
   TravelProblem p = random_problem(3, 0, false, 1);
   p.ends.pop_back();

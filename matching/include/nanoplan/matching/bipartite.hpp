@@ -53,6 +53,12 @@ struct Layout {
   /// before it asks a HiddenFrom: a row near its few candidates would spend more asking than
   /// the tests it saves (0: always ask).
   int hidden_from_blocks = 16;
+  /// Where each destination's candidates are sought: the objects nearest to the destination
+  /// moved by `shift` (with both_ways, the destinations nearest to each object moved back). Where
+  /// every pair's partner lies one way (the travel bound of pushes that all cross one gap), the
+  /// nearest sites are the wrong ones; the certificate still covers every pair. Finite, or the
+  /// graph falls back to the dense solver (as for a non-finite extent).
+  Site shift = {0, 0};
 };
 
 /// How the sparse graph's certificate was reached (zero for a dense graph).
