@@ -36,10 +36,17 @@ class CycleResolver {
 
   void run() {
     next_comps_ = sequencing::cyclic_components(g_.pg);
+    first_cyclic_ = nodes_on(next_comps_);
     while (builds_ < budget_) {  // each pass keeps one change or ends
       comps_.swap(next_comps_);
       if (comps_.empty()) return;
       cyclic_ = nodes_on(comps_);
+      if (hopeless()) {
+        ctx_.progress().note("sequencing: cycle resolution stopped, " + std::to_string(cyclic_) +
+                             " of " + std::to_string(first_cyclic_) +
+                             " pushes still on cycles after a quarter of its budget");
+        return;
+      }
       if (ctx_.progress().wanted())
         ctx_.progress().tick(std::to_string(cyclic_) + " pushes on cycles, " +
                              std::to_string(res_.exchanges + res_.reroutes + res_.buffer_moves) +
@@ -54,6 +61,15 @@ class CycleResolver {
 
  private:
   bool out_of_budget() const { return builds_ >= budget_; }
+
+  // A quarter of the budget spent and not an eighth of the pushes on cycles taken off them: at
+  // that pace the rest of the budget leaves most of them on cycles, and the squared fallback
+  // plans such scenes (lattice 5,000: 1,606 pushes on cycles, 1,486 after 1,000 units and 1,029
+  // after 3,490, 1.0 s of the resolver's 1.5 s; the scenes that resolve take an eighth in far
+  // less: lattice 2,000, 500 of 605 in 1,083 of its 6,000 units).
+  bool hopeless() const {
+    return 4 * builds_ >= budget_ && 8 * (first_cyclic_ - cyclic_) < first_cyclic_;
+  }
 
   static int nodes_on(const std::vector<std::vector<int>>& comps) {
     int n = 0;
@@ -288,7 +304,7 @@ class CycleResolver {
   PushGraph& g_;
   SequenceResult& res_;
   const int budget_;
-  int builds_ = 0, trials_ = 0, cyclic_ = 0;
+  int builds_ = 0, trials_ = 0, cyclic_ = 0, first_cyclic_ = 0;
   bool progress_ = false;
   std::vector<std::vector<int>> comps_, next_comps_;
   // (push, push, destination, destination) swaps already judged.

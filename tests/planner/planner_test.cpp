@@ -1238,6 +1238,45 @@ std::optional<std::tuple<bool, double, double>> clearing_line(const Scene& s) {
 
 }  // namespace
 
+// A cycle resolution that cannot finish stops early (cycles.cpp, hopeless): a lattice of 2,000
+// destinations among 3,000 objects, whose length plan leaves nearly every push on a cycle and
+// takes a quarter of its budget to take an eighth off. The progress says so, the squared fallback
+// plans the scene, and without a fallback the plan keeps what it ordered and names the cycles.
+// Release only: the sanitizer build takes a minute over the two plans.
+TEST(Planner, HopelessCycleResolutionStopsEarlyAndTheFallbackPlans) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "two lattice plans of 2,000 destinations";
+#endif
+  GenerateOptions g = default_generate_options();
+  g.layout = "lattice", g.objects = 3000, g.destinations = 2000;
+  const Scene s = generate_scene(g);
+  ASSERT_EQ(s.options.cost, CostKind::Length);
+  for (const FallbackKind fallback : {FallbackKind::Chains, FallbackKind::None}) {
+    PlannerOptions o = s.options;
+    o.fallback = fallback;
+    int stopped = 0;
+    const Plan p = plan_scene(s, o, [&](const std::string& line) {
+      const std::string head = "sequencing: cycle resolution stopped, ";
+      if (line.rfind(head, 0) != 0) return;
+      ++stopped;
+      const int left = std::stoi(line.substr(head.size()));
+      const int first = std::stoi(line.substr(line.find(" of ") + 4));
+      EXPECT_GT(8 * left, 7 * first) << line;  // not an eighth taken off
+    });
+    const std::string what = to_string(fallback);
+    EXPECT_EQ(stopped, 1) << what;  // the length plan's; the squared one resolves its few
+    expect_valid(s, p, what);
+    if (fallback == FallbackKind::None) {
+      EXPECT_EQ(p.status, PlanStatus::Infeasible);
+      EXPECT_GT(p.unreachable.size(), 1000u);
+      for (const auto& [d, why] : p.reasons) EXPECT_EQ(why, Reason::Cycle) << d;
+    } else {
+      EXPECT_EQ(p.status, PlanStatus::Ok) << p.message;
+      EXPECT_TRUE(p.stats.fallback_kept);
+    }
+  }
+}
+
 // Issue 13's clearing moves: an object that keeps pushes off their way (here one of another
 // type, in the wall's only gap) is pushed aside first when that shortens push + travel by at
 // least 10 % (the detours around the wall: 1,444 against 998), or makes the plan feasible (the
