@@ -385,6 +385,18 @@ void expect_same_optimum(BipartiteGraph& dense, BipartiteGraph& sparse) {
   ASSERT_NEAR(sum, b.cost, 1e-12 * std::fabs(sum) + 1e-300);
 }
 
+// The same optimum, then again once the dense optimum's pairs of the first `rows` destinations
+// are forbidden in both graphs (the planner's edits).
+void expect_same_optimum_before_and_after_forbidding(GraphPair& g, int rows) {
+  expect_same_optimum(g.dense, g.sparse);
+  const Assignment a = g.dense.solve();
+  for (int d = 0; d < rows && d < static_cast<int>(a.col_of_row.size()); ++d) {
+    const int o = a.col_of_row[static_cast<std::size_t>(d)];
+    if (o >= 0) g.dense.forbid(o, d), g.sparse.forbid(o, d);
+  }
+  expect_same_optimum(g.dense, g.sparse);
+}
+
 }  // namespace
 
 TEST(SparseGraph, CertifiedOptimumEqualsTheDenseOneOnEveryShapeAndAfterEdits) {
@@ -538,13 +550,7 @@ TEST(SparseGraph, ShiftedCandidatesReachTheDenseOptimum) {
     SCOPED_TRACE("trial " + std::to_string(trial));
     GraphPair g = graphs(layout, layout.growth == BoundGrowth::Quadratic);
     ASSERT_TRUE(g.sparse.sparse());
-    expect_same_optimum(g.dense, g.sparse);
-    const Assignment a = g.dense.solve();
-    for (int d = 0; d < 5; ++d) {
-      const int o = a.col_of_row[static_cast<std::size_t>(d)];
-      if (o >= 0) g.dense.forbid(o, d), g.sparse.forbid(o, d);
-    }
-    expect_same_optimum(g.dense, g.sparse);
+    expect_same_optimum_before_and_after_forbidding(g, 5);
   }
   Layout nan_shift{{{0, 0}, {1, 0}}, {{0, 1}}, BoundGrowth::Linear, 1};
   nan_shift.shift = Site{std::nan(""), 0};
@@ -628,13 +634,7 @@ TEST(SparseGraph, CoarseStartKeepsTheDenseOptimum) {
     SCOPED_TRACE("shape " + std::to_string(static_cast<int>(shape)));
     GraphPair g = graphs(layout, layout.growth == BoundGrowth::Quadratic);
     ASSERT_TRUE(g.sparse.sparse());
-    expect_same_optimum(g.dense, g.sparse);
-    const Assignment a = g.dense.solve();
-    for (int d = 0; d < 40; ++d) {
-      const int o = a.col_of_row[static_cast<std::size_t>(d)];
-      if (o >= 0) g.dense.forbid(o, d), g.sparse.forbid(o, d);
-    }
-    expect_same_optimum(g.dense, g.sparse);
+    expect_same_optimum_before_and_after_forbidding(g, 40);
   }
 }
 
