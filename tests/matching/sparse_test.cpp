@@ -530,8 +530,8 @@ TEST(SparseGraph, OneWayCandidatesReachTheDenseOptimum) {
 // Candidates sought around each destination moved by a shift: objects and destinations in two
 // clouds one gap apart (every optimal partner across the gap, far from the nearest sites), the
 // shift across the gap, the wrong way, past the box (clamped) and none, one way and both ways,
-// squared too: always the dense optimum. The candidates do follow the shift: with it, each
-// destination's first candidates are the objects across the gap, none of them near it.
+// squared too: always the dense optimum, before and after edits; a shift that is not finite
+// gives the dense form.
 TEST(SparseGraph, ShiftedCandidatesReachTheDenseOptimum) {
   std::mt19937_64 rng(26);
   std::uniform_real_distribution<double> unit(0, 1);
