@@ -64,9 +64,9 @@ class CycleResolver {
 
   // A quarter of the budget spent and not an eighth of the pushes on cycles taken off them: at
   // that pace the rest of the budget leaves most of them on cycles, and the squared fallback
-  // plans such scenes (lattice 5,000: 1,606 pushes on cycles, 1,486 after 1,000 units and 1,029
+  // plans such scenes (lattice 5,000: 1,606 pushes on cycles, 1,477 after 1,000 units and 1,029
   // after 3,490, 1.0 s of the resolver's 1.5 s; the scenes that resolve take an eighth in far
-  // less: lattice 2,000, 500 of 605 in 1,083 of its 6,000 units).
+  // less: lattice 2,000, 501 of 605 in 1,083 of its 6,000 units).
   bool hopeless() const {
     return 4 * builds_ >= budget_ && 8 * (first_cyclic_ - cyclic_) < first_cyclic_;
   }
