@@ -552,6 +552,18 @@ TEST(SparseGraph, ShiftedCandidatesReachTheDenseOptimum) {
     ASSERT_TRUE(g.sparse.sparse());
     expect_same_optimum_before_and_after_forbidding(g, 5);
   }
+  // Tiny and huge boxes: the normalising factor would blow a shift of 1e150 past every double,
+  // or shrink a huge one to nothing; clamped, the optimum is still the dense one.
+  for (const auto& [shape, shift] :
+       {std::pair{Shape::Tiny, Site{1e150, -1e150}}, std::pair{Shape::Huge, Site{-1e300, 1e-300}},
+        std::pair{Shape::Collinear, Site{0, 50}}}) {
+    Layout layout{sites_of(shape, 90, rng), sites_of(shape, 70, rng), BoundGrowth::Linear, 2};
+    layout.shift = shift;
+    SCOPED_TRACE("shape " + std::to_string(static_cast<int>(shape)));
+    GraphPair g = graphs(layout, false);
+    ASSERT_TRUE(g.sparse.sparse());
+    expect_same_optimum_before_and_after_forbidding(g, 5);
+  }
   Layout nan_shift{{{0, 0}, {1, 0}}, {{0, 1}}, BoundGrowth::Linear, 1};
   nan_shift.shift = Site{std::nan(""), 0};
   GraphPair g = graphs(nan_shift, false);
