@@ -78,20 +78,54 @@ void add_candidate_rows(SparseAssignment& solver, const Layout& layout,
   }
 }
 
+std::vector<int> coarse_sample(const std::vector<Site>& sites) {
+  return sample_of(curve_order(sites));
+}
+
+Layout sampled_layout(const Layout& layout, const std::vector<int>& objects,
+                      const std::vector<int>& destinations) {
+  Layout sampled = layout;
+  sampled.objects.clear(), sampled.destinations.clear();
+  for (int o : objects) sampled.objects.push_back(layout.objects[static_cast<std::size_t>(o)]);
+  for (int d : destinations)
+    sampled.destinations.push_back(layout.destinations[static_cast<std::size_t>(d)]);
+  return sampled;
+}
+
+bool duals_guide(const Assignment& a, double largest_bound) {
+  // Duals of the 'uncovered' cost's scale say where rows stay uncovered, not the costs' shape.
+  return a.status == AssignmentStatus::Ok &&
+         std::all_of(a.col_potential.begin(), a.col_potential.end(), [&](double v) {
+           return std::isfinite(v) && v <= 0 && v >= -4 * largest_bound;
+         });
+}
+
+std::vector<double> spread_potentials(const std::vector<Site>& objects,
+                                      const std::vector<Site>& sampled,
+                                      const std::vector<double>& sampled_potentials) {
+  // Each sampled object's potential also carries its own partner's place in the coarse copy:
+  // the mean of the nearest few keeps the shape and halves that noise (10,000 x 10,000 uniform
+  // points: 420,000 columns visited from the nearest one's potential, 315,000 from four).
+  const SiteGrid grid(sampled);
+  std::vector<double> v(objects.size(), 0);
+  for (std::size_t o = 0; o < objects.size(); ++o) {
+    const std::vector<int> near = grid.nearest(objects[o], kSmoothing);
+    double sum = 0;
+    for (int c : near) sum += sampled_potentials[static_cast<std::size_t>(c)];
+    v[o] = std::min(0.0, sum / static_cast<double>(near.size()));
+  }
+  return v;
+}
+
 std::vector<double> coarse_column_potentials(const Layout& layout,
                                              const BipartiteGraph::LowerBound& bound,
                                              double largest_bound) {
   const std::size_t objects = layout.objects.size(), destinations = layout.destinations.size();
   const std::size_t fewer = std::min(objects, destinations);
   if (fewer < kCoarseFrom || std::max(objects, destinations) - fewer > fewer / 16) return {};
-  const std::vector<int> objs = sample_of(curve_order(layout.objects));
-  const std::vector<int> dests = sample_of(curve_order(layout.destinations));
-  Layout coarse;
-  coarse.growth = layout.growth, coarse.candidates = layout.candidates;
-  coarse.both_ways = layout.both_ways, coarse.shift = layout.shift;
-  for (int o : objs) coarse.objects.push_back(layout.objects[static_cast<std::size_t>(o)]);
-  for (int d : dests)
-    coarse.destinations.push_back(layout.destinations[static_cast<std::size_t>(d)]);
+  const std::vector<int> objs = coarse_sample(layout.objects);
+  const std::vector<int> dests = coarse_sample(layout.destinations);
+  const Layout coarse = sampled_layout(layout, objs, dests);
   const BipartiteGraph::LowerBound coarse_bound = [&](int o, int d) {
     return bound(objs[static_cast<std::size_t>(o)], dests[static_cast<std::size_t>(d)]);
   };
@@ -103,23 +137,8 @@ std::vector<double> coarse_column_potentials(const Layout& layout,
   const std::vector<double> start = coarse_column_potentials(coarse, coarse_bound, largest_bound);
   if (!start.empty()) solver.start_from(start);
   const Assignment a = solver.solve();
-  // Duals of the 'uncovered' cost's scale say where rows stay uncovered, not the costs' shape.
-  const bool guide = a.status == AssignmentStatus::Ok &&
-                     std::all_of(a.col_potential.begin(), a.col_potential.end(), [&](double v) {
-                       return std::isfinite(v) && v <= 0 && v >= -4 * largest_bound;
-                     });
-  if (!guide) return {};
-  // Each sampled object's potential also carries its own partner's place in the coarse copy:
-  // the mean of the nearest few keeps the shape and halves that noise (10,000 x 10,000 uniform
-  // points: 420,000 columns visited from the nearest one's potential, 315,000 from four).
-  std::vector<double> v(objects, 0);
-  for (std::size_t o = 0; o < objects; ++o) {
-    const std::vector<int> near = grid.nearest(layout.objects[o], kSmoothing);
-    double sum = 0;
-    for (int c : near) sum += a.col_potential[static_cast<std::size_t>(c)];
-    v[o] = std::min(0.0, sum / static_cast<double>(near.size()));
-  }
-  return v;
+  if (!duals_guide(a, largest_bound)) return {};
+  return spread_potentials(layout.objects, coarse.objects, a.col_potential);
 }
 
 }  // namespace nanoplan::matching

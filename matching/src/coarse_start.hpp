@@ -25,6 +25,24 @@ void add_candidate_rows(SparseAssignment& solver, const Layout& layout,
                         const SiteGrid& objects_grid, const BipartiteGraph::LowerBound& bound,
                         std::size_t k);
 
+/// Every fourth of `sites` along a Hilbert curve (the middle one of each four): the indices of
+/// a coarser copy that keeps each region's share of them. \pre sites within [0, 1].
+std::vector<int> coarse_sample(const std::vector<Site>& sites);
+
+/// `layout` with only the objects and destinations of the given indices (its options kept).
+Layout sampled_layout(const Layout& layout, const std::vector<int>& objects,
+                      const std::vector<int>& destinations);
+
+/// True when a coarser copy's duals can guide the full problem: solved, and every column
+/// potential finite, <= 0 and above four times the largest bound.
+bool duals_guide(const Assignment& a, double largest_bound);
+
+/// A potential per object of `objects`: the mean of those of the `sampled` objects nearest to it
+/// (at most 0).
+std::vector<double> spread_potentials(const std::vector<Site>& objects,
+                                      const std::vector<Site>& sampled,
+                                      const std::vector<double>& sampled_potentials);
+
 /// Column potentials (one per object, each <= 0) for a SparseAssignment of the layout's pairs
 /// over such candidates, from the same problem on every fourth object and destination in
 /// Hilbert-curve order (itself started so when large), each object given the mean potential of

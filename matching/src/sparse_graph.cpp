@@ -81,10 +81,69 @@ SparseGraph::SparseGraph(int objects, int destinations, BipartiteGraph::LowerBou
     throw std::invalid_argument("SparseGraph: layout does not match the graph");
   box_sites(layout.objects);
   solver_.reserve_cost(largest_bound_);
+  guide_ = coarse_guide(layout);
+  if (!guide_.empty()) {
+    add_guided_rows(guide_);
+    solver_.start_from(guide_);
+    return;
+  }
   add_candidate_rows(solver_, layout_, objects_grid_, bound_,
                      static_cast<std::size_t>(layout_.candidates));
   const std::vector<double> start = coarse_column_potentials(layout_, bound_, largest_bound_);
   if (!start.empty()) solver_.start_from(start);
+}
+
+std::vector<double> SparseGraph::coarse_guide(const Layout& original) const {
+  const std::size_t objects = layout_.objects.size(), destinations = layout_.destinations.size();
+  if (!layout_.guided || destinations < kGuideFrom || objects <= destinations + destinations / 16)
+    return {};
+  const std::vector<int> objs = coarse_sample(layout_.objects);
+  const std::vector<int> dests = coarse_sample(layout_.destinations);
+  const Layout coarse = sampled_layout(original, objs, dests);
+  const int no = static_cast<int>(objs.size()), nd = static_cast<int>(dests.size());
+  if (!usable(no, nd, coarse)) return {};
+  const BipartiteGraph::LowerBound coarse_bound = [&](int o, int d) {
+    return bound_(objs[static_cast<std::size_t>(o)], dests[static_cast<std::size_t>(d)]);
+  };
+  SparseGraph graph(no, nd, coarse_bound, coarse);  // guided in turn when large enough
+  const Assignment a = graph.solve([](int, std::vector<int>&) {});
+  if (!duals_guide(a, largest_bound_)) return {};
+  // Spread in this graph's normalised units (the copy's graph normalised its own sites).
+  std::vector<Site> sampled;
+  for (int o : objs) sampled.push_back(layout_.objects[static_cast<std::size_t>(o)]);
+  return spread_potentials(layout_.objects, sampled, a.col_potential);
+}
+
+void SparseGraph::add_guided_rows(const std::vector<double>& v) {
+  MaxPotentials max_v;
+  max_potentials(v, max_v);
+  const std::size_t k = std::max(kGuidedCandidates, static_cast<std::size_t>(layout_.candidates));
+  std::vector<std::pair<double, int>> keyed;
+  for (std::size_t d = 0; d < layout_.destinations.size(); ++d) {
+    const int r = static_cast<int>(d);
+    const Site& q = layout_.destinations[d];
+    const auto key = [&](int c) { return bound_(c, r) - v[static_cast<std::size_t>(c)]; };
+    // The nearest objects bound the k-th least key: only objects that undercut it can replace
+    // them, and those lie within reach(key + v) of the destination.
+    keyed.clear();
+    for (int c : objects_grid_.nearest(q, k)) keyed.push_back({key(c), c});
+    double worst = -HUGE_VAL;
+    for (const auto& e : keyed) worst = std::max(worst, e.first);
+    objects_grid_.for_each_cell_near(
+        q, reach(worst + max_v.all), kBlock,
+        [&](std::size_t block, double dist) { return dist < reach(worst + max_v.block[block]); },
+        [&](std::size_t cell, double dist) {
+          if (!(dist < reach(worst + max_v.cell[cell]))) return;
+          for (const int* it = objects_grid_.begin(cell); it != objects_grid_.end(cell); ++it)
+            if (const double kc = key(*it); kc < worst) keyed.push_back({kc, *it});
+        });
+    std::sort(keyed.begin(), keyed.end());
+    keyed.erase(std::unique(keyed.begin(), keyed.end()), keyed.end());
+    keyed.resize(std::min(k, keyed.size()));
+    std::vector<std::pair<int, double>> edges;
+    for (const auto& [kc, c] : keyed) edges.push_back({c, bound_(c, r)});
+    solver_.set_row(d, std::move(edges));
+  }
 }
 
 void SparseGraph::box_sites(const std::vector<Site>& objects) {
@@ -109,14 +168,15 @@ double SparseGraph::reach(double cost) const {
   return d * scale_and_slack_.first * (1 + 1e-9) + scale_and_slack_.second;
 }
 
-void SparseGraph::max_potentials(const Assignment& a, MaxPotentials& out) const {
+void SparseGraph::max_potentials(const std::vector<double>& col_potential,
+                                 MaxPotentials& out) const {
   out.cell.assign(objects_grid_.cells(), -HUGE_VAL);
   out.block.assign(objects_grid_.blocks(kBlock), -HUGE_VAL);
   out.all = -HUGE_VAL;
-  for (std::size_t c = 0; c < a.col_potential.size(); ++c) {
+  for (std::size_t c = 0; c < col_potential.size(); ++c) {
     double& m = out.cell[objects_grid_.cell_of_site(static_cast<int>(c))];
-    m = std::max(m, a.col_potential[c]);
-    out.all = std::max(out.all, a.col_potential[c]);
+    m = std::max(m, col_potential[c]);
+    out.all = std::max(out.all, col_potential[c]);
   }
   for (std::size_t cell = 0; cell < out.cell.size(); ++cell) {
     double& m = out.block[objects_grid_.block_of_cell(cell, kBlock)];
@@ -269,7 +329,7 @@ Assignment SparseGraph::solve(const TestedOf& tested, const std::function<bool(i
     rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
     truncated.clear();
     solver_.mark_row_potentials();
-    max_potentials(a, max_v);
+    max_potentials(a.col_potential, max_v);
     std::size_t added = 0;
     // A chunk of rows at a time, so that the lists of a few thousand violations a row (cups)
     // are not all held at once.

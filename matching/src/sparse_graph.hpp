@@ -50,6 +50,9 @@ class SparseGraph {
 
   /// How the certificate was reached so far.
   CertificateStats stats() const;
+  /// The column potentials that chose the candidates and started the solver (one per object),
+  /// from a coarser copy's certified optimum; empty when the nearest objects were chosen.
+  const std::vector<double>& guide() const { return guide_; }
 
  private:
   // What the certificate finds in one row: the pairs to add and the tests that chose them.
@@ -70,7 +73,22 @@ class SparseGraph {
     double all = 0;
   };
   static constexpr long kBlock = 4;
-  void max_potentials(const Assignment& a, MaxPotentials& out) const;
+  void max_potentials(const std::vector<double>& col_potential, MaxPotentials& out) const;
+  // With many more objects than destinations (a block of traps among scattered atoms) a
+  // destination's partner in the optimum lies far beyond its nearest objects. From this many
+  // destinations, column potentials from the certified optimum of a coarser copy (coarse_start),
+  // itself guided so when large; empty when the copy's duals cannot guide. `original`: the
+  // layout as given, whose units are the bound's.
+  static constexpr std::size_t kGuideFrom = 512;
+  std::vector<double> coarse_guide(const Layout& original) const;
+  // Each destination's candidates: the kGuidedCandidates (or Layout::candidates, when more)
+  // objects of least reduced cost under the column potentials `v`, ties by index. Fewer leave
+  // the first solve's duals far from the optimum's, and each certificate round then visits
+  // every object within reach of nearly every row (lattice 5,000 objects into 1,666 traps,
+  // the length plan's assignment: 96 -> 1.19 s, 128 -> 0.61 s; 10,000 into 3,333, the squared
+  // plan's: 96 -> 3.3 s, 128 -> 1.3 s).
+  static constexpr std::size_t kGuidedCandidates = 128;
+  void add_guided_rows(const std::vector<double>& v);
   // The probe and `hidden` of solve().
   struct Tests {
     const std::function<bool(int, int)>& probe;
@@ -100,6 +118,7 @@ class SparseGraph {
   SiteGrid objects_grid_;
   SparseAssignment solver_;
   std::size_t rounds_ = 0, added_ = 0;
+  std::vector<double> guide_;
   std::vector<unsigned char> truncations_;  // per row: rounds in a row it had more than it took
 };
 

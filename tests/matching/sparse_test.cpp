@@ -302,6 +302,7 @@ TEST(Sparse, SetCostsIsSetCostOneByOne) {
 #include <nanoplan/matching/bipartite.hpp>
 
 #include "coarse_start.hpp"
+#include "sparse_graph.hpp"
 
 namespace {
 
@@ -687,6 +688,124 @@ TEST(SparseGraph, CoarsePotentialsOnlyWhereTheyPay) {
   ASSERT_EQ(v.size(), 2500u);
   EXPECT_TRUE(std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x) && x <= 0; }));
   EXPECT_TRUE(std::any_of(v.begin(), v.end(), [](double x) { return x < 0; }));
+}
+
+namespace {
+
+// A block of destinations on a grid (`side` x `side` - `short_by`, spacing 1) in the middle of
+// `objects` sites of `shape` spread over 100 x 100: the traps of an atom array amid its atoms.
+Layout block_amid(Shape shape, std::size_t objects, int side, int short_by, BoundGrowth growth,
+                  std::mt19937_64& rng) {
+  Layout layout{sites_of(shape, objects, rng), {}, growth, 8};
+  for (int i = 0; i < side * side - short_by; ++i)
+    layout.destinations.push_back({50 - side / 2.0 + i % side, 50 - side / 2.0 + i / side});
+  return layout;
+}
+
+double bound_of(const Layout& layout, int o, int d) {
+  const Site p = layout.objects[static_cast<std::size_t>(o)],
+             q = layout.destinations[static_cast<std::size_t>(d)];
+  const double len = std::hypot(p.x - q.x, p.y - q.y);
+  return layout.growth == BoundGrowth::Quadratic ? len * len : len;
+}
+
+}  // namespace
+
+// With many more objects than destinations the candidates come from a coarser copy's duals
+// (Layout::guided): the certified optimum is still the dense one, for length and squared
+// bounds, before and after the planner's edits, and on every shape of the oracle test (ties
+// everywhere with duplicated sites; collinear, tiny, huge and far-offset ones).
+TEST(SparseGraph, GuidedCandidatesKeepTheDenseOptimum) {
+  std::mt19937_64 rng(26);
+  for (const BoundGrowth growth : {BoundGrowth::Linear, BoundGrowth::Quadratic}) {
+    const Layout layout = block_amid(Shape::Uniform, 1700, 25, 20, growth, rng);
+    GraphPair g = graphs(layout, growth == BoundGrowth::Quadratic);
+    ASSERT_TRUE(g.sparse.sparse());
+    expect_same_optimum_before_and_after_forbidding(g, 60);
+  }
+  int guided = 0;  // shapes whose graph was guided
+  for (int s = 0; s < 7; ++s) {
+    const auto shape = static_cast<Shape>(s);
+    Layout layout{sites_of(shape, 1400, rng), sites_of(shape, 560, rng),
+                  s % 2 ? BoundGrowth::Quadratic : BoundGrowth::Linear, 6};
+    SCOPED_TRACE("shape " + std::to_string(s));
+    GraphPair g = graphs(layout, layout.growth == BoundGrowth::Quadratic);
+    ASSERT_TRUE(g.sparse.sparse());
+    expect_same_optimum(g.dense, g.sparse);
+    const SparseGraph alone(
+        1400, 560, [layout](int o, int d) { return bound_of(layout, o, d); }, layout);
+    guided += !alone.guide().empty();
+  }
+  EXPECT_EQ(guided, 7);
+}
+
+// The guide's rows against brute force: each destination's candidates are the 128 objects of
+// least bound less guide potential (ties by index), the potentials one per object, finite and
+// at most 0; and no guide below 512 destinations, without a sixteenth more objects, or when
+// Layout::guided is off.
+TEST(SparseGraph, GuidedRowsAreTheObjectsOfLeastReducedCost) {
+  std::mt19937_64 rng(27);
+  auto graph_of = [](const Layout& layout) {
+    return SparseGraph(
+        static_cast<int>(layout.objects.size()), static_cast<int>(layout.destinations.size()),
+        [layout](int o, int d) { return bound_of(layout, o, d); }, layout);
+  };
+  for (const BoundGrowth growth : {BoundGrowth::Linear, BoundGrowth::Quadratic}) {
+    const Layout layout = block_amid(Shape::Uniform, 1600, 25, 0, growth, rng);
+    const SparseGraph graph = graph_of(layout);
+    const std::vector<double>& v = graph.guide();
+    ASSERT_EQ(v.size(), layout.objects.size());
+    EXPECT_TRUE(
+        std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x) && x <= 0; }));
+    EXPECT_TRUE(std::any_of(v.begin(), v.end(), [](double x) { return x < 0; }));
+    for (std::size_t d = 0; d < layout.destinations.size(); ++d) {
+      std::vector<std::pair<double, int>> keyed;
+      for (std::size_t o = 0; o < layout.objects.size(); ++o)
+        keyed.push_back({bound_of(layout, static_cast<int>(o), static_cast<int>(d)) - v[o],
+                         static_cast<int>(o)});
+      std::sort(keyed.begin(), keyed.end());
+      std::vector<int> expected, got;
+      for (std::size_t i = 0; i < 128; ++i) expected.push_back(keyed[i].second);
+      graph.solver().for_each_edge(
+          d, [&](std::size_t c, double) { got.push_back(static_cast<int>(c)); });
+      std::sort(expected.begin(), expected.end()), std::sort(got.begin(), got.end());
+      ASSERT_EQ(got, expected) << "destination " << d;
+    }
+  }
+  Layout off = block_amid(Shape::Uniform, 1600, 25, 0, BoundGrowth::Linear, rng);
+  off.guided = false;
+  EXPECT_TRUE(graph_of(off).guide().empty());
+  EXPECT_TRUE(graph_of(block_amid(Shape::Uniform, 1600, 22, 0, BoundGrowth::Linear, rng))
+                  .guide()
+                  .empty());  // 484 destinations
+  EXPECT_TRUE(graph_of(block_amid(Shape::Uniform, 660, 25, 0, BoundGrowth::Linear, rng))
+                  .guide()
+                  .empty());  // 660 objects for 625 destinations
+}
+
+// From 2,048 destinations the coarser copy is guided in turn: the optimum is the unguided
+// sparse graph's (itself the dense one's, above), for length and squared bounds.
+TEST(SparseGraph, NestedGuideGivesTheUnguidedOptimum) {
+  std::mt19937_64 rng(28);
+  for (const BoundGrowth growth : {BoundGrowth::Linear, BoundGrowth::Quadratic}) {
+    Layout layout = block_amid(Shape::Uniform, 6200, 46, 0, growth, rng);  // 2,116 traps
+    auto solve = [&layout](bool guided) {
+      layout.guided = guided;
+      SparseGraph graph(
+          static_cast<int>(layout.objects.size()), static_cast<int>(layout.destinations.size()),
+          [layout](int o, int d) { return bound_of(layout, o, d); }, layout);
+      EXPECT_EQ(graph.guide().empty(), !guided);
+      return graph.solve([](int, std::vector<int>&) {});
+    };
+    const Assignment guided = solve(true), plain = solve(false);
+    ASSERT_EQ(guided.matched, layout.destinations.size());
+    ASSERT_EQ(plain.matched, guided.matched);
+    EXPECT_NEAR(guided.cost, plain.cost, 1e-9 * plain.cost);
+    double sum = 0;
+    for (std::size_t d = 0; d < layout.destinations.size(); ++d)
+      sum += bound_of(layout, guided.col_of_row[d], static_cast<int>(d));
+    EXPECT_NEAR(sum, guided.cost, 1e-12 * sum);
+  }
 }
 
 TEST(SparseGraph, FallsBackToDenseWithoutAFiniteExtent) {

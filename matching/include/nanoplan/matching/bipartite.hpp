@@ -59,6 +59,12 @@ struct Layout {
   /// nearest sites are the wrong ones; the certificate still covers every pair. Finite, or the
   /// graph falls back to the dense solver (as for a non-finite extent).
   Site shift = {0, 0};
+  /// With many more objects than destinations (from 512 destinations and a sixteenth more
+  /// objects), each destination's candidates are those of least reduced cost under the duals
+  /// of a coarser copy's certified optimum (every fourth site), not its nearest objects; the
+  /// optimum is the same (false: always the nearest). The duals carry where partners lie, so a
+  /// guided graph has no use for `shift`.
+  bool guided = true;
 };
 
 /// How the sparse graph's certificate was reached (zero for a dense graph).
