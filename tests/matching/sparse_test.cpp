@@ -629,6 +629,49 @@ TEST(SparseGraph, ShiftedCandidatesAreTheObjectsNearestTheShiftedDestination) {
   }
 }
 
+namespace {
+
+// A block of destinations on a grid (`side` x `side` - `short_by`, spacing 1) in the middle of
+// `objects` sites of `shape` spread over 100 x 100: the traps of an atom array amid its atoms.
+Layout block_amid(Shape shape, std::size_t objects, int side, int short_by, BoundGrowth growth,
+                  std::mt19937_64& rng) {
+  Layout layout{sites_of(shape, objects, rng), {}, growth, 8};
+  for (int i = 0; i < side * side - short_by; ++i)
+    layout.destinations.push_back({50 - side / 2.0 + i % side, 50 - side / 2.0 + i / side});
+  return layout;
+}
+
+double bound_of(const Layout& layout, int o, int d) {
+  const Site p = layout.objects[static_cast<std::size_t>(o)],
+             q = layout.destinations[static_cast<std::size_t>(d)];
+  const double len = std::hypot(p.x - q.x, p.y - q.y);
+  return layout.growth == BoundGrowth::Quadratic ? len * len : len;
+}
+
+// The sparse graph's optimum against the dense one's on each shape of the oracle test above
+// (degenerate ones included: duplicated, collinear, tiny, huge and far-offset sites), `objects`
+// and `destinations` a side; returns on how many shapes the sparse graph was guided.
+int guided_shapes_keeping_the_dense_optimum(std::mt19937_64& rng, std::size_t objects,
+                                            std::size_t destinations) {
+  int guided = 0;
+  for (int s = 0; s < 7; ++s) {
+    const auto shape = static_cast<Shape>(s);
+    Layout layout{sites_of(shape, objects, rng), sites_of(shape, destinations, rng),
+                  s % 2 ? BoundGrowth::Quadratic : BoundGrowth::Linear, 6};
+    SCOPED_TRACE("shape " + std::to_string(s));
+    GraphPair g = graphs(layout, layout.growth == BoundGrowth::Quadratic);
+    EXPECT_TRUE(g.sparse.sparse());
+    expect_same_optimum(g.dense, g.sparse);
+    const SparseGraph alone(
+        static_cast<int>(objects), static_cast<int>(destinations),
+        [layout](int o, int d) { return bound_of(layout, o, d); }, layout);
+    guided += !alone.guide().empty();
+  }
+  return guided;
+}
+
+}  // namespace
+
 // From 512 sites a side the sparse graph starts its solver from a coarser copy's duals
 // (coarse_start.hpp), twice nested at these sizes: the certified optimum is still the dense one, on
 // uniform, clustered and duplicated sites (ties everywhere), with as many objects as destinations
@@ -655,15 +698,9 @@ TEST(SparseGraph, CoarseStartKeepsTheDenseOptimum) {
 // tiny, huge and far-offset sites), just above the size that brings it in.
 TEST(SparseGraph, CoarseStartKeepsTheDenseOptimumOnEveryShape) {
   std::mt19937_64 rng(25);
-  for (int s = 0; s < 7; ++s) {
-    const auto shape = static_cast<Shape>(s);
-    Layout layout{sites_of(shape, 640, rng), sites_of(shape, 600, rng),
-                  s % 2 ? BoundGrowth::Quadratic : BoundGrowth::Linear, 6};
-    SCOPED_TRACE("shape " + std::to_string(s));
-    GraphPair g = graphs(layout, layout.growth == BoundGrowth::Quadratic);
-    ASSERT_TRUE(g.sparse.sparse());
-    expect_same_optimum(g.dense, g.sparse);
-  }
+  // Counts within a sixteenth of each other: the coarse start, not the guide (640 objects, as
+  // this test had before the guide came, were a sixteenth too many for the coarse start).
+  EXPECT_EQ(guided_shapes_keeping_the_dense_optimum(rng, 620, 600), 0);
 }
 
 // The coarse start's potentials: one per object, finite and <= 0, and none where the start
@@ -690,27 +727,6 @@ TEST(SparseGraph, CoarsePotentialsOnlyWhereTheyPay) {
   EXPECT_TRUE(std::any_of(v.begin(), v.end(), [](double x) { return x < 0; }));
 }
 
-namespace {
-
-// A block of destinations on a grid (`side` x `side` - `short_by`, spacing 1) in the middle of
-// `objects` sites of `shape` spread over 100 x 100: the traps of an atom array amid its atoms.
-Layout block_amid(Shape shape, std::size_t objects, int side, int short_by, BoundGrowth growth,
-                  std::mt19937_64& rng) {
-  Layout layout{sites_of(shape, objects, rng), {}, growth, 8};
-  for (int i = 0; i < side * side - short_by; ++i)
-    layout.destinations.push_back({50 - side / 2.0 + i % side, 50 - side / 2.0 + i / side});
-  return layout;
-}
-
-double bound_of(const Layout& layout, int o, int d) {
-  const Site p = layout.objects[static_cast<std::size_t>(o)],
-             q = layout.destinations[static_cast<std::size_t>(d)];
-  const double len = std::hypot(p.x - q.x, p.y - q.y);
-  return layout.growth == BoundGrowth::Quadratic ? len * len : len;
-}
-
-}  // namespace
-
 // With many more objects than destinations the candidates come from a coarser copy's duals
 // (Layout::guided): the certified optimum is still the dense one, for length and squared
 // bounds, before and after the planner's edits, and on every shape of the oracle test (ties
@@ -723,20 +739,7 @@ TEST(SparseGraph, GuidedCandidatesKeepTheDenseOptimum) {
     ASSERT_TRUE(g.sparse.sparse());
     expect_same_optimum_before_and_after_forbidding(g, 60);
   }
-  int guided = 0;  // shapes whose graph was guided
-  for (int s = 0; s < 7; ++s) {
-    const auto shape = static_cast<Shape>(s);
-    Layout layout{sites_of(shape, 1400, rng), sites_of(shape, 560, rng),
-                  s % 2 ? BoundGrowth::Quadratic : BoundGrowth::Linear, 6};
-    SCOPED_TRACE("shape " + std::to_string(s));
-    GraphPair g = graphs(layout, layout.growth == BoundGrowth::Quadratic);
-    ASSERT_TRUE(g.sparse.sparse());
-    expect_same_optimum(g.dense, g.sparse);
-    const SparseGraph alone(
-        1400, 560, [layout](int o, int d) { return bound_of(layout, o, d); }, layout);
-    guided += !alone.guide().empty();
-  }
-  EXPECT_EQ(guided, 7);
+  EXPECT_EQ(guided_shapes_keeping_the_dense_optimum(rng, 1400, 560), 7);
 }
 
 // The guide's rows against brute force: each destination's candidates are the 128 objects of
