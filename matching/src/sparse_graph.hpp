@@ -19,7 +19,9 @@ class SparseGraph {
   /// True when a layout lets the sparse form work (finite extents, one site per member).
   static bool usable(int objects, int destinations, const Layout& layout);
 
-  /// The candidates: each destination's nearest objects and each object's nearest destinations.
+  /// The candidates: each destination's nearest objects and each object's nearest destinations
+  /// (Layout::both_ways), or, guided (Layout::guided), each destination's objects of least
+  /// reduced cost under a coarser copy's duals.
   SparseGraph(int objects, int destinations, BipartiteGraph::LowerBound bound, Layout layout);
 
   /// The lower bound of an untested pair.

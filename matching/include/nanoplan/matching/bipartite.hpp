@@ -61,9 +61,10 @@ struct Layout {
   Site shift = {0, 0};
   /// With many more objects than destinations (from 512 destinations and a sixteenth more
   /// objects), each destination's candidates are those of least reduced cost under the duals
-  /// of a coarser copy's certified optimum (every fourth site), not its nearest objects; the
-  /// optimum is the same (false: always the nearest). The duals carry where partners lie, so a
-  /// guided graph has no use for `shift`.
+  /// of a coarser copy's certified optimum (every fourth site), not its nearest objects (nor,
+  /// with both_ways, each object's nearest destinations); the optimum is the same (false:
+  /// always the nearest). The duals carry where partners lie, so a guided graph has no use for
+  /// `shift`.
   bool guided = true;
 };
 
