@@ -26,6 +26,7 @@ target_include_directories(mesh_search_test PRIVATE ${PROJECT_SOURCE_DIR}/geomet
 nanoplan_test(geometry/oracle_test.cpp nanoplan::geometry nanoplan::scenes PkgConfig::GMPXX)
 nanoplan_test(geometry/clearance_test.cpp nanoplan::geometry PkgConfig::GMPXX)
 target_include_directories(clearance_test PRIVATE ${PROJECT_SOURCE_DIR}/geometry/src)  # private predicate
+nanoplan_test(scenes/generate_test.cpp nanoplan::scenes)
 nanoplan_test(matching/hungarian_test.cpp nanoplan::matching)
 nanoplan_test(matching/sparse_test.cpp nanoplan::matching)
 target_include_directories(sparse_test PRIVATE ${PROJECT_SOURCE_DIR}/matching/src)  # its grid

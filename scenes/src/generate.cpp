@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <unordered_map>
+#include <utility>
 
 namespace nanoplan {
 namespace {
@@ -40,6 +42,48 @@ std::vector<Point> blob(Rng& rng, Point c, double r, bool star) {
   }
 }
 
+// Points kept at least `gap` apart (strictly: a point at exactly `gap` is admitted), in cells of
+// side `gap`: a new point is compared with the points of the 5 x 5 cells around its own (the
+// division that finds a cell may round a point into its neighbour) instead of with every point,
+// the same answers as comparing with all (200,000 objects: minutes before).
+class SpacedPoints {
+ public:
+  explicit SpacedPoints(double gap) : gap_(gap) {}
+  bool admits(Point p) const {
+    if (!(gap_ > 0)) return true;  // nothing is nearer than 0
+    const auto [cx, cy] = cell_of(p);
+    for (long long dy = -2; dy <= 2; ++dy)
+      for (long long dx = -2; dx <= 2; ++dx) {
+        const auto it = cells_.find(key(cx + dx, cy + dy));
+        if (it == cells_.end()) continue;
+        for (const Point& q : it->second)
+          if (std::hypot(p.x - q.x, p.y - q.y) < gap_) return false;
+      }
+    return true;
+  }
+  void add(Point p) {
+    const auto [cx, cy] = cell_of(p);
+    cells_[key(cx, cy)].push_back(p);
+  }
+
+ private:
+  // Cell coordinates clamped far inside the key's range (points beyond 2^40 cells share the
+  // border cells, which only makes the comparison wider).
+  std::pair<long long, long long> cell_of(Point p) const {
+    constexpr double kMost = 1099511627776.0;  // 2^40
+    const auto index = [&](double v) {
+      return static_cast<long long>(std::clamp(std::floor(v / gap_), -kMost, kMost));
+    };
+    return {index(p.x), index(p.y)};
+  }
+  static unsigned long long key(long long x, long long y) {
+    return static_cast<unsigned long long>(x) * 0x9E3779B97F4A7C15ull ^
+           static_cast<unsigned long long>(y);
+  }
+  double gap_;
+  std::unordered_map<unsigned long long, std::vector<Point>> cells_;
+};
+
 struct Builder {
   const GenerateOptions& o;
   Rng rng;
@@ -71,19 +115,13 @@ struct Builder {
     roomy.emplace(shapes, co);
   }
 
-  // Rejection sampling in `box` of a free point at least `gap` from every point in `taken`.
-  bool place(const geometry::Box& box, double gap, std::vector<Point>& taken, Point& out) {
+  // Rejection sampling in `box` of a free point at least the gap from every point in `taken`.
+  bool place(const geometry::Box& box, SpacedPoints& taken, Point& out) {
     for (int attempt = 0; attempt < 4000; ++attempt) {
       Point p = snap(Point{rng.uniform(box.min.x, box.max.x), rng.uniform(box.min.y, box.max.y)});
       if (roomy && !roomy->point_is_free(p)) continue;
-      bool ok = true;
-      for (const Point& q : taken)
-        if (std::hypot(p.x - q.x, p.y - q.y) < gap) {
-          ok = false;
-          break;
-        }
-      if (!ok) continue;
-      taken.push_back(p);
+      if (!taken.admits(p)) continue;
+      taken.add(p);
       out = p;
       return true;
     }
@@ -92,16 +130,15 @@ struct Builder {
 
   // `n` objects and `d` destinations in `box`, each kind `gap` apart.
   void scatter_both(int n, int d, const geometry::Box& box, double gap) {
-    std::vector<Point> obj_taken, dst_taken;
-    scatter(true, n, box, gap, obj_taken);
-    scatter(false, d, box, gap, dst_taken);
+    SpacedPoints obj_taken(gap), dst_taken(gap);
+    scatter(true, n, box, obj_taken);
+    scatter(false, d, box, dst_taken);
   }
 
-  void scatter(bool objects, int count, const geometry::Box& box, double gap,
-               std::vector<Point>& taken) {
+  void scatter(bool objects, int count, const geometry::Box& box, SpacedPoints& taken) {
     for (int i = 0; i < count; ++i) {
       Point p;
-      if (!place(box, gap, taken, p))
+      if (!place(box, taken, p))
         throw InputError("", "generate", "could not place all points: the scene is too crowded");
       if (objects)
         s.objects.push_back(Object{"o" + std::to_string(s.objects.size()), p, "default"});
@@ -134,7 +171,7 @@ void uniform_layout(Builder& b, const GenerateOptions& o) {
 void lattice_layout(Builder& b, const GenerateOptions& o) {
   const int n = o.objects, d = o.destinations < 0 ? o.objects : o.destinations;
   const double r = o.radius, gap = 3 * r;
-  std::vector<Point> obj_taken;
+  SpacedPoints obj_taken(gap);
   int side = static_cast<int>(std::ceil(std::sqrt(double(d))));
   double pitch = 4 * r, grid = (side - 1) * pitch;
   double size = o.size > 0 ? o.size : std::max(grid * 3, std::sqrt(double(n)) * 8 * r);
@@ -152,9 +189,8 @@ void lattice_layout(Builder& b, const GenerateOptions& o) {
         "d" + std::to_string(k),
         snap(Point{c.x - grid / 2 + (k % side) * pitch, c.y - grid / 2 + (k / side) * pitch}),
         "default"});
-  for (const auto& ds : b.s.destinations)
-    obj_taken.push_back(ds.at);  // keep objects off the targets
-  b.scatter(true, n, geometry::Box{{0, 0}, {size, size}}, gap, obj_taken);
+  for (const auto& ds : b.s.destinations) obj_taken.add(ds.at);  // keep objects off the targets
+  b.scatter(true, n, geometry::Box{{0, 0}, {size, size}}, obj_taken);
 }
 
 // The defect-free-array problem: a square grid of traps, each loaded with probability `load`
@@ -193,7 +229,7 @@ void array_layout(Builder& b, const GenerateOptions& o) {
 void cups_layout(Builder& b, const GenerateOptions& o) {
   const int n = o.objects, d = o.destinations < 0 ? o.objects : o.destinations;
   const double r = o.radius, gap = 3 * r;
-  std::vector<Point> obj_taken, dst_taken;
+  SpacedPoints obj_taken(gap), dst_taken(gap);
   const int m = o.obstacles < 0 ? std::max(1, std::min(n, 9)) : o.obstacles;
   int side = static_cast<int>(std::ceil(std::sqrt(double(m))));
   double cell = 40 * r, size = o.size > 0 ? o.size : side * cell;
@@ -213,9 +249,9 @@ void cups_layout(Builder& b, const GenerateOptions& o) {
     int cup = i % m;
     double x = (cup % side + 0.5) * cell, y = (cup / side + 0.5) * cell, w = cell * 0.18;
     Point p;
-    if (!b.place(geometry::Box{{x - w * 0.5, y - w * 0.5}, {x + w * 0.5, y + w * 0.3}}, gap,
-                 obj_taken, p) &&
-        !b.place(geometry::Box{{0, 0}, {size, size}}, gap, obj_taken, p))
+    if (!b.place(geometry::Box{{x - w * 0.5, y - w * 0.5}, {x + w * 0.5, y + w * 0.3}}, obj_taken,
+                 p) &&
+        !b.place(geometry::Box{{0, 0}, {size, size}}, obj_taken, p))
       throw InputError("", "generate", "could not place all objects");
     b.s.objects.push_back(Object{"o" + std::to_string(i), p, "default"});
   }
@@ -223,9 +259,9 @@ void cups_layout(Builder& b, const GenerateOptions& o) {
     int cup = i % m;
     double x = (cup % side + 0.5) * cell, y = (cup / side + 0.5) * cell, w = cell * 0.18;
     Point p;
-    if (!b.place(geometry::Box{{x - w, y - w - cell * 0.2}, {x + w, y - w - cell * 0.1}}, gap,
-                 dst_taken, p) &&
-        !b.place(geometry::Box{{0, 0}, {size, size}}, gap, dst_taken, p))
+    if (!b.place(geometry::Box{{x - w, y - w - cell * 0.2}, {x + w, y - w - cell * 0.1}}, dst_taken,
+                 p) &&
+        !b.place(geometry::Box{{0, 0}, {size, size}}, dst_taken, p))
       throw InputError("", "generate", "could not place all destinations");
     b.s.destinations.push_back(Destination{"d" + std::to_string(i), p, "default"});
   }
@@ -235,7 +271,7 @@ void cups_layout(Builder& b, const GenerateOptions& o) {
 void corridor_layout(Builder& b, const GenerateOptions& o) {
   const int n = o.objects, d = o.destinations < 0 ? o.objects : o.destinations;
   const double r = o.radius, gap = 3 * r;
-  std::vector<Point> obj_taken, dst_taken;
+  SpacedPoints obj_taken(gap), dst_taken(gap);
   double size = o.size > 0 ? o.size : std::max(300.0, std::sqrt(double(n + d)) * 30);
   double cl = b.clearance(), g = 2 * cl + 6 * r, t = size * 0.02;
   b.add_obstacle({{size / 2 - t, 0},
@@ -251,8 +287,8 @@ void corridor_layout(Builder& b, const GenerateOptions& o) {
   for (auto& ob : b.s.obstacles)
     for (auto& p : ob.polygon) p = snap(p);
   b.freeze_obstacles();
-  b.scatter(true, n, geometry::Box{{0, 0}, {size / 2 - t - cl - 2 * r, size}}, gap, obj_taken);
-  b.scatter(false, d, geometry::Box{{size / 2 + t + cl + 2 * r, 0}, {size, size}}, gap, dst_taken);
+  b.scatter(true, n, geometry::Box{{0, 0}, {size / 2 - t - cl - 2 * r, size}}, obj_taken);
+  b.scatter(false, d, geometry::Box{{size / 2 + t + cl + 2 * r, 0}, {size, size}}, dst_taken);
 }
 
 // Point and segment obstacles (particles and nanowires).
@@ -281,7 +317,7 @@ void wires_layout(Builder& b, const GenerateOptions& o) {
 void discs_layout(Builder& b, const GenerateOptions& o) {
   const int n = o.objects, d = o.destinations < 0 ? o.objects : o.destinations;
   const double r = o.radius;
-  std::vector<Point> obj_taken, dst_taken;
+  SpacedPoints obj_taken(2 * r), dst_taken(2 * r);
   double side = std::sqrt(std::max(n, d) * kPi * r * r / o.density);
   side = std::ceil(side);
   b.s.interference = 2 * r;
@@ -292,8 +328,8 @@ void discs_layout(Builder& b, const GenerateOptions& o) {
   b.add_obstacle({{-t, 0}, {0, 0}, {0, side}, {-t, side}}, 0);
   b.add_obstacle({{side, 0}, {side + t, 0}, {side + t, side}, {side, side}}, 0);
   geometry::Box box{{r, r}, {side - r, side - r}};
-  b.scatter(true, n, box, 2 * r, obj_taken);
-  b.scatter(false, d, box, 2 * r, dst_taken);
+  b.scatter(true, n, box, obj_taken);
+  b.scatter(false, d, box, dst_taken);
 }
 
 using Layout = void (*)(Builder&, const GenerateOptions&);
