@@ -2,6 +2,8 @@
 
 #include "resting_index.hpp"
 
+#include <algorithm>
+
 namespace nanoplan::pipeline {
 
 PrecedenceBuilder::PrecedenceBuilder(const Context& ctx)
@@ -27,6 +29,37 @@ std::vector<Rest> PrecedenceBuilder::rests(const std::vector<Push>& pushes) cons
       out.push_back(Rest{pushes[static_cast<size_t>(i)].path.back(), obj, i,
                          q + 1 < b ? seq[static_cast<size_t>(q) + 1] : -1});
     }
+  }
+  return out;
+}
+
+PrecedenceBuilder::Listed PrecedenceBuilder::listed_rests(const std::vector<Push>& pushes) const {
+  Listed out;
+  const size_t objects = ctx_.scene().objects.size();
+  if (objects <= kObjectsPerPushToSort * pushes.size()) {
+    out.rests = rests(pushes);
+    out.objects.resize(objects);
+    for (size_t k = 0; k < objects; ++k) out.objects[k] = static_cast<int>(k);
+    return out;
+  }
+  std::vector<std::pair<int, int>> by_object;  // (object, push), in push order per object
+  by_object.reserve(pushes.size());
+  for (size_t i = 0; i < pushes.size(); ++i) by_object.push_back({pushes[i].object, int(i)});
+  std::sort(by_object.begin(), by_object.end());
+  out.rests.reserve(2 * pushes.size());
+  const Scene& s = ctx_.scene();
+  for (size_t a = 0; a < by_object.size();) {
+    const int obj = by_object[a].first;
+    size_t b = a;
+    while (b < by_object.size() && by_object[b].first == obj) ++b;
+    out.objects.push_back(obj);
+    out.rests.push_back(Rest{s.objects[static_cast<size_t>(obj)].at, obj, -1, by_object[a].second});
+    for (size_t q = a; q < b; ++q) {
+      const int i = by_object[q].second;
+      out.rests.push_back(Rest{pushes[static_cast<size_t>(i)].path.back(), obj, i,
+                               q + 1 < b ? by_object[q + 1].second : -1});
+    }
+    a = b;
   }
   return out;
 }
@@ -74,24 +107,26 @@ PushGraph PrecedenceBuilder::rebuild(const PushGraph& old, const std::vector<Pus
                                      const std::vector<int>& changed) const {
   PushGraph g;
   g.pg.nodes = old.pg.nodes;
-  std::vector<char> in_changed(pushes.size(), 0), object_changed(ctx_.scene().objects.size(), 0);
-  for (int c : changed) in_changed[c] = 1, object_changed[pushes[c].object] = 1;
+  std::vector<char> in_changed(pushes.size(), 0);
+  for (int c : changed) in_changed[c] = 1;
+  const auto object_changed = [&](int object) {
+    return std::any_of(changed.begin(), changed.end(),
+                       [&](int c) { return pushes[c].object == object; });
+  };
   g.pg.arcs.reserve(old.pg.arcs.size() + 64);
   for (auto arc : old.pg.arcs)
     if (!in_changed[arc.first] && !in_changed[arc.second]) g.pg.arcs.push_back(arc);
   std::vector<char> conflict(pushes.size(), 0);
   for (int c : old.conflicts)
     if (!in_changed[c]) conflict[c] = 1;
-  const std::vector<Rest> rs = rests(pushes);
-  for (int c : changed) {
-    const Box b = bounding_box(pushes[c].path);
-    for (const Rest& r : rs)
-      if (near_box(b, r.at, max_i_)) relate(pushes, c, r, g, conflict);
-  }
+  const Listed listed = listed_rests(pushes);
+  for (int c : changed)
+    for_each_rest_near(listed, bounding_box(pushes[c].path), max_i_,
+                       [&](const Rest& r) { relate(pushes, c, r, g, conflict); });
   std::vector<Box> boxes(pushes.size());
   for (size_t i = 0; i < pushes.size(); ++i) boxes[i] = bounding_box(pushes[i].path);
-  for (const Rest& r : rs) {
-    if (!object_changed[r.object]) continue;
+  for (const Rest& r : listed.rests) {  // the changed pushes' objects are listed
+    if (!object_changed(r.object)) continue;
     if (r.after >= 0 && r.before >= 0) g.pg.arcs.push_back({r.after, r.before});
     for (size_t i = 0; i < pushes.size(); ++i)
       if (!in_changed[i] && near_box(boxes[i], r.at, max_i_))
@@ -100,6 +135,26 @@ PushGraph PrecedenceBuilder::rebuild(const PushGraph& old, const std::vector<Pus
   for (size_t i = 0; i < pushes.size(); ++i)
     if (conflict[i]) g.conflicts.push_back(static_cast<int>(i));
   return g;
+}
+
+std::vector<int> PrecedenceBuilder::still_near(const std::vector<int>& listed, const Box& b,
+                                               double margin) const {
+  if (listed.size() == ctx_.scene().objects.size()) return {};
+  std::call_once(starts_built_, [this] {
+    const Scene& s = ctx_.scene();
+    for (size_t k = 0; k < s.objects.size(); ++k) starts_.add(s.objects[k].at, static_cast<int>(k));
+    starts_.finish();
+  });
+  std::vector<int> still;
+  starts_.near(b, margin, [&](int k) {  // near() is near_box
+    if (!std::binary_search(listed.begin(), listed.end(), k)) still.push_back(k);
+  });
+  std::sort(still.begin(), still.end());
+  return still;
+}
+
+Rest PrecedenceBuilder::still_rest(int object) const {
+  return Rest{ctx_.scene().objects[static_cast<size_t>(object)].at, object, -1, -1};
 }
 
 }  // namespace nanoplan::pipeline

@@ -17,15 +17,18 @@
 #include <random>
 #include <set>
 #include <string>
+#include <tuple>
 
 using namespace nanoplan;
 using namespace nanoplan::pipeline;
 
 namespace {
 
-Scene generated(const char* layout, int objects, std::uint64_t seed, double density = 0.2) {
+Scene generated(const char* layout, int objects, std::uint64_t seed, double density = 0.2,
+                int destinations = -1) {
   GenerateOptions g;
   g.layout = layout, g.objects = objects, g.seed = seed, g.density = density;
+  g.destinations = destinations;
   return generate_scene(g);
 }
 
@@ -255,8 +258,11 @@ TEST(Stages, IncrementalRebuildEqualsAFullBuildAfterExchangesAndReroutes) {
   std::mt19937_64 rng(3);
   int compared = 0, with_arcs = 0;
   for (std::uint64_t seed = 1; seed <= 3; ++seed)
-    for (double density : {0.2, 0.3}) {
-      const Scene s = generated("discs", 40, seed, density);
+    for (double density : {0.2, 0.3, 0.0}) {
+      // Density 0: a lattice target, a tenth as many destinations as objects, so that most
+      // objects never move (their starts come from the builder's index, not its pushes).
+      const Scene s = density > 0 ? generated("discs", 40, seed, density)
+                                  : generated("lattice", 300, seed, 0.2, 30);
       const PlannerOptions o;
       Progress quiet({});
       Context ctx(s, o, quiet);
@@ -306,6 +312,62 @@ TEST(Stages, IncrementalRebuildEqualsAFullBuildAfterExchangesAndReroutes) {
     }
   EXPECT_GE(compared, 60);
   EXPECT_GE(with_arcs, 30);
+}
+
+// The resting places near a box, as the cycle resolver and the incremental rebuild ask for them
+// (moved objects' places from the pushes, the others' starts from an index), against every
+// resting place filtered by near_box: the same places in the same order, whose order the arcs
+// and the reroutes' avoided discs follow. Objects pushed once, twice (through a buffer spot) or
+// never, boxes of every size and margins from zero.
+TEST(Stages, RestsNearABoxAreEveryRestFilteredInItsOrder) {
+  std::mt19937_64 rng(8);
+  int compared = 0, found = 0, sorted = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const Scene s = generated("lattice", 400, seed, 0.2, 60);
+    const PlannerOptions o;
+    Progress quiet({});
+    Context ctx(s, o, quiet);
+    Box all = empty_box();
+    for (const Object& ob : s.objects) grow(all, ob.at);
+    std::uniform_real_distribution<double> x(all.min.x, all.max.x), y(all.min.y, all.max.y);
+    // Pushes to every destination (about 80, few enough objects a push for the builder to list
+    // every object) or to a quarter of them (more than 8 objects a push: it sorts the pushes).
+    const size_t targets = seed % 2 ? s.destinations.size() : s.destinations.size() / 4;
+    std::vector<Push> pushes;
+    for (size_t d = 0; d < targets; ++d) {
+      const int obj = static_cast<int>(rng() % s.objects.size());
+      const Point a = s.objects[static_cast<size_t>(obj)].at, b = s.destinations[d].at;
+      if (d % 3 == 0) {  // through a buffer spot: two pushes of one object
+        const Point w{x(rng), y(rng)};
+        pushes.push_back({obj, -1, {a, w}});
+        pushes.push_back({obj, static_cast<int>(d), {w, b}});
+      } else {
+        pushes.push_back({obj, static_cast<int>(d), {a, b}});
+      }
+    }
+    const PrecedenceBuilder builder(ctx);
+    const std::vector<Rest> every = builder.rests(pushes);
+    const PrecedenceBuilder::Listed listed = builder.listed_rests(pushes);
+    sorted += listed.objects.size() < s.objects.size();
+    for (int trial = 0; trial < 200; ++trial) {
+      Box b = empty_box();
+      grow(b, Point{x(rng), y(rng)});
+      if (trial % 4) grow(b, Point{x(rng), y(rng)});  // else a point
+      const double margin = trial % 5 == 0 ? 0.0 : builder.max_interference() * (trial % 7);
+      std::vector<std::tuple<int, int, int, double, double>> expected, got;
+      for (const Rest& r : every)
+        if (near_box(b, r.at, margin))
+          expected.emplace_back(r.object, r.after, r.before, r.at.x, r.at.y);
+      builder.for_each_rest_near(listed, b, margin, [&](const Rest& r) {
+        got.emplace_back(r.object, r.after, r.before, r.at.x, r.at.y);
+      });
+      ASSERT_EQ(got, expected) << "seed " << seed << " trial " << trial;
+      ++compared, found += static_cast<int>(got.size());
+    }
+  }
+  EXPECT_EQ(compared, 800);
+  EXPECT_EQ(sorted, 2);  // both ways of listing
+  EXPECT_GT(found, 3000);
 }
 
 // The local reroute (a C-space cut to the push's surroundings) against the reroute over every
