@@ -166,18 +166,16 @@ class CycleResolver {
   std::vector<std::pair<Point, double>> avoidable_rests(int f) const {
     const Push& p = pushes_[f];
     std::vector<std::pair<Point, double>> avoid;
-    const PrecedenceBuilder::Listed listed = builder_.listed_rests(pushes_);
     // Only places near the path's box can be disturbed by it.
-    builder_.for_each_rest_near(listed, bounding_box(p.path), builder_.max_interference(),
-                                [&](const Rest& r) {
-                                  if (r.object == p.object) return;
-                                  const double lim = builder_.interference(p.object, r.object);
-                                  if (geometry::closer_than(r.at, {p.path.front()}, 1.25 * lim) ||
-                                      geometry::closer_than(r.at, {p.path.back()}, 1.25 * lim))
-                                    return;
-                                  if (geometry::disturbs(r.at, p.path, lim))
-                                    avoid.push_back({r.at, lim});
-                                });
+    for (const Rest& r :
+         builder_.rests_near(g_, pushes_, bounding_box(p.path), builder_.max_interference())) {
+      if (r.object == p.object) continue;
+      const double lim = builder_.interference(p.object, r.object);
+      if (geometry::closer_than(r.at, {p.path.front()}, 1.25 * lim) ||
+          geometry::closer_than(r.at, {p.path.back()}, 1.25 * lim))
+        continue;
+      if (geometry::disturbs(r.at, p.path, lim)) avoid.push_back({r.at, lim});
+    }
     return avoid;
   }
 

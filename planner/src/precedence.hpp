@@ -8,6 +8,7 @@
 
 #include <nanoplan/sequencing/precedence.hpp>
 
+#include <memory>
 #include <mutex>
 #include <vector>
 
@@ -20,10 +21,23 @@ struct Rest {
   int after, before;
 };
 
-/// The precedence graph with the pushes that disturb a never-moved object (no order helps).
+/// Each object's pushes in push order, and the object of each push.
+struct ObjectPushes {
+  std::vector<int> first;      ///< per object: its first push, -1 when none moves it
+  std::vector<int> next;       ///< per push: the next push of its object, -1 after its last
+  std::vector<int> object_of;  ///< per push: its object
+};
+
+/// The precedence graph with the pushes that disturb a never-moved object (no order helps), and
+/// what an incremental rebuild of it reuses.
 struct PushGraph {
   sequencing::PrecedenceGraph pg;
   std::vector<int> conflicts;
+  /// The pushes' objects in order (a rebuild keeps the objects of the pushes: shared).
+  std::shared_ptr<const ObjectPushes> by_object;
+  /// Per push: its path's box widened by the scene's largest interference distance (near_box),
+  /// the box that holds every resting place it can disturb.
+  std::vector<Box> reach;
 };
 
 /// Builds precedence graphs of push lists, whole or after a few pushes changed.
@@ -33,37 +47,21 @@ class PrecedenceBuilder {
 
   /// Every resting place of every object, given the pushes.
   std::vector<Rest> rests(const std::vector<Push>& pushes) const;
-  /// Resting places ready for for_each_rest_near: those of the objects `objects` (ascending),
-  /// as rests() lists them (by object: its start, then each push's end in push order). Every
-  /// object a push moves is among them; every other object rests at its start for ever.
-  struct Listed {
-    std::vector<Rest> rests;
-    std::vector<int> objects;
-  };
-  /// The places of the objects `pushes` move (with not many more objects than pushes, of every
-  /// object: rests() in one pass, where sorting the pushes by object made cups 5,000's
-  /// sequencing 0.49 -> 0.58 s).
-  Listed listed_rests(const std::vector<Push>& pushes) const;
-  /// Calls f(rest) for every resting place within (the widened) `margin` of box `b` (near_box),
-  /// in the order of rests(): the `listed` places, and the starts of the other objects from an
-  /// index of every object's start, built on the first call (a few pushes' neighbourhood then
-  /// costs what it holds, not a pass over every object: 200,000 objects and 700 pushes, the
-  /// cycle resolver's rebuilds took seconds).
-  template <class F>
-  void for_each_rest_near(const Listed& listed, const Box& b, double margin, F&& f) const {
-    const std::vector<int> still = still_near(listed.objects, b, margin);
-    size_t k = 0;
-    for (const Rest& r : listed.rests) {  // both lists by object: merged
-      for (; k < still.size() && still[k] < r.object; ++k) f(still_rest(still[k]));
-      if (near_box(b, r.at, margin)) f(r);
-    }
-    for (; k < still.size(); ++k) f(still_rest(still[k]));
-  }
+  /// The resting places within (the widened) `margin` of box `b` (near_box), in the order of
+  /// rests() (by object: its start, then each push's end in push order): the pushes' ends from
+  /// a pass over the pushes, the objects' starts from an index of them built on the first call.
+  /// A few pushes' neighbourhood then costs what it holds and a pass over the pushes, not a
+  /// pass over every object's places (the cycle resolver asks for every trial: lattice 5,000's
+  /// rebuilds took 232 us each listing them all, 62 us so). \pre `g` is the graph of objects
+  /// pushed as in `pushes` (build() or rebuild() of them; checked: std::invalid_argument).
+  std::vector<Rest> rests_near(const PushGraph& g, const std::vector<Push>& pushes, const Box& b,
+                               double margin) const;
   /// The graph of `pushes`.
   PushGraph build(const std::vector<Push>& pushes) const;
   /// The graph after pushes `changed` got new paths or destinations (same objects, same number
   /// of pushes): only arcs touching them can differ, so only those are recomputed. Equal to
-  /// build(pushes) up to the order of arcs.
+  /// build(pushes) up to the order of arcs. \pre `old` is the graph of pushes with the same
+  /// objects in the same order (checked: std::invalid_argument).
   PushGraph rebuild(const PushGraph& old, const std::vector<Push>& pushes,
                     const std::vector<int>& changed) const;
   /// Interference distance between two objects (scene indices), pushed and resting.
@@ -75,17 +73,12 @@ class PrecedenceBuilder {
   void relate(const std::vector<Push>& pushes, int i, const Rest& r, PushGraph& g,
               std::vector<char>& conflict) const;
 
-  // The objects not `listed` whose start is near box `b`, ascending.
-  std::vector<int> still_near(const std::vector<int>& listed, const Box& b, double margin) const;
-  // The resting place of an object no push moves: its start, for ever.
-  Rest still_rest(int object) const;
-
-  // listed_rests sorts the pushes by object from this many objects per push, else takes rests().
-  static constexpr std::size_t kObjectsPerPushToSort = 8;
+  // `g` belongs to pushes with the objects of `pushes`, in order (else std::invalid_argument).
+  static void check_objects(const PushGraph& g, const std::vector<Push>& pushes, const char* who);
 
   const Context& ctx_;
   double max_i_;
-  mutable std::once_flag starts_built_;  // for_each_rest_near's index of every object's start
+  mutable std::once_flag starts_built_;  // rests_near's index of every object's start
   mutable PointIndex starts_;
 };
 

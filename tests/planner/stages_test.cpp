@@ -315,13 +315,13 @@ TEST(Stages, IncrementalRebuildEqualsAFullBuildAfterExchangesAndReroutes) {
 }
 
 // The resting places near a box, as the cycle resolver and the incremental rebuild ask for them
-// (moved objects' places from the pushes, the others' starts from an index), against every
-// resting place filtered by near_box: the same places in the same order, whose order the arcs
-// and the reroutes' avoided discs follow. Objects pushed once, twice (through a buffer spot) or
-// never, boxes of every size and margins from zero.
+// (the pushes' ends from the pushes, the starts from an index), against every resting place
+// filtered by near_box: the same places in the same order, whose order the arcs and the
+// reroutes' avoided discs follow. Objects pushed once, twice (through a buffer spot) or never,
+// boxes of every size and margins from zero; a graph of other pushes' objects is refused.
 TEST(Stages, RestsNearABoxAreEveryRestFilteredInItsOrder) {
   std::mt19937_64 rng(8);
-  int compared = 0, found = 0, sorted = 0;
+  int compared = 0, found = 0, sparse = 0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     const Scene s = generated("lattice", 400, seed, 0.2, 60);
     const PlannerOptions o;
@@ -330,8 +330,7 @@ TEST(Stages, RestsNearABoxAreEveryRestFilteredInItsOrder) {
     Box all = empty_box();
     for (const Object& ob : s.objects) grow(all, ob.at);
     std::uniform_real_distribution<double> x(all.min.x, all.max.x), y(all.min.y, all.max.y);
-    // Pushes to every destination (about 80, few enough objects a push for the builder to list
-    // every object) or to a quarter of them (more than 8 objects a push: it sorts the pushes).
+    // Pushes to every destination (about 80) or to a quarter of them (most objects never move).
     const size_t targets = seed % 2 ? s.destinations.size() : s.destinations.size() / 4;
     std::vector<Push> pushes;
     for (size_t d = 0; d < targets; ++d) {
@@ -347,8 +346,10 @@ TEST(Stages, RestsNearABoxAreEveryRestFilteredInItsOrder) {
     }
     const PrecedenceBuilder builder(ctx);
     const std::vector<Rest> every = builder.rests(pushes);
-    const PrecedenceBuilder::Listed listed = builder.listed_rests(pushes);
-    sorted += listed.objects.size() < s.objects.size();
+    const PushGraph g = builder.build(pushes);
+    std::set<int> moved;
+    for (const Push& p : pushes) moved.insert(p.object);
+    sparse += 8 * moved.size() < s.objects.size();
     for (int trial = 0; trial < 200; ++trial) {
       Box b = empty_box();
       grow(b, Point{x(rng), y(rng)});
@@ -358,15 +359,20 @@ TEST(Stages, RestsNearABoxAreEveryRestFilteredInItsOrder) {
       for (const Rest& r : every)
         if (near_box(b, r.at, margin))
           expected.emplace_back(r.object, r.after, r.before, r.at.x, r.at.y);
-      builder.for_each_rest_near(listed, b, margin, [&](const Rest& r) {
+      for (const Rest& r : builder.rests_near(g, pushes, b, margin))
         got.emplace_back(r.object, r.after, r.before, r.at.x, r.at.y);
-      });
       ASSERT_EQ(got, expected) << "seed " << seed << " trial " << trial;
       ++compared, found += static_cast<int>(got.size());
     }
+    std::vector<Push> other = pushes;
+    other[0].object = (other[0].object + 1) % static_cast<int>(s.objects.size());
+    EXPECT_THROW(builder.rests_near(g, other, all, 0), std::invalid_argument);
+    EXPECT_THROW(builder.rebuild(g, other, {0}), std::invalid_argument);
+    other.pop_back();
+    EXPECT_THROW(builder.rests_near(g, other, all, 0), std::invalid_argument);
   }
   EXPECT_EQ(compared, 800);
-  EXPECT_EQ(sorted, 2);  // both ways of listing
+  EXPECT_EQ(sparse, 2);  // scenes where most objects never move
   EXPECT_GT(found, 3000);
 }
 
