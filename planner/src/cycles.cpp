@@ -3,7 +3,11 @@
 #include "reroute.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <limits>
+#include <map>
+#include <optional>
 #include <set>
 #include <tuple>
 
@@ -179,6 +183,26 @@ class CycleResolver {
     return avoid;
   }
 
+  // find_path_avoiding, each search once: a pass after a change elsewhere asks again for most
+  // of the last pass's (lattice 2,000: 158 of its first 200 searches, 117 ms of the resolver's
+  // 216). The budget still counts every call, so the resolver takes the course it took.
+  std::optional<Polyline> path_avoiding(const Point& from, const Point& to,
+                                        const std::vector<std::pair<Point, double>>& avoid) {
+    std::vector<std::uint64_t> key;  // the inputs' bits: -0 and 0 are told apart as the path is
+    key.reserve(4 + 3 * avoid.size());
+    const auto add = [&key](double v) {
+      std::uint64_t bits;
+      std::memcpy(&bits, &v, sizeof bits);
+      key.push_back(bits);
+    };
+    add(from.x), add(from.y), add(to.x), add(to.y);
+    for (const auto& [at, radius] : avoid) add(at.x), add(at.y), add(radius);
+    auto it = paths_avoiding_.find(key);
+    if (it == paths_avoiding_.end())
+      it = paths_avoiding_.emplace(std::move(key), find_path_avoiding(ctx_, from, to, avoid)).first;
+    return it->second;
+  }
+
   // Sends a push on a cycle around the resting places it passes too closely, which become discs
   // of radius `interference` for this path only.
   void try_reroutes() {
@@ -189,8 +213,7 @@ class CycleResolver {
         const auto avoid = avoidable_rests(f);
         if (avoid.empty()) continue;
         builds_ += 20;  // a C-space with the avoided discs and a search: as dear as a full build
-        auto around =
-            find_path_avoiding(ctx_, pushes_[f].path.front(), pushes_[f].path.back(), avoid);
+        auto around = path_avoiding(pushes_[f].path.front(), pushes_[f].path.back(), avoid);
         if (!around) continue;
         if (accept_changed({f}, {Push{pushes_[f].object, pushes_[f].destination, *around}},
                            res_.reroutes))
@@ -311,6 +334,8 @@ class CycleResolver {
   std::vector<std::vector<int>> comps_, next_comps_;
   // (push, push, destination, destination) swaps already judged.
   std::set<std::tuple<int, int, int, int>> tried_;
+  // path_avoiding's answers by their inputs' bits.
+  std::map<std::vector<std::uint64_t>, std::optional<Polyline>> paths_avoiding_;
 };
 
 }  // namespace
