@@ -117,9 +117,8 @@ std::vector<double> spread_potentials(const std::vector<Site>& objects,
   return v;
 }
 
-std::vector<double> coarse_column_potentials(const Layout& layout,
-                                             const BipartiteGraph::LowerBound& bound,
-                                             double largest_bound) {
+CoarseStart coarse_start(const Layout& layout, const BipartiteGraph::LowerBound& bound,
+                         double largest_bound) {
   const std::size_t objects = layout.objects.size(), destinations = layout.destinations.size();
   const std::size_t fewer = std::min(objects, destinations);
   if (fewer < kCoarseFrom || std::max(objects, destinations) - fewer > fewer / 16) return {};
@@ -132,13 +131,22 @@ std::vector<double> coarse_column_potentials(const Layout& layout,
   SparseAssignment solver(dests.size(), objs.size(), AssignmentMode::Maximum);
   solver.reserve_cost(largest_bound);
   const SiteGrid grid(coarse.objects);
-  add_candidate_rows(solver, coarse, grid, coarse_bound,
-                     static_cast<std::size_t>(std::max(1, coarse.candidates)));
-  const std::vector<double> start = coarse_column_potentials(coarse, coarse_bound, largest_bound);
-  if (!start.empty()) solver.start_from(start);
+  const auto k = static_cast<std::size_t>(std::max(1, coarse.candidates));
+  add_candidate_rows(solver, coarse, grid, coarse_bound, k);
+  const CoarseStart inner = coarse_start(coarse, coarse_bound, largest_bound);
+  if (!inner.potentials.empty()) solver.start_from(inner.potentials);
   const Assignment a = solver.solve();
-  if (!duals_guide(a, largest_bound)) return {};
-  return spread_potentials(layout.objects, coarse.objects, a.col_potential);
+  CoarseStart out;
+  // Where partners lie near, the nearest candidates cover every row (cups and uniform scenes,
+  // the corridor's travel bound with its shift: at most one row of a copy); where a block of
+  // traps is filled from around it, many rows' nearest objects are other rows' partners (the
+  // travel bound of lattice 5,000: 28 of the copy's 416 rows uncovered; 10,000: 191 of 833).
+  std::size_t uncovered = 0;
+  for (const int c : a.col_of_row) uncovered += c < 0;
+  out.nearest_miss = 64 * uncovered >= dests.size();
+  if (duals_guide(a, largest_bound))
+    out.potentials = spread_potentials(layout.objects, coarse.objects, a.col_potential);
+  return out;
 }
 
 }  // namespace nanoplan::matching

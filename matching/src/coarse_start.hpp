@@ -43,15 +43,25 @@ std::vector<double> spread_potentials(const std::vector<Site>& objects,
                                       const std::vector<Site>& sampled,
                                       const std::vector<double>& sampled_potentials);
 
-/// Column potentials (one per object, each <= 0) for a SparseAssignment of the layout's pairs
-/// over such candidates, from the same problem on every fourth object and destination in
-/// Hilbert-curve order (itself started so when large), each object given the mean potential of
-/// the sampled objects nearest to it. Empty when there are fewer than 512 destinations or
-/// objects, when their numbers differ by more than a sixteenth (then many columns stay free, and a
-/// start that leaves them below the slack level costs more than it saves), or when the coarse duals
-/// carry the 'uncovered' cost. \pre the layout's sites normalised to the unit box.
-std::vector<double> coarse_column_potentials(const Layout& layout,
-                                             const BipartiteGraph::LowerBound& bound,
-                                             double largest_bound);
+/// What a coarser copy of a sparse graph's problem tells before it is solved.
+struct CoarseStart {
+  /// Column potentials (one per object, each <= 0) to start the solver from; empty when there
+  /// are none (see coarse_start).
+  std::vector<double> potentials;
+  /// The nearest candidates miss the partners: the copy's optimum over its own candidates
+  /// leaves a 64th of its rows or more uncovered.
+  bool nearest_miss = false;
+};
+
+/// Column potentials for a SparseAssignment of the layout's pairs over such candidates, from the
+/// same problem on every fourth object and destination in Hilbert-curve order (itself started
+/// so when large), each object given the mean potential of the sampled objects nearest to it;
+/// and whether that copy's nearest candidates missed its partners. Nothing when there are fewer
+/// than 512 destinations or objects or when their numbers differ by more than a sixteenth (then
+/// many columns stay free, and a start that leaves them below the slack level costs more than it
+/// saves); no potentials when the coarse duals carry the 'uncovered' cost. \pre the layout's
+/// sites normalised to the unit box.
+CoarseStart coarse_start(const Layout& layout, const BipartiteGraph::LowerBound& bound,
+                         double largest_bound);
 
 }  // namespace nanoplan::matching

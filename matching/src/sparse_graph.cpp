@@ -81,21 +81,25 @@ SparseGraph::SparseGraph(int objects, int destinations, BipartiteGraph::LowerBou
     throw std::invalid_argument("SparseGraph: layout does not match the graph");
   box_sites(layout.objects);
   solver_.reserve_cost(largest_bound_);
-  guide_ = coarse_guide(layout);
-  if (!guide_.empty()) {
-    add_guided_rows(guide_);
-    solver_.start_from(guide_);
-    return;
+  guide_ = coarse_guide(layout, false);
+  if (guide_.empty()) {
+    const CoarseStart start = coarse_start(layout_, bound_, largest_bound_);
+    if (start.nearest_miss) guide_ = coarse_guide(layout, true);
+    if (guide_.empty()) {
+      add_candidate_rows(solver_, layout_, objects_grid_, bound_,
+                         static_cast<std::size_t>(layout_.candidates));
+      if (!start.potentials.empty()) solver_.start_from(start.potentials);
+      return;
+    }
   }
-  add_candidate_rows(solver_, layout_, objects_grid_, bound_,
-                     static_cast<std::size_t>(layout_.candidates));
-  const std::vector<double> start = coarse_column_potentials(layout_, bound_, largest_bound_);
-  if (!start.empty()) solver_.start_from(start);
+  add_guided_rows(guide_);
+  solver_.start_from(guide_);
 }
 
-std::vector<double> SparseGraph::coarse_guide(const Layout& original) const {
+std::vector<double> SparseGraph::coarse_guide(const Layout& original, bool balanced) const {
   const std::size_t objects = layout_.objects.size(), destinations = layout_.destinations.size();
-  if (!layout_.guided || destinations < kGuideFrom || objects <= destinations + destinations / 16)
+  if (!layout_.guided || destinations < kGuideFrom ||
+      (!balanced && objects <= destinations + destinations / 16))
     return {};
   const std::vector<int> objs = coarse_sample(layout_.objects);
   const std::vector<int> dests = coarse_sample(layout_.destinations);

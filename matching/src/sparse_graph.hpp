@@ -77,12 +77,15 @@ class SparseGraph {
   static constexpr long kBlock = 4;
   void max_potentials(const std::vector<double>& col_potential, MaxPotentials& out) const;
   // With many more objects than destinations (a block of traps among scattered atoms) a
-  // destination's partner in the optimum lies far beyond its nearest objects. From this many
-  // destinations, column potentials from the certified optimum of a coarser copy (coarse_start),
-  // itself guided so when large; empty when the copy's duals cannot guide. `original`: the
-  // layout as given, whose units are the bound's.
+  // destination's partner in the optimum lies far beyond its nearest objects; so it does,
+  // `balanced`, where the coarse start's copy found it so (the travel bound of pushes into such
+  // a block: lattice 5,000's, 28 of the copy's 416 rows uncovered). From this many destinations,
+  // column
+  // potentials from the certified optimum of a coarser copy (coarse_start), itself guided so
+  // when large; empty when the copy's duals cannot guide. `original`: the layout as given,
+  // whose units are the bound's.
   static constexpr std::size_t kGuideFrom = 512;
-  std::vector<double> coarse_guide(const Layout& original) const;
+  std::vector<double> coarse_guide(const Layout& original, bool balanced) const;
   // Each destination's candidates: the kGuidedCandidates (or Layout::candidates, when more)
   // objects of least reduced cost under the column potentials `v`, ties by index. Fewer leave
   // the first solve's duals far from the optimum's, and each certificate round then visits

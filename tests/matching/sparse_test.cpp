@@ -650,14 +650,16 @@ double bound_of(const Layout& layout, int o, int d) {
 
 // The sparse graph's optimum against the dense one's on each shape of the oracle test above
 // (degenerate ones included: duplicated, collinear, tiny, huge and far-offset sites), `objects`
-// and `destinations` a side; returns on how many shapes the sparse graph was guided.
+// and `destinations` a side, Layout::guided as `guided`; returns on how many shapes the sparse
+// graph was guided.
 int guided_shapes_keeping_the_dense_optimum(std::mt19937_64& rng, std::size_t objects,
-                                            std::size_t destinations) {
+                                            std::size_t destinations, bool guided_on = true) {
   int guided = 0;
   for (int s = 0; s < 7; ++s) {
     const auto shape = static_cast<Shape>(s);
     Layout layout{sites_of(shape, objects, rng), sites_of(shape, destinations, rng),
                   s % 2 ? BoundGrowth::Quadratic : BoundGrowth::Linear, 6};
+    layout.guided = guided_on;
     SCOPED_TRACE("shape " + std::to_string(s));
     GraphPair g = graphs(layout, layout.growth == BoundGrowth::Quadratic);
     EXPECT_TRUE(g.sparse.sparse());
@@ -698,9 +700,34 @@ TEST(SparseGraph, CoarseStartKeepsTheDenseOptimum) {
 // tiny, huge and far-offset sites), just above the size that brings it in.
 TEST(SparseGraph, CoarseStartKeepsTheDenseOptimumOnEveryShape) {
   std::mt19937_64 rng(25);
-  // Counts within a sixteenth of each other: the coarse start, not the guide (640 objects, as
-  // this test had before the guide came, were a sixteenth too many for the coarse start).
-  EXPECT_EQ(guided_shapes_keeping_the_dense_optimum(rng, 620, 600), 0);
+  // Counts within a sixteenth of each other (640 objects, as this test had before the guide
+  // came, were a sixteenth too many for the coarse start), the guide off: the coarse start runs
+  // on every shape.
+  EXPECT_EQ(guided_shapes_keeping_the_dense_optimum(rng, 620, 600, false), 0);
+}
+
+// Balanced problems whose coarse copy finds the nearest candidates missing the partners (a 64th
+// of its rows left uncovered by them: a block of traps filled from around it, as the travel
+// bound of pushes into such a block) are guided as the unbalanced ones are, and keep the dense
+// optimum; balanced ones whose partners lie near (both sides uniform, as cups' and uniform
+// scenes' pairs) keep their nearest candidates. Length and squared bounds, 8 candidates.
+TEST(SparseGraph, BalancedProblemsAreGuidedOnlyWhereTheNearestCandidatesMiss) {
+  std::mt19937_64 rng(29);
+  for (const BoundGrowth growth : {BoundGrowth::Linear, BoundGrowth::Quadratic}) {
+    Layout block = block_amid(Shape::Uniform, 660, 25, 0, growth, rng);  // 625 traps
+    GraphPair g = graphs(block, growth == BoundGrowth::Quadratic);
+    ASSERT_TRUE(g.sparse.sparse());
+    expect_same_optimum_before_and_after_forbidding(g, 40);
+    const auto bound = [&block](int o, int d) { return bound_of(block, o, d); };
+    EXPECT_FALSE(SparseGraph(660, 625, bound, block).guide().empty());
+    block.guided = false;
+    EXPECT_TRUE(SparseGraph(660, 625, bound, block).guide().empty());
+    Layout near{sites_of(Shape::Uniform, 660, rng), sites_of(Shape::Uniform, 625, rng), growth, 8};
+    EXPECT_TRUE(SparseGraph(
+                    660, 625, [&near](int o, int d) { return bound_of(near, o, d); }, near)
+                    .guide()
+                    .empty());
+  }
 }
 
 // The coarse start's potentials: one per object, finite and <= 0, and none where the start
@@ -717,7 +744,7 @@ TEST(SparseGraph, CoarsePotentialsOnlyWhereTheyPay) {
                  q = layout.destinations[static_cast<std::size_t>(d)];
       return std::hypot(p.x - q.x, p.y - q.y);
     };
-    return coarse_column_potentials(layout, bound, 2.0);
+    return coarse_start(layout, bound, 2.0).potentials;
   };
   EXPECT_TRUE(potentials(500, 500).empty());
   EXPECT_TRUE(potentials(2600, 2400).empty());
@@ -744,8 +771,8 @@ TEST(SparseGraph, GuidedCandidatesKeepTheDenseOptimum) {
 
 // The guide's rows against brute force: each destination's candidates are the 128 objects of
 // least bound less guide potential (ties by index), the potentials one per object, finite and
-// at most 0; and no guide below 512 destinations, without a sixteenth more objects, or when
-// Layout::guided is off.
+// at most 0; and no guide below 512 destinations, without a sixteenth more objects where
+// partners lie near, or when Layout::guided is off.
 TEST(SparseGraph, GuidedRowsAreTheObjectsOfLeastReducedCost) {
   std::mt19937_64 rng(27);
   auto graph_of = [](const Layout& layout) {
@@ -781,9 +808,10 @@ TEST(SparseGraph, GuidedRowsAreTheObjectsOfLeastReducedCost) {
   EXPECT_TRUE(graph_of(block_amid(Shape::Uniform, 1600, 22, 0, BoundGrowth::Linear, rng))
                   .guide()
                   .empty());  // 484 destinations
-  EXPECT_TRUE(graph_of(block_amid(Shape::Uniform, 660, 25, 0, BoundGrowth::Linear, rng))
+  EXPECT_TRUE(graph_of(Layout{sites_of(Shape::Uniform, 660, rng),
+                              sites_of(Shape::Uniform, 625, rng), BoundGrowth::Linear, 8})
                   .guide()
-                  .empty());  // 660 objects for 625 destinations
+                  .empty());  // 660 objects for 625 destinations, partners near
 }
 
 // From 2,048 destinations the coarser copy is guided in turn: the optimum is the unguided

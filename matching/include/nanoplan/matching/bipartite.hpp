@@ -60,8 +60,9 @@ struct Layout {
   /// graph falls back to the dense solver (as for a non-finite extent).
   Site shift = {0, 0};
   /// With many more objects than destinations (from 512 destinations and a sixteenth more
-  /// objects), each destination's candidates are those of least reduced cost under the duals
-  /// of a coarser copy's certified optimum (every fourth site), not its nearest objects (nor,
+  /// objects), or as many where the coarse start's copy leaves a 64th of its rows uncovered by
+  /// their nearest objects, each destination's candidates are those of least reduced cost under the
+  /// duals of a coarser copy's certified optimum (every fourth site), not its nearest objects (nor,
   /// with both_ways, each object's nearest destinations); the optimum is the same (false:
   /// always the nearest). The duals carry where partners lie, so a guided graph has no use for
   /// `shift`.
