@@ -71,12 +71,16 @@ double SiteGrid::distance_to_cells(Site q, long cx0, long cx1, long cy0, long cy
 }
 
 double SiteGrid::unvisited_distance(Site q, long qx, long qy, long s) const {
-  // The cells beyond each side of the square, as four blocks of whole rows or columns.
+  return outside_distance(q, qx - s, qx + s, qy - s, qy + s);
+}
+
+double SiteGrid::outside_distance(Site q, long cx0, long cx1, long cy0, long cy1) const {
+  // The cells beyond each side of the rectangle, as four blocks of whole rows or columns.
   double d = HUGE_VAL;
-  if (qx - s > 0) d = std::min(d, distance_to_cells(q, 0, qx - s - 1, 0, ny_ - 1));
-  if (qx + s < nx_ - 1) d = std::min(d, distance_to_cells(q, qx + s + 1, nx_ - 1, 0, ny_ - 1));
-  if (qy - s > 0) d = std::min(d, distance_to_cells(q, 0, nx_ - 1, 0, qy - s - 1));
-  if (qy + s < ny_ - 1) d = std::min(d, distance_to_cells(q, 0, nx_ - 1, qy + s + 1, ny_ - 1));
+  if (cx0 > 0) d = std::min(d, distance_to_cells(q, 0, cx0 - 1, 0, ny_ - 1));
+  if (cx1 < nx_ - 1) d = std::min(d, distance_to_cells(q, cx1 + 1, nx_ - 1, 0, ny_ - 1));
+  if (cy0 > 0) d = std::min(d, distance_to_cells(q, 0, nx_ - 1, 0, cy0 - 1));
+  if (cy1 < ny_ - 1) d = std::min(d, distance_to_cells(q, 0, nx_ - 1, cy1 + 1, ny_ - 1));
   // Less the rounding of the cells' edges, so that no unvisited site is nearer than this.
   return std::max(0.0, d - 1e-9 * cell_);
 }

@@ -73,6 +73,43 @@ class SiteGrid {
       }
   }
 
+  /// Block by block outward from q's block, ring by ring of blocks, while `radius()` (which may
+  /// shrink as the search goes, never grow) reaches them: f(cell, distance) for every cell of a
+  /// kept block nearer to q than radius(), keep(block, distance) deciding as in
+  /// for_each_cell_near. A search that tightens as it finds better sites stops where it must,
+  /// without a radius known beforehand.
+  template <class Radius, class Keep, class F>
+  void for_each_cell_outward(Site q, long side, Radius&& radius, Keep&& keep, F&& f) const {
+    const long bnx = (nx_ + side - 1) / side, bny = (ny_ + side - 1) / side;
+    const long bqx = clamp_x((q.x - x0_) / cell_) / side, bqy = clamp_y((q.y - y0_) / cell_) / side;
+    const long rings = std::max({bqx, bnx - 1 - bqx, bqy, bny - 1 - bqy});
+    const auto visit = [&](long bx, long by) {
+      const long cx0 = bx * side, cx1 = std::min(nx_ - 1, cx0 + side - 1);
+      const long cy0 = by * side, cy1 = std::min(ny_ - 1, cy0 + side - 1);
+      const double d = distance_to_cells(q, cx0, cx1, cy0, cy1);
+      if (!(d < radius()) || !keep(static_cast<std::size_t>(by * bnx + bx), d)) return;
+      for (long cy = cy0; cy <= cy1; ++cy)
+        for (long cx = cx0; cx <= cx1; ++cx) {
+          const double dc = distance_to_cells(q, cx, cx, cy, cy);
+          if (dc < radius()) f(static_cast<std::size_t>(cy * nx_ + cx), dc);
+        }
+    };
+    for (long s = 0; s <= rings; ++s) {
+      // Every later ring lies outside the square of the blocks visited so far.
+      if (s > 0 && !(outside_distance(q, std::max(0L, (bqx - s + 1) * side),
+                                      std::min(nx_ - 1, (bqx + s) * side - 1),
+                                      std::max(0L, (bqy - s + 1) * side),
+                                      std::min(ny_ - 1, (bqy + s) * side - 1)) < radius()))
+        return;
+      for (long by = std::max(0L, bqy - s); by <= std::min(bny - 1, bqy + s); ++by) {
+        const bool edge = by == bqy - s || by == bqy + s;
+        for (long bx = std::max(0L, bqx - s); bx <= std::min(bnx - 1, bqx + s);
+             bx += edge || bx != bqx - s ? 1 : 2 * s)
+          if (edge || bx == bqx - s || bx == bqx + s) visit(bx, by);
+      }
+    }
+  }
+
  private:
   long clamp_x(double t) const;
   long clamp_y(double t) const;
@@ -81,6 +118,9 @@ class SiteGrid {
   // A lower bound on the distance from q to every cell outside the square of s rings around
   // (qx, qy), q's clamped cell; infinite when that square covers the grid.
   double unvisited_distance(Site q, long qx, long qy, long s) const;
+  // A lower bound on the distance from q to every cell outside cells [cx0, cx1] x [cy0, cy1];
+  // infinite when they cover the grid.
+  double outside_distance(Site q, long cx0, long cx1, long cy0, long cy1) const;
 
   double x0_ = 0, y0_ = 0, cell_ = 1;
   long nx_ = 1, ny_ = 1;

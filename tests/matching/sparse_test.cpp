@@ -1107,3 +1107,50 @@ TEST(SiteGrid, PrunedBlockWalkFindsEverySiteTheBruteForceFinds) {
   }
   EXPECT_GT(found, 1000u);
 }
+
+// The outward walk (ring by ring of blocks, while a radius that may shrink reaches) against the
+// plain walk: with a fixed radius the same cells, each once; with a radius that shrinks at each
+// cell visited, every cell the plain walk finds within the last radius, none twice, and each at
+// a distance below the radius of its visit.
+TEST(SiteGrid, OutwardWalkVisitsTheCellsThePlainWalkVisits) {
+  std::mt19937_64 rng(46);
+  std::size_t shrunk = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const Shape shape = kGridShapes[trial % 5];
+    const std::vector<Site> sites = sites_of(shape, 1 + rng() % 600, rng);
+    const SiteGrid grid(sites);
+    const long side = 1 + static_cast<long>(rng() % 5);
+    double extent = 0;
+    for (const Site& s : sites) extent = std::max({extent, std::fabs(s.x), std::fabs(s.y)});
+    for (const Site& q : sites_of(shape, 20, rng)) {
+      const double start = (extent + 1) * 0.3 * static_cast<double>(1 + rng() % 4);
+      std::vector<std::pair<std::size_t, double>> plain;
+      grid.for_each_cell_near(q, start, [&](std::size_t cell, double d) {
+        plain.push_back({cell, d});
+      });
+      for (const bool shrinking : {false, true}) {
+        double radius = start;
+        std::vector<std::size_t> got;
+        grid.for_each_cell_outward(
+            q, side, [&] { return radius; }, [](std::size_t, double) { return true; },
+            [&](std::size_t cell, double d) {
+              ASSERT_LT(d, radius);
+              got.push_back(cell);
+              if (shrinking) radius *= 0.97;
+            });
+        std::vector<std::size_t> expected;
+        for (const auto& [cell, d] : plain)
+          if (d < radius) expected.push_back(cell);
+        std::sort(got.begin(), got.end());
+        ASSERT_TRUE(std::adjacent_find(got.begin(), got.end()) == got.end());
+        if (!shrinking) {
+          ASSERT_EQ(got.size(), expected.size()) << "trial " << trial;
+        }
+        ASSERT_TRUE(std::includes(got.begin(), got.end(), expected.begin(), expected.end()))
+            << "trial " << trial << ", side " << side;
+        shrunk += shrinking && got.size() < plain.size();
+      }
+    }
+  }
+  EXPECT_GT(shrunk, 300u);  // the shrinking radius stopped most walks early
+}
