@@ -126,7 +126,7 @@ PushGraph PrecedenceBuilder::rebuild(const PushGraph& old, const std::vector<Pus
   for (int c : old.conflicts)
     if (!in_changed[c]) conflict[c] = 1;
   for (int c : changed)
-    for (const Rest& r : rests_near(g, pushes, bounding_box(pushes[c].path), max_i_))
+    for (const Rest& r : checked_rests_near(g, pushes, bounding_box(pushes[c].path), max_i_))
       relate(pushes, c, r, g, conflict);
   // Every resting place of the changed pushes' objects, in the order of rests(), against the
   // other pushes.
@@ -157,6 +157,12 @@ PushGraph PrecedenceBuilder::rebuild(const PushGraph& old, const std::vector<Pus
 std::vector<Rest> PrecedenceBuilder::rests_near(const PushGraph& g, const std::vector<Push>& pushes,
                                                 const Box& b, double margin) const {
   check_objects(g, pushes, "PrecedenceBuilder::rests_near");
+  return checked_rests_near(g, pushes, b, margin);
+}
+
+std::vector<Rest> PrecedenceBuilder::checked_rests_near(const PushGraph& g,
+                                                        const std::vector<Push>& pushes,
+                                                        const Box& b, double margin) const {
   const Scene& s = ctx_.scene();
   std::call_once(starts_built_, [this, &s] {
     for (size_t k = 0; k < s.objects.size(); ++k) starts_.add(s.objects[k].at, static_cast<int>(k));

@@ -75,6 +75,9 @@ class PrecedenceBuilder {
 
   // `g` belongs to pushes with the objects of `pushes`, in order (else std::invalid_argument).
   static void check_objects(const PushGraph& g, const std::vector<Push>& pushes, const char* who);
+  // rests_near once check_objects has passed (a rebuild checks once for its two or three).
+  std::vector<Rest> checked_rests_near(const PushGraph& g, const std::vector<Push>& pushes,
+                                       const Box& b, double margin) const;
 
   const Context& ctx_;
   double max_i_;
