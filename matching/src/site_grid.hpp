@@ -102,10 +102,13 @@ class SiteGrid {
                                       std::min(ny_ - 1, (bqy + s) * side - 1)) < radius()))
         return;
       for (long by = std::max(0L, bqy - s); by <= std::min(bny - 1, bqy + s); ++by) {
-        const bool edge = by == bqy - s || by == bqy + s;
-        for (long bx = std::max(0L, bqx - s); bx <= std::min(bnx - 1, bqx + s);
-             bx += edge || bx != bqx - s ? 1 : 2 * s)
-          if (edge || bx == bqx - s || bx == bqx + s) visit(bx, by);
+        if (by == bqy - s || by == bqy + s) {  // the ring's top or bottom row: every block
+          for (long bx = std::max(0L, bqx - s); bx <= std::min(bnx - 1, bqx + s); ++bx)
+            visit(bx, by);
+          continue;
+        }
+        if (bqx - s >= 0) visit(bqx - s, by);  // else its two ends
+        if (bqx + s < bnx) visit(bqx + s, by);
       }
     }
   }
