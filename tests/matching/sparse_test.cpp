@@ -917,7 +917,7 @@ TEST(SparseGraph, CertificateSkipsHiddenBoxesAndKeepsTheOptimum) {
     Layout layout = random_layout(trial, 10, BoundGrowth::Linear, rng);
     layout.objects = sites_of(static_cast<Shape>(trial % 7), 300 + rng() % 200, rng);
     layout.destinations = sites_of(static_cast<Shape>(trial % 7), 250 + rng() % 200, rng);
-    layout.hidden_from_blocks = trial % 4 == 3 ? 16 : 0;  // the default asks in big rows only
+    layout.hidden_from_blocks = trial % 4 == 3 ? 16 : 0;  // asked in big rows only, or always
     std::vector<double> xs;
     for (const Site& p : layout.objects) xs.push_back(p.x);
     std::nth_element(xs.begin(), xs.begin() + static_cast<std::ptrdiff_t>(xs.size() / 2), xs.end());
