@@ -45,12 +45,7 @@ class CycleResolver {
       comps_.swap(next_comps_);
       if (comps_.empty()) return;
       cyclic_ = nodes_on(comps_);
-      if (hopeless()) {
-        ctx_.progress().note("sequencing: cycle resolution stopped, " + std::to_string(cyclic_) +
-                             " of " + std::to_string(first_cyclic_) +
-                             " pushes still on cycles after a quarter of its budget");
-        return;
-      }
+      if (hopeless()) return say_stopped();
       if (ctx_.progress().wanted())
         ctx_.progress().tick(std::to_string(cyclic_) + " pushes on cycles, " +
                              std::to_string(res_.exchanges + res_.reroutes + res_.buffer_moves) +
@@ -59,12 +54,21 @@ class CycleResolver {
       try_exchanges();
       if (!progress_) try_reroutes();
       if (!progress_) try_buffer_moves();
-      if (!progress_) return;
+      if (!progress_) return hopeless() ? say_stopped() : void();
     }
   }
 
  private:
-  bool out_of_budget() const { return builds_ >= budget_; }
+  // The budget spent, or the pace too slow (hopeless): a pass that keeps nothing may otherwise
+  // try every change it has (the corridor of 2,000's length plan: one pass of 3,760 trials,
+  // 1.9 s, after the quarter).
+  bool out_of_budget() const { return builds_ >= budget_ || hopeless(); }
+
+  void say_stopped() const {
+    ctx_.progress().note("sequencing: cycle resolution stopped, " + std::to_string(cyclic_) +
+                         " of " + std::to_string(first_cyclic_) +
+                         " pushes still on cycles after a quarter of its budget");
+  }
 
   // A quarter of the budget spent and not an eighth of the pushes on cycles taken off them: at
   // that pace the rest of the budget leaves most of them on cycles, and the squared fallback
