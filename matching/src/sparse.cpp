@@ -27,9 +27,12 @@ struct SparseAssignment::State {
   std::size_t searches = 0, edge_count = 0;
   std::size_t fresh_edges = 0;  // edges added since the last solve (level_free_columns)
   std::vector<std::vector<RowEdge>> adj;
-  // Everything a search touches per column, together: one cache line per visit.
+  // The potentials apart: most relaxations read a column's potential only, to find it beyond
+  // the sink bound (lattice 5,000's first guided solve: 87 % of them), and those of every column
+  // stay in cache where the rest would not.
+  std::vector<double> v;
+  // Everything else a search touches per column, together: one cache line per visit.
   struct Column {
-    double v = 0;            // potential
     double dist = 0;         // reduced distance in the current search
     unsigned reached = 0;    // search stamp: dist valid
     unsigned finalized = 0;  // search stamp: dist final
@@ -86,7 +89,7 @@ struct SparseAssignment::State {
   }
 
   std::size_t total() const { return col.size(); }
-  double col_v(std::size_t j) const { return col[j].v; }
+  double col_v(std::size_t j) const { return v[j]; }
   // The cost of edge (r, j), kForbidden when absent (assignment_of asks for the matched ones).
   double matched_cost(std::size_t r, std::size_t j) const {
     for (const RowEdge& e : adj[r])
@@ -98,10 +101,10 @@ struct SparseAssignment::State {
   // gave it), and the column of that edge unless another row took it first.
   void greedy_start() {
     for (std::size_t r = 0; r < n; ++r) {
-      double best = maximum ? dummy - col[m + r].v : kForbidden;
+      double best = maximum ? dummy - v[m + r] : kForbidden;
       int arg = maximum ? static_cast<int>(m + r) : -1;
       for (const RowEdge& e : adj[r]) {
-        const double h = e.cost - col[e.col].v;
+        const double h = e.cost - v[e.col];
         if (h < best || (h == best && e.col < arg)) best = h, arg = e.col;
       }
       if (arg < 0) continue;
@@ -128,7 +131,7 @@ struct SparseAssignment::State {
         double best = kForbidden, second = kForbidden;
         int j1 = -1, j2 = -1;
         auto consider = [&](int j, double c) {
-          const double h = c - col[j].v;
+          const double h = c - v[j];
           if (h < best)
             second = best, j2 = j1, best = h, j1 = j;
           else if (h < second)
@@ -138,7 +141,7 @@ struct SparseAssignment::State {
         if (maximum) consider(static_cast<int>(m + i), dummy);
         if (j1 < 0) continue;
         if (best < second && second != kForbidden) {
-          col[j1].v -= second - best;
+          v[j1] -= second - best;
           u[i] = second;
         } else {
           if (best == second && col[j1].row_of >= 0 && j2 >= 0 && col[j2].row_of < 0) j1 = j2;
@@ -166,7 +169,7 @@ struct SparseAssignment::State {
     std::vector<char> raised(total(), 0);
     bool any = false;
     for (std::size_t j = 0; j < total(); ++j)
-      if (col[j].row_of < 0 && col[j].v < slack) col[j].v = slack, raised[j] = 1, any = true;
+      if (col[j].row_of < 0 && v[j] < slack) v[j] = slack, raised[j] = 1, any = true;
     if (!any) return;
     auto loosen = [&](std::size_t r, double cost) {
       if (u[r] + slack > cost) u[r] = cost - slack, unmatch(r);
@@ -199,7 +202,7 @@ struct SparseAssignment::State {
       if (col_of[r] >= 0) continue;
       for (const RowEdge& e : adj[r]) {
         const Column& c = col[static_cast<std::size_t>(e.col)];
-        if (c.row_of < 0) least[e.col] = std::min(least[e.col], e.cost - u[r] - c.v);
+        if (c.row_of < 0) least[e.col] = std::min(least[e.col], e.cost - u[r] - v[e.col]);
       }
     }
     double highest = -std::numeric_limits<double>::infinity();
@@ -207,8 +210,7 @@ struct SparseAssignment::State {
       if (std::isfinite(h)) highest = std::max(highest, h);
     bool changed = false;
     for (std::size_t j = 0; j < m; ++j)
-      if (std::isfinite(least[j]) && least[j] < highest)
-        col[j].v -= highest - least[j], changed = true;
+      if (std::isfinite(least[j]) && least[j] < highest) v[j] -= highest - least[j], changed = true;
     if (changed) edited = true;
     return changed;
   }
@@ -223,8 +225,8 @@ struct SparseAssignment::State {
   void change_cost(std::size_t r, std::size_t j, double value) {
     if (!started) return;
     if (col_of[r] == static_cast<int>(j)) unmatch(r);
-    if (value != kForbidden && u[r] + col[j].v > value) {
-      u[r] = value - col[j].v;
+    if (value != kForbidden && u[r] + v[j] > value) {
+      u[r] = value - v[j];
       unmatch(r);
     }
   }
@@ -235,8 +237,9 @@ struct SparseAssignment::State {
   // Only columns at or below sink_bound are inserted; ties still enter, so the pop order of
   // every column that is finalised, hence the search, is unchanged.
   void relax(int j, double d, int from) {
+    if (d > sink_bound) return;
     Column& c = col[static_cast<std::size_t>(j)];
-    if (c.finalized == stamp || d > sink_bound) return;
+    if (c.finalized == stamp) return;
     if (c.reached == stamp) {
       if (!(d < c.dist)) return;
       c.dist = d, c.pred = from;
@@ -246,14 +249,14 @@ struct SparseAssignment::State {
       heap.push_back(j);
       sift_up(heap.size() - 1);
     }
-    if (c.row_of < 0 && (!sinks_below_slack || c.v < slack)) sink_bound = d;
+    if (c.row_of < 0 && (!sinks_below_slack || v[j] < slack)) sink_bound = d;
   }
 
   void scan_row(std::size_t i, double min_val) {
     scanned.push_back(static_cast<int>(i));
     const double base = min_val - u[i];
-    for (const RowEdge& e : adj[i]) relax(e.col, base + e.cost - col[e.col].v, static_cast<int>(i));
-    if (maximum) relax(static_cast<int>(m + i), base + dummy - col[m + i].v, static_cast<int>(i));
+    for (const RowEdge& e : adj[i]) relax(e.col, base + e.cost - v[e.col], static_cast<int>(i));
+    if (maximum) relax(static_cast<int>(m + i), base + dummy - v[m + i], static_cast<int>(i));
   }
 
   // The next final column of the search, or -1 when the heap is empty.
@@ -291,7 +294,7 @@ struct SparseAssignment::State {
       min_val = col[j].dist;
       if (col[j].row_of >= 0) {
         scan_row(static_cast<std::size_t>(col[j].row_of), min_val);
-      } else if (!slack_rows_busy || col[j].v < slack) {
+      } else if (!slack_rows_busy || v[j] < slack) {
         sink = j;
       } else if (slack_entry < 0) {
         // A parked column: continue through the slack rows, which reach every column. The other
@@ -302,17 +305,17 @@ struct SparseAssignment::State {
         slack_entry = j, slack_at = min_val;
         parked.clear();
         for (std::size_t jj = 0; jj < total(); ++jj)
-          if (col[jj].row_of < 0 && !(col[jj].v < slack))
+          if (col[jj].row_of < 0 && !(v[jj] < slack))
             parked.push_back(static_cast<int>(jj));
           else
-            relax(static_cast<int>(jj), min_val + slack - col[jj].v, kSlack);
+            relax(static_cast<int>(jj), min_val + slack - v[jj], kSlack);
       }
     }
     u[start] += min_val;
     for (int r : scanned)
       if (static_cast<std::size_t>(r) != start) u[r] += min_val - col[col_of[r]].dist;
     if (slack_entry >= 0) slack -= min_val - slack_at;
-    for (int j : finals) col[j].v -= min_val - col[j].dist;
+    for (int j : finals) v[j] -= min_val - col[j].dist;
     for (int j = sink;;) {
       int r = col[j].pred;
       if (r == kSlack) {
@@ -331,16 +334,16 @@ struct SparseAssignment::State {
     // later searches away from the columns that really are.
     if (slack_entry >= 0) {
       for (int jj : finals)
-        if (col[jj].row_of < 0 && col[jj].pred == kSlack) col[jj].v = slack;
+        if (col[jj].row_of < 0 && col[jj].pred == kSlack) v[jj] = slack;
       for (int jj : parked)
-        if (col[jj].row_of < 0) col[jj].v = slack;
+        if (col[jj].row_of < 0) v[jj] = slack;
     }
     return true;
   }
 
   std::size_t count_truly_free() const {
     std::size_t k = 0;
-    for (std::size_t j = 0; j < total(); ++j) k += col[j].row_of < 0 && col[j].v < slack;
+    for (std::size_t j = 0; j < total(); ++j) k += col[j].row_of < 0 && v[j] < slack;
     return k;
   }
 };
@@ -356,6 +359,7 @@ SparseAssignment::SparseAssignment(std::size_t rows, std::size_t cols, Assignmen
   s.adj.resize(rows);
   const std::size_t total = cols + (s.maximum ? rows : 0);
   s.col.assign(total, State::Column{});
+  s.v.assign(total, 0);
   s.u.assign(rows, 0), s.col_of.assign(rows, -1);
 }
 
@@ -399,7 +403,7 @@ void SparseAssignment::start_from(const std::vector<double>& col_potentials) {
     if (!std::isfinite(v) || v > 0)
       throw std::invalid_argument(
           "SparseAssignment::start_from: a potential is not finite and <= 0");
-  for (std::size_t j = 0; j < s.m; ++j) s.col[j].v = col_potentials[j];
+  for (std::size_t j = 0; j < s.m; ++j) s.v[j] = col_potentials[j];
   s.warm = true;
 }
 
