@@ -51,10 +51,10 @@ struct Layout {
   bool both_ways = true;
   /// Blocks of the objects' grid (4 x 4 cells, about 32 objects) a destination's check reaches
   /// before it asks a HiddenFrom (0: always ask).
-  // 0 measured against 16 (assignment stage, medians of 3): cups 2,000 497 -> 438 ms, cups
-  // 5,000 1,378 -> 1,281 ms, cups 10,000 3,852 -> 3,655 ms, the corridor of 1,000 934 -> 810 ms;
-  // uniform 2,000 and 10,000, lattice and the reference scene unchanged. The planner's HiddenFrom
-  // stops asking by itself where the answers do not pay.
+  // 0 measured against 16 (assignment stage, medians of 3): cups 2,000 501 -> 440 ms, cups
+  // 5,000 1,378 -> 1,281 ms, cups 10,000 3,852 -> 3,655 ms, the corridor of 1,000 934 -> 810 ms
+  // (one run); uniform 2,000 and 10,000, lattice and the reference scene unchanged. The
+  // planner's HiddenFrom stops asking by itself where the answers do not pay.
   int hidden_from_blocks = 0;
   /// Where each destination's candidates are sought: the objects nearest to the destination
   /// moved by `shift` (with both_ways, the destinations nearest to each object moved back). Where
