@@ -45,7 +45,10 @@ class CycleResolver {
       comps_.swap(next_comps_);
       if (comps_.empty()) return;
       cyclic_ = nodes_on(comps_);
-      if (hopeless()) return say_stopped();
+      if (hopeless()) {
+        say_stopped();
+        return;
+      }
       if (ctx_.progress().wanted())
         ctx_.progress().tick(std::to_string(cyclic_) + " pushes on cycles, " +
                              std::to_string(res_.exchanges + res_.reroutes + res_.buffer_moves) +
@@ -54,7 +57,10 @@ class CycleResolver {
       try_exchanges();
       if (!progress_) try_reroutes();
       if (!progress_) try_buffer_moves();
-      if (!progress_) return hopeless() ? say_stopped() : void();
+      if (!progress_) {
+        if (hopeless()) say_stopped();  // the pass ended at the stop
+        return;
+      }
     }
   }
 
