@@ -19,13 +19,21 @@ inline Assignment empty_assignment(std::size_t rows, std::size_t cols, Assignmen
   return out;
 }
 
-/// Augments every free row of `s`; false when one cannot be covered (Full mode).
-template <class State>
-bool augment_free_rows(State& s) {
+/// Never stops augment_free_rows early.
+struct NeverStop {
+  bool operator()(std::size_t /*free_rows*/) const { return false; }
+};
+
+/// Augments every free row of `s`; false when one cannot be covered (Full mode). Before each
+/// search `stop(free rows left)` may end the loop early, with every invariant kept and the rows
+/// left free (true is returned then).
+template <class State, class Stop = NeverStop>
+bool augment_free_rows(State& s, Stop stop = {}) {
   std::size_t free_rows = 0, truly_free = s.edited ? s.count_truly_free() : 0;
   for (std::size_t r = 0; r < s.n; ++r) free_rows += s.col_of[r] < 0;
   for (std::size_t r = 0; r < s.n; ++r) {
     if (s.col_of[r] >= 0) continue;
+    if (stop(free_rows)) return true;
     // With as many truly free columns as free rows, every other free column is held by a slack
     // row; otherwise any free column at the slack level can end a path.
     if (!s.augment(r, truly_free >= free_rows)) return false;

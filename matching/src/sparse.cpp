@@ -17,6 +17,10 @@ struct SparseAssignment::State {
   // level_free_columns: from this many free rows (and a quarter of all), with this many edges
   // new since the last solve per free row.
   static constexpr std::size_t kLevelFromRows = 256, kLevelFromEdges = 512;
+  // restart_if_slow: from this many edges read per edge of the graph, with an auction of at most
+  // this many times the searches' reads, in at most this many phases.
+  static constexpr std::size_t kRestartReads = 32, kAuctionReads = 8;
+  static constexpr int kAuctionPhases = 40;
   std::size_t n = 0, m = 0;
   bool maximum = false;
   double dummy = 0;  // cost of a row's private 'uncovered' column m + r (Maximum mode)
@@ -25,6 +29,9 @@ struct SparseAssignment::State {
   bool edited = false;
   bool warm = false;  // start_from gave the column potentials
   std::size_t searches = 0, edge_count = 0;
+  std::size_t edges_read = 0;  // by the searches of the current solve (restart_if_slow)
+  bool restarted = false;      // the current solve has tried the auction
+  std::size_t auctions = 0, restarts = 0;
   std::size_t fresh_edges = 0;  // edges added since the last solve (level_free_columns)
   std::vector<std::vector<RowEdge>> adj;
   // The potentials apart: most relaxations read a column's potential only, to find it beyond
@@ -254,6 +261,7 @@ struct SparseAssignment::State {
 
   void scan_row(std::size_t i, double min_val) {
     scanned.push_back(static_cast<int>(i));
+    edges_read += adj[i].size();
     const double base = min_val - u[i];
     for (const RowEdge& e : adj[i]) relax(e.col, base + e.cost - v[e.col], static_cast<int>(i));
     if (maximum) relax(static_cast<int>(m + i), base + dummy - v[m + i], static_cast<int>(i));
@@ -341,6 +349,125 @@ struct SparseAssignment::State {
     return true;
   }
 
+  // Bertsekas' auction with epsilon scaling over the current edges: column prices that leave
+  // every row within epsilon (finally 1e-9 of the largest cost over n) of its cheapest column,
+  // each bid a scan of one row. In Maximum mode a row's dummy costs at most twice the largest
+  // cost here: at its true height, rows short of candidates bid prices up to it, millions of
+  // bids (cups 5,000); the searches from the prices repair such rows. Empty when it would read
+  // more than `budget` edges or run out of phases (a row nothing can take, a long price war), or
+  // a price leaves the doubles.
+  std::vector<double> auction_prices(std::size_t budget) const {
+    double largest = 0;
+    for (std::size_t r = 0; r < n; ++r)
+      for (const RowEdge& e : adj[r]) largest = std::max(largest, std::fabs(e.cost));
+    if (!(largest > 0) || !std::isfinite(2 * largest)) return {};
+    const double own = maximum ? std::min(dummy, 2 * largest) : kForbidden;
+    const double last = largest * 1e-9 / static_cast<double>(n);
+    std::vector<double> price(total(), 0);
+    std::vector<int> owner(total(), -1), queue;
+    double eps = largest / 4;
+    for (int phase = 0; phase < kAuctionPhases; ++phase, eps = std::max(eps / 6, last)) {
+      std::fill(owner.begin(), owner.end(), -1);
+      queue.resize(n);
+      for (std::size_t r = 0; r < n; ++r) queue[r] = static_cast<int>(r);
+      for (std::size_t q = 0; q < queue.size(); ++q) {
+        const int r = queue[q];
+        const std::size_t row_reads = adj[static_cast<std::size_t>(r)].size() + 1;
+        if (row_reads > budget) return {};
+        budget -= row_reads;
+        double best = kForbidden, second = kForbidden;
+        int arg = -1;
+        const auto consider = [&](int j, double c) {
+          const double h = c + price[static_cast<std::size_t>(j)];
+          if (h < best)
+            second = best, best = h, arg = j;
+          else if (h < second)
+            second = h;
+        };
+        for (const RowEdge& e : adj[static_cast<std::size_t>(r)]) consider(e.col, e.cost);
+        if (maximum) consider(static_cast<int>(m) + r, own);
+        if (arg < 0) return {};
+        double& p = price[static_cast<std::size_t>(arg)];
+        p += (second == kForbidden ? 0 : second - best) + eps;
+        if (!std::isfinite(p)) return {};
+        const int prev = owner[static_cast<std::size_t>(arg)];
+        owner[static_cast<std::size_t>(arg)] = r;
+        if (prev >= 0) queue.push_back(prev);
+      }
+      if (eps <= last) {
+        price.resize(m);
+        return price;
+      }
+    }
+    return {};
+  }
+
+  // Long augmenting paths (a corridor's squared costs, paths through one gap: 914,000 rows
+  // scanned by 1,852 searches, 3.4 s) are a poor start, not a hard optimum: from auction prices
+  // the searches stay short (the same solve: 3 searches, 0.5 s with the auction). So when the
+  // searches of a solve have read 32 times the graph's edges while more than half the rows they
+  // began with are still free, and those were a quarter of all at least (a restart drops every
+  // row's match: cups 5,000's last 200 searches are long, but the prices leave 668 rows to
+  // search), the matching is dropped once and the rows start again from the prices, as from
+  // start_from's potentials; the optimum over the edges is the same. False when
+  // the auction gave up or its start would leave more rows free than there are now (the
+  // searches then go on as they were).
+  bool restart_if_slow(std::size_t free_rows, std::size_t free_at_start, std::size_t read_before) {
+    const std::size_t read = edges_read - read_before;
+    if (restarted || read <= kRestartReads * edge_count || 2 * free_rows <= free_at_start ||
+        4 * free_at_start < n)
+      return false;
+    restarted = true;
+    ++auctions;
+    const std::vector<double> price = auction_prices(kAuctionReads * read);
+    if (price.empty()) return false;
+    const Snapshot before = snapshot();
+    for (std::size_t j = 0; j < total(); ++j) col[j].row_of = -1, v[j] = j < m ? -price[j] : 0;
+    std::fill(u.begin(), u.end(), 0), std::fill(col_of.begin(), col_of.end(), -1);
+    slack = 0, edited = false;
+    greedy_start();
+    reduce_rows();
+    std::size_t left = 0;
+    for (std::size_t r = 0; r < n; ++r) left += col_of[r] < 0;
+    if (left < free_rows) return ++restarts, true;
+    restore(before);  // the prices leave more to search than the searches did (cups)
+    return false;
+  }
+
+  // What a restart replaces, to put back when it would not pay.
+  struct Snapshot {
+    std::vector<double> u, v;
+    std::vector<int> col_of, row_of;
+    double slack = 0;
+    bool edited = false;
+  };
+  Snapshot snapshot() const {
+    Snapshot out{u, v, col_of, std::vector<int>(total()), slack, edited};
+    for (std::size_t j = 0; j < total(); ++j) out.row_of[j] = col[j].row_of;
+    return out;
+  }
+  void restore(const Snapshot& k) {
+    u = k.u, v = k.v, col_of = k.col_of, slack = k.slack, edited = k.edited;
+    for (std::size_t j = 0; j < total(); ++j) col[j].row_of = k.row_of[j];
+  }
+
+  // augment_free_rows, watched by restart_if_slow; after a restart the columns left below the
+  // slack level are parked and the rows that frees searched, as after start_from.
+  bool augment_rows() {
+    std::size_t free_at_start = 0;
+    for (std::size_t r = 0; r < n; ++r) free_at_start += col_of[r] < 0;
+    const std::size_t read_before = edges_read;
+    bool restart = false;
+    const bool covered = augment_free_rows(*this, [&](std::size_t free_rows) {
+      return restart = restart_if_slow(free_rows, free_at_start, read_before);
+    });
+    if (!restart) return covered;
+    const bool all = augment_free_rows(*this);
+    park_free_columns();
+    u_mark.clear();  // every potential moved: every row counts as raised
+    return all && augment_free_rows(*this);
+  }
+
   std::size_t count_truly_free() const {
     std::size_t k = 0;
     for (std::size_t j = 0; j < total(); ++j) k += col[j].row_of < 0 && v[j] < slack;
@@ -378,6 +505,9 @@ std::size_t SparseAssignment::edges() const {
 }
 std::size_t SparseAssignment::searches() const {
   return state_->searches;
+}
+std::pair<std::size_t, std::size_t> SparseAssignment::auction_restarts() const {
+  return {state_->auctions, state_->restarts};
 }
 const std::vector<SparseAssignment::RowEdge>& SparseAssignment::row_edges(std::size_t r) const {
   return state_->adj.at(r);
@@ -520,6 +650,7 @@ void SparseAssignment::set_row(std::size_t r, std::vector<std::pair<int, double>
 Assignment SparseAssignment::solve() {
   State& s = *state_;
   const bool again = s.started;
+  s.edges_read = 0, s.restarted = false;
   if (!s.started) {
     s.started = true;
     if (s.dummy == 0) s.dummy = 1;  // every cost is 0
@@ -527,7 +658,7 @@ Assignment SparseAssignment::solve() {
     s.reduce_rows();
     if (s.warm) {  // parked also when a row stays uncovered: later edits may cover it
       s.warm = false;
-      const bool covered = augment_free_rows(s);
+      const bool covered = s.augment_rows();
       s.park_free_columns();
       if (!covered) return empty_assignment(s.n, s.m, AssignmentStatus::Infeasible);
     }
@@ -535,13 +666,13 @@ Assignment SparseAssignment::solve() {
   if (again && s.level_free_columns()) {
     // A column left free below the slack level is parked, the rows that then undercut it
     // searched again; parking raises potentials, so every row counts as raised.
-    const bool covered = augment_free_rows(s);
+    const bool covered = s.augment_rows();
     s.park_free_columns();
     s.u_mark.clear();
     if (!covered) return empty_assignment(s.n, s.m, AssignmentStatus::Infeasible);
   }
   s.fresh_edges = 0;
-  if (!augment_free_rows(s)) return empty_assignment(s.n, s.m, AssignmentStatus::Infeasible);
+  if (!s.augment_rows()) return empty_assignment(s.n, s.m, AssignmentStatus::Infeasible);
   return assignment_of(s);
 }
 

@@ -54,7 +54,8 @@ class SparseAssignment {
   /// near the optimal duals (a coarser copy of the problem's) its searches stay short.
   /// \pre not solved yet; one per column, each finite and <= 0 (std::invalid_argument otherwise).
   void start_from(const std::vector<double>& col_potentials);
-  /// Augments every free row and returns the optimal assignment over the current edges.
+  /// Augments every free row and returns the optimal assignment over the current edges. A solve
+  /// whose searches grow long may start its rows again once from auction prices: same optimum.
   Assignment solve();
   /// Remembers the row potentials, for raised_rows().
   void mark_row_potentials();
@@ -66,6 +67,8 @@ class SparseAssignment {
   std::size_t edges() const;
   /// Number of shortest-path searches run so far (for statistics).
   std::size_t searches() const;
+  /// Number of solves that ran the auction so far, and of those that restarted from its prices.
+  std::pair<std::size_t, std::size_t> auction_restarts() const;
 
   /// One edge of a row.
   struct RowEdge {
