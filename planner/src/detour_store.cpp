@@ -18,15 +18,15 @@ int DetourStore::add(const Polyline& path, const Point& from, const Point& to) {
   const std::size_t count = whole ? path.size() : path.size() - 2;
   if (last_ >= 0 && same(parts_[static_cast<std::size_t>(last_)], whole, begin, count))
     return last_;
-  std::string key(1 + count * sizeof(Point), '\0');
-  key[0] = whole ? 1 : 0;
-  if (count > 0) std::memcpy(&key[1], begin, count * sizeof(Point));
-  const auto [it, fresh] = handle_of_.emplace(std::move(key), static_cast<int>(parts_.size()));
-  if (fresh) {
-    parts_.push_back(Part{points_.size(), count, whole});
-    points_.insert(points_.end(), begin, begin + count);
-  }
-  return last_ = it->second;
+  key_.assign(1 + count * sizeof(Point), '\0');  // its memory reused: no allocation per path
+  key_[0] = whole ? 1 : 0;
+  if (count > 0) std::memcpy(&key_[1], begin, count * sizeof(Point));
+  if (const auto it = handle_of_.find(key_); it != handle_of_.end()) return last_ = it->second;
+  const int h = static_cast<int>(parts_.size());
+  handle_of_.emplace(key_, h);
+  parts_.push_back(Part{points_.size(), count, whole});
+  points_.insert(points_.end(), begin, begin + count);
+  return last_ = h;
 }
 
 Polyline DetourStore::path(int h, const Point& from, const Point& to) const {

@@ -37,6 +37,7 @@ class DetourStore {
   std::vector<Point> points_;
   std::vector<Part> parts_;
   std::unordered_map<std::string, int> handle_of_;  // (whole, points) as bytes -> handle
+  std::string key_;                                 // add()'s key, built in place
   int last_ = -1;  // the handle added last: a destination's paths come in runs that share it
 };
 

@@ -226,53 +226,92 @@ void count_search(Context& ctx) {
     ctx.progress().tick(std::to_string(ctx.counters().path_searches) + " path searches");
 }
 
-// FindPaths over the visibility graph: the searches of a batch of jobs run on two threads, each
-// taking the next job of the batch, and their paths enter the graph in job order, so the graph
-// is the one that searching them one after another gives. A first search whose row holds an
-// earlier plan's answer reads it instead. A search to every object costs 0.2 s at 10,000
-// objects (cups); batches keep the paths held at once few and let progress be reported between.
+// Which of `jobs` read an earlier plan's answer instead of searching: first searches of rows
+// that hold one, each row's first such job only (the others search, as after it was read).
+std::vector<char> kept_answers(const TypeProblem& tp, const std::vector<SearchJob>& jobs) {
+  std::vector<char> kept(jobs.size(), 0);
+  if (tp.answer_kept.empty()) return kept;
+  std::vector<char> read(tp.answer_kept.size(), 0);
+  for (size_t k = 0; k < jobs.size(); ++k) {
+    const auto row = static_cast<size_t>(jobs[k].row);
+    if (jobs[k].objects.empty() && tp.answer_kept[row] && !read[row]) kept[k] = read[row] = 1;
+  }
+  return kept;
+}
+
+// A batch of jobs, searched by whichever thread takes the next one, and what each found.
+struct SearchBatch {
+  size_t first = 0, count = 0;
+  std::vector<FoundPaths> found;
+  std::atomic<size_t> next{0};
+};
+
+// The batch's paths (or kept answers) entering the graph in job order; the searches counted.
+size_t enter_paths(Context& ctx, TypeProblem& tp, const std::vector<SearchJob>& jobs,
+                   const SearchBatch& batch) {
+  size_t searches = 0;
+  for (size_t k = 0; k < batch.count; ++k) {
+    const SearchJob& job = jobs[batch.first + k];
+    if (!job.objects.empty()) {
+      widen_answer(ctx, tp, job, batch.found[k]);
+    } else if (!open_kept_answer(ctx, tp, job.row)) {
+      tp.searched[job.row] = 1;
+      add_paths(ctx, tp, job, batch.found[k]);
+    } else {
+      continue;
+    }
+    ++searches;
+  }
+  return searches;
+}
+
+// FindPaths over the visibility graph, in batches of jobs. A batch's paths enter the graph in
+// job order on this thread, so the graph is the one that searching them one after another
+// gives; meanwhile the next batch is searched on the other core, and on this one too once the
+// paths are in (entering them took longer than the searches on two threads: the corridor of
+// 2,000, 2.1 s against 1.3 s). A search reads only the scene, the problem's objects and
+// destinations and the graphs (built before), never what entering paths changes. A search to
+// every object costs 0.2 s at 10,000 objects (cups); batches keep the paths held at once few and
+// let progress be reported between.
 void run_searches(Context& ctx, TypeProblem& tp, const std::vector<SearchJob>& jobs) {
   constexpr size_t kBatch = 32;
+  if (jobs.empty()) return;
+  const auto t = Clock::now();
   const Scene& s = ctx.scene();
   const double margin = ctx.options().margin;
-  const auto kept = [&](const SearchJob& job) {
-    return job.objects.empty() && !tp.answer_kept.empty() && tp.answer_kept[job.row];
+  const geometry::VisibilityGraph& graph = ctx.graph();
+  const geometry::VisibilityGraph* band = ctx.margin_graph();
+  const std::vector<char> kept = kept_answers(tp, jobs);
+  const auto search = [&](SearchBatch& b) {
+    for (size_t k; (k = b.next++) < b.count;)
+      if (!kept[b.first + k])
+        b.found[k] = search_visibility(s, tp, jobs[b.first + k], graph, band, margin);
   };
-  for (size_t first = 0; first < jobs.size(); first += kBatch) {
-    const auto t = Clock::now();
-    const geometry::VisibilityGraph& graph = ctx.graph();
-    const geometry::VisibilityGraph* band = ctx.margin_graph();
-    const size_t count = std::min(kBatch, jobs.size() - first);
-    std::vector<FoundPaths> found(count);
-    std::atomic<size_t> next{0};
-    auto search = [&] {
-      for (size_t k; (k = next++) < count;)
-        if (!kept(jobs[first + k]))
-          found[k] = search_visibility(s, tp, jobs[first + k], graph, band, margin);
-    };
-    if (count == 1) {
-      search();
-    } else {
-      auto second = std::async(std::launch::async, search);
-      search();
-      second.get();
-    }
-    size_t searches = 0;
-    for (size_t k = 0; k < count; ++k) {
-      const SearchJob& job = jobs[first + k];
-      if (!job.objects.empty()) {
-        widen_answer(ctx, tp, job, found[k]);
-      } else if (!open_kept_answer(ctx, tp, job.row)) {
-        tp.searched[job.row] = 1;
-        add_paths(ctx, tp, job, found[k]);
-      } else {
-        continue;
-      }
-      ++searches;
-    }
-    ctx.counters().paths_ms += ms_since(t);
-    for (size_t k = 0; k < searches; ++k) count_search(ctx);
+  const auto batch_at = [&](size_t first) {
+    auto b = std::make_unique<SearchBatch>();
+    b->first = first, b->count = std::min(kBatch, jobs.size() - first);
+    b->found.resize(b->count);
+    return b;
+  };
+  std::unique_ptr<SearchBatch> batch = batch_at(0);
+  if (batch->count > 1) {
+    auto second = std::async(std::launch::async, search, std::ref(*batch));
+    search(*batch);
+    second.get();
+  } else {
+    search(*batch);
   }
+  while (batch) {
+    const size_t after = batch->first + batch->count;
+    std::unique_ptr<SearchBatch> ahead = after < jobs.size() ? batch_at(after) : nullptr;
+    std::future<void> helper;
+    if (ahead) helper = std::async(std::launch::async, search, std::ref(*ahead));
+    const size_t searches = enter_paths(ctx, tp, jobs, *batch);
+    for (size_t k = 0; k < searches; ++k) count_search(ctx);
+    if (ahead) search(*ahead), helper.get();
+    batch = std::move(ahead);
+  }
+  ctx.counters().paths_ms += ms_since(t);
 }
 
 size_t covered(const TypeProblem& tp) {
