@@ -260,39 +260,54 @@ void BipartiteGraph::record_tests(int destination,
 
 void BipartiteGraph::open_row(int destination, const std::vector<Edge>& open,
                               const std::vector<int>& forbidden) {
-  std::vector<std::pair<int, double>> costs;
   for (const Edge& e : open) {
     check(e.object, destination);
     if (e.destination != destination)
       throw std::invalid_argument("BipartiteGraph::open_row: an edge of another destination");
-    if (!banned(e.object, destination)) costs.emplace_back(e.object, e.cost);
   }
-  for (int object : forbidden) check(object, destination), costs.emplace_back(object, kForbidden);
-  std::vector<int> objects(forbidden);
-  for (const Edge& e : open) objects.push_back(e.object);
-  std::sort(objects.begin(), objects.end());
-  if (std::adjacent_find(objects.begin(), objects.end()) != objects.end())
-    throw std::invalid_argument("BipartiteGraph::open_row: an object twice");
+  for (int object : forbidden) check(object, destination);
+  // Each object's slot in the row, found by one walk along the row in object order (a FindPaths
+  // row opens every object: three searches of the row per edge were a twentieth of the
+  // corridor's time): `at[k]` for open[k], then for forbidden[k - open.size()]; -1 when none.
+  std::vector<std::pair<int, std::size_t>> order;  // (object, k)
+  order.reserve(open.size() + forbidden.size());
+  for (std::size_t k = 0; k < open.size(); ++k) order.emplace_back(open[k].object, k);
+  for (std::size_t k = 0; k < forbidden.size(); ++k)
+    order.emplace_back(forbidden[k], open.size() + k);
+  std::sort(order.begin(), order.end());
+  const auto& row = tested_[static_cast<std::size_t>(destination)];
+  std::vector<std::ptrdiff_t> at(order.size(), -1);
+  auto next = row.begin();
+  for (std::size_t q = 0; q < order.size(); ++q) {
+    if (q > 0 && order[q].first == order[q - 1].first)
+      throw std::invalid_argument("BipartiteGraph::open_row: an object twice");
+    next = std::lower_bound(next, row.end(), order[q].first,
+                            [](const Slot& s, int o) { return s.object < o; });
+    if (next != row.end() && next->object == order[q].first)
+      at[order[q].second] = next - row.begin();
+  }
+  const auto slot_at = [&](std::size_t k) {
+    return at[k] < 0 ? nullptr : &tested_[static_cast<std::size_t>(destination)][at[k]];
+  };
+  std::vector<std::pair<int, double>> costs;
+  for (std::size_t k = 0; k < open.size(); ++k)
+    if (!(slot_at(k) && slot_at(k)->banned)) costs.emplace_back(open[k].object, open[k].cost);
+  for (int object : forbidden) costs.emplace_back(object, kForbidden);
   set_row_costs(destination, costs);
   std::vector<Slot> fresh;
-  size_t k = 0;
-  for (const Edge& e : open) {
-    if (k == costs.size() || costs[k].first != e.object) continue;  // banned: left closed
-    ++k;
-    if (const Slot* existing = slot(e.object, destination)) {
-      Slot& s = *const_cast<Slot*>(existing);
-      s.state = EdgeState::Open, s.cost = e.cost, s.path = e.path;
+  for (std::size_t k = 0; k < open.size(); ++k) {
+    const Edge& e = open[k];
+    if (Slot* s = slot_at(k)) {
+      if (!s->banned) s->state = EdgeState::Open, s->cost = e.cost, s->path = e.path;
     } else {
       fresh.push_back(Slot{e.object, EdgeState::Open, false, e.cost, e.path});
     }
   }
-  for (int object : forbidden) {
-    if (const Slot* existing = slot(object, destination)) {
-      Slot& s = *const_cast<Slot*>(existing);
-      s.state = EdgeState::Forbidden, s.cost = kForbidden;
-    } else {
-      fresh.push_back(Slot{object, EdgeState::Forbidden, false, kForbidden, -1});
-    }
+  for (std::size_t k = 0; k < forbidden.size(); ++k) {
+    if (Slot* s = slot_at(open.size() + k))
+      s->state = EdgeState::Forbidden, s->cost = kForbidden;
+    else
+      fresh.push_back(Slot{forbidden[k], EdgeState::Forbidden, false, kForbidden, -1});
   }
   merge_slots(destination, std::move(fresh));
 }

@@ -117,16 +117,14 @@ RowAnswer compact_answer(const std::vector<matching::Edge>& edges, std::size_t o
 // objects the search stopped short of (`unsearched`, forbidden until search_further reaches them).
 void open_answer(TypeProblem& tp, int r, const std::vector<matching::Edge>& edges,
                  std::vector<int> unsearched) {
-  std::vector<matching::Edge> open;
   std::vector<int> unreached;
   int next = 0;
   for (const matching::Edge& e : edges) {
     for (; next < e.object; ++next) unreached.push_back(next);
     next = e.object + 1;
-    if (!tp.graph.banned(e.object, r)) open.push_back(e);
   }
   for (int c = next; c < static_cast<int>(tp.objs.size()); ++c) unreached.push_back(c);
-  tp.graph.open_row(r, open, unreached);
+  tp.graph.open_row(r, edges, unreached);  // the repair loop's banned pairs stay closed
   if (tp.answers.empty()) tp.answers.resize(tp.dests.size());
   tp.answers[r] = compact_answer(edges, tp.objs.size());
   if (tp.unsearched.empty()) tp.unsearched.resize(tp.dests.size());
@@ -151,7 +149,7 @@ void add_paths(Context& ctx, TypeProblem& tp, const SearchJob& job, const FoundP
 // open edge, each object it could not reach forbidden for good, the row's answer grown by them.
 void widen_answer(Context& ctx, TypeProblem& tp, const SearchJob& job, const FoundPaths& found) {
   const int r = job.row;
-  std::vector<matching::Edge> open, edges;
+  std::vector<matching::Edge> edges;
   std::vector<int> unreached;
   for (size_t k = 0; k < job.objects.size(); ++k) {
     const int c = job.objects[k];
@@ -160,9 +158,8 @@ void widen_answer(Context& ctx, TypeProblem& tp, const SearchJob& job, const Fou
       continue;
     }
     edges.push_back(found_edge(ctx, tp, c, r, found[k]->path));
-    if (!tp.graph.banned(c, r)) open.push_back(edges.back());
   }
-  tp.graph.open_row(r, open, unreached);
+  tp.graph.open_row(r, edges, unreached);  // the repair loop's banned pairs stay closed
   std::vector<int>& left = tp.unsearched[r];
   std::vector<int> still;
   std::set_difference(left.begin(), left.end(), job.objects.begin(), job.objects.end(),
