@@ -168,39 +168,42 @@ TEST(Sparse, ManyRowsOpenedAtOnceMatchFreshDenseSolves) {
 // solves restart from auction prices (restart_if_slow), which leave columns below the slack level
 // on the wider shapes (parked after the restart); where the auction starts worse (more rows than
 // columns) or gives up, the searches go on. Cold and warm (half the rows re-costed), both modes
-// where the shape allows, some edges absent; the dense solve of the same matrix is the oracle,
-// and the auction must both restart and be refused somewhere.
+// where the shape allows, some edges absent, costs scaled to 1e-200 and 1e200 too; the dense
+// solve of the same matrix is the oracle, and at every scale the auction must both restart and
+// be refused somewhere.
 TEST(Sparse, SlowSearchesRestartFromAuctionPricesAndKeepTheDenseOptimum) {
   std::mt19937_64 rng(23);
-  std::size_t ran = 0, kept = 0;
   const std::pair<std::size_t, std::size_t> shapes[] = {
       {240, 240}, {240, 264}, {240, 300}, {300, 200}};
-  for (const auto& [rows, cols] : shapes)
-    for (AssignmentMode mode : {AssignmentMode::Maximum, AssignmentMode::Full})
-      for (int absent : {0, 30, 96}) {
-        if (mode == AssignmentMode::Full && (rows > cols || absent > 0)) continue;
-        std::vector<double> b(cols);
-        for (double& x : b) x = static_cast<double>(rng() % 1000);
-        CostMatrix m{rows, cols, std::vector<double>(rows * cols, kForbidden)};
-        SparseAssignment s(rows, cols, mode);
-        for (int wave = 0; wave < 2; ++wave) {
-          for (std::size_t r = 0; r < rows; ++r) {
-            if (wave == 1 && rng() % 2 == 0) continue;
-            const double a = static_cast<double>(rng() % 1000);
-            std::vector<std::pair<int, double>> costs;
-            for (std::size_t c = 0; c < cols; ++c) {
-              const bool off = static_cast<int>(rng() % 100) < absent;
-              m.at(r, c) = off ? kForbidden : (a + b[c]) * (a + b[c]);
-              costs.emplace_back(static_cast<int>(c), m.at(r, c));
+  for (double scale : {1.0, 1e-200, 1e200}) {
+    std::size_t ran = 0, kept = 0;
+    for (const auto& [rows, cols] : shapes)
+      for (AssignmentMode mode : {AssignmentMode::Maximum, AssignmentMode::Full})
+        for (int absent : {0, 30, 96}) {
+          if (mode == AssignmentMode::Full && (rows > cols || absent > 0)) continue;
+          std::vector<double> b(cols);
+          for (double& x : b) x = static_cast<double>(rng() % 1000);
+          CostMatrix m{rows, cols, std::vector<double>(rows * cols, kForbidden)};
+          SparseAssignment s(rows, cols, mode);
+          for (int wave = 0; wave < 2; ++wave) {
+            for (std::size_t r = 0; r < rows; ++r) {
+              if (wave == 1 && rng() % 2 == 0) continue;
+              const double a = static_cast<double>(rng() % 1000);
+              std::vector<std::pair<int, double>> costs;
+              for (std::size_t c = 0; c < cols; ++c) {
+                const bool off = static_cast<int>(rng() % 100) < absent;
+                m.at(r, c) = off ? kForbidden : (a + b[c]) * (a + b[c]) * scale;
+                costs.emplace_back(static_cast<int>(c), m.at(r, c));
+              }
+              s.set_costs(r, costs);
             }
-            s.set_costs(r, costs);
+            expect_same(m, s.solve(), mode);
           }
-          expect_same(m, s.solve(), mode);
+          ran += s.auction_restarts().first, kept += s.auction_restarts().second;
         }
-        ran += s.auction_restarts().first, kept += s.auction_restarts().second;
-      }
-  EXPECT_GT(kept, 0u);
-  EXPECT_GT(ran, kept);
+    EXPECT_GT(kept, 0u) << scale;
+    EXPECT_GT(ran, kept) << scale;
+  }
 }
 
 TEST(Sparse, PreconditionsAreChecked) {
