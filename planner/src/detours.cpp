@@ -228,11 +228,13 @@ void count_search(Context& ctx) {
 std::vector<char> kept_answers(const TypeProblem& tp, const std::vector<SearchJob>& jobs) {
   std::vector<char> kept(jobs.size(), 0);
   if (tp.answer_kept.empty()) return kept;
-  std::vector<char> read(tp.answer_kept.size(), 0);
-  for (size_t k = 0; k < jobs.size(); ++k) {
-    const auto row = static_cast<size_t>(jobs[k].row);
-    if (jobs[k].objects.empty() && tp.answer_kept[row] && !read[row]) kept[k] = read[row] = 1;
-  }
+  std::vector<std::pair<int, size_t>> readers;  // (row, job); geodesic mode asks one row a call
+  for (size_t k = 0; k < jobs.size(); ++k)
+    if (jobs[k].objects.empty() && tp.answer_kept[static_cast<size_t>(jobs[k].row)])
+      readers.emplace_back(jobs[k].row, k);
+  std::sort(readers.begin(), readers.end());
+  for (size_t q = 0; q < readers.size(); ++q)
+    if (q == 0 || readers[q].first != readers[q - 1].first) kept[readers[q].second] = 1;
   return kept;
 }
 
