@@ -72,17 +72,22 @@ class CycleResolver {
 
   void say_stopped() const {
     ctx_.progress().note("sequencing: cycle resolution stopped, " + std::to_string(cyclic_) +
-                         " of " + std::to_string(first_cyclic_) +
-                         " pushes still on cycles after a quarter of its budget");
+                         " of " + std::to_string(first_cyclic_) + " pushes still on cycles after " +
+                         std::to_string(builds_) + " of its " + std::to_string(budget_) + " units");
   }
 
-  // A quarter of the budget spent and not an eighth of the pushes on cycles taken off them: at
-  // that pace the rest of the budget leaves most of them on cycles, and the squared fallback
-  // plans such scenes (lattice 5,000: 1,606 pushes on cycles, 1,477 after 1,000 units and 1,029
-  // after 3,490, 1.0 s of the resolver's 1.5 s; the scenes that resolve take an eighth in far
-  // less: lattice 2,000, 501 of 605 in 1,083 of its 6,000 units).
+  // From a sixteenth of the budget on, the pushes taken off cycles fewer than half of what an
+  // even pace through the whole budget would have taken off by then (from the quarter, an
+  // eighth of them): at that pace the rest of the budget leaves most of them on cycles, and the
+  // squared fallback plans such scenes. Lattice 5,000: 1,606 pushes on cycles, 1,556 after 402
+  // units of 4,000 and 1,510 after 762; the corridor of 5,000: 4,952, of which 30 came off in
+  // 3.3 s, a quarter. The scenes that resolve start far faster: lattice 1,000, 229 of 253 in
+  // 211 of its 12,000 units; lattice 2,000, 466 of 605 in 936 of its 6,000.
   bool hopeless() const {
-    return 4 * builds_ >= budget_ && 8 * (first_cyclic_ - cyclic_) < first_cyclic_;
+    if (16 * builds_ < budget_) return false;
+    const std::int64_t taken_off = first_cyclic_ - cyclic_;
+    const std::int64_t spent = std::min(builds_, budget_ / 4);
+    return 2 * taken_off * budget_ < spent * first_cyclic_;
   }
 
   static int nodes_on(const std::vector<std::vector<int>>& comps) {

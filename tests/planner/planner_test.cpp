@@ -1240,7 +1240,8 @@ std::optional<std::tuple<bool, double, double>> clearing_line(const Scene& s) {
 
 // A cycle resolution that cannot finish stops early (cycles.cpp, hopeless): a lattice of 2,000
 // destinations among 3,000 objects, whose length plan leaves nearly every push on a cycle and
-// takes a quarter of its budget to take an eighth off. The progress says so, the squared fallback
+// takes them off far slower than an even pace through its budget would: it stops from a
+// sixteenth of the budget on, before the quarter. The progress says so, the squared fallback
 // plans the scene, and without a fallback the plan keeps what it ordered and names the cycles.
 // Release only: the sanitizer build takes a minute over the two plans.
 TEST(Planner, HopelessCycleResolutionStopsEarlyAndTheFallbackPlans) {
@@ -1262,6 +1263,11 @@ TEST(Planner, HopelessCycleResolutionStopsEarlyAndTheFallbackPlans) {
       const int left = std::stoi(line.substr(head.size()));
       const int first = std::stoi(line.substr(line.find(" of ") + 4));
       EXPECT_GT(8 * left, 7 * first) << line;  // not an eighth taken off
+      const std::string after = line.substr(line.find(" after ") + 7);
+      const int spent = std::stoi(after);
+      const int budget = std::stoi(after.substr(after.find(" of its ") + 8));
+      EXPECT_GE(16 * spent, budget) << line;  // not before a sixteenth
+      EXPECT_LT(4 * spent, budget) << line;   // before the quarter: the pace told
     });
     const std::string what = to_string(fallback);
     EXPECT_EQ(stopped, 1) << what;  // the length plan's; the squared one resolves its few
