@@ -69,11 +69,29 @@ struct MeshAnswer {
   std::size_t cones = 0, roots = 0;  // search nodes expanded, corners turned at
 };
 
+/// Where a search's targets lie in the mesh, found once for any number of searches to them
+/// (FindPaths searches from every destination to the same objects: locating them was a fifth of
+/// each search in the corridor of 2,000).
+struct MeshTargets {
+  bool located = false;  ///< false: a target beyond the mesh or where only the graph reaches it
+  std::vector<std::pair<int, int>> face_targets;  ///< (free face, target) for each face holding one
+  std::vector<std::pair<int, int>> vertex_targets;  ///< (corner, target) for targets only at one
+  std::vector<int> face_start,
+      in_face;  ///< with many targets: face f's in in_face[face_start[f]..]
+};
+
+/// Locates `targets` in the mesh for mesh_shortest_paths.
+MeshTargets locate_targets(const Mesh& mesh, const std::vector<Point>& targets);
+
 /// Shortest paths from `source` to `targets` over the mesh: an any-angle interval search in the
 /// manner of Polyanya (Cui, Harabor & Grastien 2017) whose cones are bounded by lines through
 /// exact points, so every visibility decision is an exact orientation. Stops after
 /// `max_targets` targets. Paths are not yet certified by segment_is_safe.
 MeshAnswer mesh_shortest_paths(const Mesh& mesh, const Point& source,
                                const std::vector<Point>& targets, std::size_t max_targets);
+/// The same search, `targets` located before (by locate_targets on this mesh).
+MeshAnswer mesh_shortest_paths(const Mesh& mesh, const Point& source,
+                               const std::vector<Point>& targets, const MeshTargets& located,
+                               std::size_t max_targets);
 
 }  // namespace nanoplan::geometry

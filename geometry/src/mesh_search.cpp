@@ -83,13 +83,19 @@ struct TurnEvent {
 };
 
 // Up to this many (face, target) pairs a search finds a face's targets by binary search, beyond
-// it by an array over every face (Search::locate_targets).
+// it by an array over every face (locate_targets).
 constexpr std::size_t kBinarySearchedTargets = 64;
 
 class Search {
  public:
-  Search(const Mesh& m, const Point& source, const std::vector<Point>& targets)
-      : m_(m), source_(source), targets_(targets), nv_(static_cast<int>(m.pts.size())) {
+  // A search to `targets`, whose places in the mesh are `located` (locate_targets).
+  Search(const Mesh& m, const Point& source, const std::vector<Point>& targets,
+         const MeshTargets& located)
+      : m_(m),
+        source_(source),
+        targets_(targets),
+        located_(located),
+        nv_(static_cast<int>(m.pts.size())) {
     tentative_.assign(nv_ + 1, INFINITY);
     settled_.assign(nv_ + 1, 0);
     parent_.assign(nv_ + 1, -1);
@@ -100,7 +106,9 @@ class Search {
   MeshAnswer run(std::size_t max_targets) {
     const MeshLocation at = m_.locate(source_);
     if (at.outside || m_.pinched(at, source_)) return incomplete();
-    if (!locate_targets()) return incomplete();
+    if (!located_.located) return incomplete();
+    for (size_t t = 0; t < targets_.size(); ++t)
+      if (targets_[t] == source_) push_target(static_cast<int>(t), nv_, 0);
     settled_[nv_] = 1;
     for (int f : at.faces) open_face_from_source(f);
     if (at.vertex >= 0)  // a source on a corridor's end may run along it
@@ -146,34 +154,10 @@ class Search {
     };
     std::vector<char> reachable(targets_.size(), 0);
     for (size_t t = 0; t < targets_.size(); ++t) reachable[t] = targets_[t] == source_;
-    for (const auto& [f, t] : face_targets_) reachable[t] |= touched(m_.piece_of_face(f));
-    for (const auto& [v, t] : vertex_targets_) reachable[t] |= touched(m_.piece_of_vertex(v));
+    for (const auto& [f, t] : located_.face_targets) reachable[t] |= touched(m_.piece_of_face(f));
+    for (const auto& [v, t] : located_.vertex_targets)
+      reachable[t] |= touched(m_.piece_of_vertex(v));
     return static_cast<std::size_t>(std::count(reachable.begin(), reachable.end(), 1));
-  }
-
-  // Each target in every free face that holds it; false when one lies beyond the mesh or where
-  // only the graph can reach it.
-  bool locate_targets() {
-    const std::vector<MeshLocation> located = m_.locate_all(targets_);
-    for (size_t t = 0; t < targets_.size(); ++t) {
-      const MeshLocation& at = located[t];
-      if (at.outside || m_.pinched(at, targets_[t])) return false;
-      if (targets_[t] == source_) push_target(static_cast<int>(t), nv_, 0);
-      for (int f : at.faces) face_targets_.push_back({f, static_cast<int>(t)});
-      if (at.faces.empty() && at.vertex >= 0) vertex_targets_.push_back({at.vertex, int(t)});
-    }
-    std::sort(face_targets_.begin(), face_targets_.end());
-    std::sort(vertex_targets_.begin(), vertex_targets_.end());
-    // Many targets: each face's as a range of one array. Every cone step asks its face, and a
-    // binary search of the pairs took a fifth of a search to every object; for a few targets
-    // the search stays (an array over every face cost a single query 8 % more).
-    if (face_targets_.size() <= kBinarySearchedTargets) return true;
-    face_start_.assign(m_.fv.size() + 1, 0);
-    for (const auto& [f, t] : face_targets_) ++face_start_[static_cast<std::size_t>(f) + 1];
-    for (std::size_t f = 0; f < m_.fv.size(); ++f) face_start_[f + 1] += face_start_[f];
-    in_face_.clear();
-    for (const auto& [f, t] : face_targets_) in_face_.push_back(t);
-    return true;
   }
 
   template <class F>
@@ -183,10 +167,10 @@ class Search {
   }
   template <class F>
   void for_targets_in(int face, F&& f) const {
-    if (face_start_.empty()) return for_each_of(face_targets_, face, f);
+    if (located_.face_start.empty()) return for_each_of(located_.face_targets, face, f);
     const auto k = static_cast<std::size_t>(face);
-    for (int i = face_start_[k]; i < face_start_[k + 1]; ++i)
-      f(in_face_[static_cast<std::size_t>(i)]);
+    for (int i = located_.face_start[k]; i < located_.face_start[k + 1]; ++i)
+      f(located_.in_face[static_cast<std::size_t>(i)]);
   }
 
   void push_target(int t, int root, double g) {
@@ -276,7 +260,7 @@ class Search {
     if (settled_[p]) return;
     settled_[p] = 1, parent_[p] = q, g_[p] = e.g;
     ++answer_.roots;
-    for_each_of(vertex_targets_, p, [&](int t) { push_target(t, q, e.g); });
+    for_each_of(located_.vertex_targets, p, [&](int t) { push_target(t, q, e.g); });
     const int begin = m_.fan_start[p], n = m_.fan_start[p + 1] - begin;
     const int* fan = &m_.fan[begin];
     const Point &pp = m_.pts[p], &pq = pos(q);
@@ -346,9 +330,8 @@ class Search {
   const Mesh& m_;
   const Point source_;
   const std::vector<Point>& targets_;
+  const MeshTargets& located_;
   const int nv_;  // the source's index, after the mesh vertices
-  std::vector<std::pair<int, int>> face_targets_, vertex_targets_;  // (face or vertex, target)
-  std::vector<int> face_start_, in_face_;  // face f's targets: in_face_[face_start_[f] ...]
   std::vector<double> tentative_, g_;
   std::vector<char> settled_;
   std::vector<int> parent_;
@@ -361,23 +344,65 @@ class Search {
 
 }  // namespace
 
-MeshAnswer mesh_shortest_paths(const Mesh& mesh, const Point& source,
-                               const std::vector<Point>& targets, std::size_t max_targets) {
-  // A few targets, all wanted: one guided search each (A* toward its target explores a sliver of
-  // what one unguided search to all of them does around finely divided arcs).
+MeshTargets locate_targets(const Mesh& mesh, const std::vector<Point>& targets) {
+  MeshTargets out;
+  const std::vector<MeshLocation> located = mesh.locate_all(targets);
+  for (size_t t = 0; t < targets.size(); ++t) {
+    const MeshLocation& at = located[t];
+    if (at.outside || mesh.pinched(at, targets[t])) return MeshTargets{};
+    for (int f : at.faces) out.face_targets.push_back({f, static_cast<int>(t)});
+    if (at.faces.empty() && at.vertex >= 0) out.vertex_targets.push_back({at.vertex, int(t)});
+  }
+  std::sort(out.face_targets.begin(), out.face_targets.end());
+  std::sort(out.vertex_targets.begin(), out.vertex_targets.end());
+  out.located = true;
+  // Many targets: each face's as a range of one array. Every cone step asks its face, and a
+  // binary search of the pairs took a fifth of a search to every object; for a few targets
+  // the search stays (an array over every face cost a single query 8 % more).
+  if (out.face_targets.size() <= kBinarySearchedTargets) return out;
+  out.face_start.assign(mesh.fv.size() + 1, 0);
+  for (const auto& [f, t] : out.face_targets) ++out.face_start[static_cast<std::size_t>(f) + 1];
+  for (std::size_t f = 0; f < mesh.fv.size(); ++f) out.face_start[f + 1] += out.face_start[f];
+  for (const auto& [f, t] : out.face_targets) out.in_face.push_back(t);
+  return out;
+}
+
+namespace {
+
+// A few targets, all wanted: one guided search each (A* toward its target explores a sliver of
+// what one unguided search to all of them does around finely divided arcs).
+bool search_separately(const std::vector<Point>& targets, std::size_t max_targets) {
   constexpr std::size_t kSeparately = 8;
-  if (targets.size() < 2 || targets.size() > kSeparately || max_targets < targets.size())
-    return Search(mesh, source, targets).run(max_targets);
+  return targets.size() >= 2 && targets.size() <= kSeparately && max_targets >= targets.size();
+}
+
+MeshAnswer separate_searches(const Mesh& mesh, const Point& source,
+                             const std::vector<Point>& targets) {
   MeshAnswer all;
   all.paths.resize(targets.size());
   for (size_t t = 0; t < targets.size() && all.complete; ++t) {
     const std::vector<Point> one{targets[t]};
-    MeshAnswer a = Search(mesh, source, one).run(1);
+    MeshAnswer a = Search(mesh, source, one, locate_targets(mesh, one)).run(1);
     all.complete = a.complete, all.cones += a.cones, all.roots += a.roots;
     if (a.paths[0])
       all.paths[t] = FoundPath{static_cast<int>(t), a.paths[0]->path, a.paths[0]->length};
   }
   return all;
+}
+
+}  // namespace
+
+MeshAnswer mesh_shortest_paths(const Mesh& mesh, const Point& source,
+                               const std::vector<Point>& targets, const MeshTargets& located,
+                               std::size_t max_targets) {
+  if (search_separately(targets, max_targets)) return separate_searches(mesh, source, targets);
+  return Search(mesh, source, targets, located).run(max_targets);
+}
+
+MeshAnswer mesh_shortest_paths(const Mesh& mesh, const Point& source,
+                               const std::vector<Point>& targets, std::size_t max_targets) {
+  if (search_separately(targets, max_targets)) return separate_searches(mesh, source, targets);
+  return Search(mesh, source, targets, locate_targets(mesh, targets)).run(max_targets);
 }
 
 }  // namespace nanoplan::geometry

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <queue>
 #include <random>
+#include <stdexcept>
 #include <tuple>
 #include <unordered_map>
 
@@ -89,6 +90,12 @@ struct VisibilityGraph::Impl {
   Mesh mesh;
   mutable std::atomic<std::size_t> fallbacks{0};
 
+  // VisibilityGraph::shortest_paths, the targets' places in the mesh given when `located`.
+  std::vector<std::optional<FoundPath>> shortest_paths(const Point& source,
+                                                       const std::vector<Point>& targets,
+                                                       const MeshTargets* located,
+                                                       std::size_t max_targets) const;
+
   // The graph's Dijkstra from `source`; with `settle_limit`, it gives up once that many points
   // are settled and clears `*exhausted` (set when the search ran out of points to settle, that
   // is, searched all of the source's free component).
@@ -127,11 +134,47 @@ const std::vector<Point>& VisibilityGraph::nodes() const {
   return impl_->nodes;
 }
 
+struct TargetSet::Impl {
+  const VisibilityGraph::Impl* graph = nullptr;  // the graph that located them
+  std::vector<Point> points;
+  MeshTargets located;  // in that graph's mesh, when it has one
+};
+
+const std::vector<Point>& TargetSet::points() const {
+  static const std::vector<Point> none;
+  return impl_ ? impl_->points : none;
+}
+
+TargetSet VisibilityGraph::prepare(std::vector<Point> targets) const {
+  auto set = std::make_shared<TargetSet::Impl>();
+  set->graph = impl_.get();
+  set->points = std::move(targets);
+  if (impl_->mesh.usable) set->located = locate_targets(impl_->mesh, set->points);
+  TargetSet out;
+  out.impl_ = std::move(set);
+  return out;
+}
+
 std::vector<std::optional<FoundPath>> VisibilityGraph::shortest_paths(
     const Point& source, const std::vector<Point>& targets, std::size_t max_targets) const {
-  const Impl& g = *impl_;
+  return impl_->shortest_paths(source, targets, nullptr, max_targets);
+}
+
+std::vector<std::optional<FoundPath>> VisibilityGraph::shortest_paths(
+    const Point& source, const TargetSet& targets, std::size_t max_targets) const {
+  if (!targets.impl_ || targets.impl_->graph != impl_.get())
+    throw std::invalid_argument(
+        "VisibilityGraph::shortest_paths: targets prepared by another graph");
+  return impl_->shortest_paths(source, targets.impl_->points, &targets.impl_->located, max_targets);
+}
+
+std::vector<std::optional<FoundPath>> VisibilityGraph::Impl::shortest_paths(
+    const Point& source, const std::vector<Point>& targets, const MeshTargets* located,
+    std::size_t max_targets) const {
+  const Impl& g = *this;
   if (g.mesh.usable && g.cspace->point_is_free(source)) {
-    MeshAnswer a = mesh_shortest_paths(g.mesh, source, targets, max_targets);
+    MeshAnswer a = located ? mesh_shortest_paths(g.mesh, source, targets, *located, max_targets)
+                           : mesh_shortest_paths(g.mesh, source, targets, max_targets);
     SegmentMemo memo(*g.cspace);
     // Where crossing constraints added rounded vertices, every path is checked exactly, and
     // unless those crossings are isolated (then they cannot have closed a way), a free target

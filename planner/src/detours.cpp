@@ -74,22 +74,40 @@ SearchJob first_search(const Context& ctx, const TypeProblem& tp, int r, std::si
   return {r, {}, nearest ? static_cast<std::size_t>(o.find_paths_nearest) : SIZE_MAX};
 }
 
+// A graph and the problem's objects located in it once (every first search goes to them all).
+struct SearchGraph {
+  const geometry::VisibilityGraph* graph = nullptr;
+  geometry::TargetSet objects;
+};
+
+// `graph` with the objects located when `to_every_object` (a first search is among the jobs).
+SearchGraph search_graph(const Scene& s, const TypeProblem& tp,
+                         const geometry::VisibilityGraph* graph, bool to_every_object) {
+  if (!graph || !to_every_object) return {graph, {}};
+  std::vector<Point> objects;
+  for (int o : tp.objs) objects.push_back(s.objects[o].at);
+  return {graph, graph->prepare(std::move(objects))};
+}
+
+// One graph's answer to `job`: to every object (located once) or to a further search's `some`.
+FoundPaths search_one(const SearchGraph& g, const Point& from, const std::vector<Point>& some,
+                      const SearchJob& job) {
+  return job.objects.empty() ? g.graph->shortest_paths(from, g.objects, job.nearest)
+                             : g.graph->shortest_paths(from, some, job.nearest);
+}
+
 // The search of `job`. With a margin, each detour comes from its C-space where that path keeps
 // the clearance's route (Context::with_margin), else from the clearance's C-space. It only reads
 // the scene and the graphs (built before: their queries are const), so several rows may be
 // searched at once.
 FoundPaths search_visibility(const Scene& s, const TypeProblem& tp, const SearchJob& job,
-                             const geometry::VisibilityGraph& graph,
-                             const geometry::VisibilityGraph* band, double margin) {
+                             const SearchGraph& graph, const SearchGraph& band, double margin) {
   const Point& from = s.destinations[tp.dests[job.row]].at;
-  std::vector<Point> targets;
-  if (job.objects.empty())
-    for (int o : tp.objs) targets.push_back(s.objects[o].at);
-  else
-    for (int c : job.objects) targets.push_back(s.objects[tp.objs[c]].at);
-  auto found = graph.shortest_paths(from, targets, job.nearest);
-  if (band) {
-    auto wide = band->shortest_paths(from, targets, job.nearest);
+  std::vector<Point> some;  // a further search's objects
+  for (int c : job.objects) some.push_back(s.objects[tp.objs[c]].at);
+  auto found = search_one(graph, from, some, job);
+  if (band.graph) {
+    auto wide = search_one(band, from, some, job);
     for (size_t c = 0; c < found.size(); ++c)
       found[c] = Context::with_margin(std::move(wide[c]), std::move(found[c]), margin);
   }
@@ -278,9 +296,11 @@ void run_searches(Context& ctx, TypeProblem& tp, const std::vector<SearchJob>& j
   const auto t = Clock::now();
   const Scene& s = ctx.scene();
   const double margin = ctx.options().margin;
-  const geometry::VisibilityGraph& graph = ctx.graph();
-  const geometry::VisibilityGraph* band = ctx.margin_graph();
   const std::vector<char> kept = kept_answers(tp, jobs);
+  bool to_every_object = false;  // a first search runs (a kept answer is read, not searched)
+  for (size_t k = 0; k < jobs.size(); ++k) to_every_object |= jobs[k].objects.empty() && !kept[k];
+  const SearchGraph graph = search_graph(s, tp, &ctx.graph(), to_every_object);
+  const SearchGraph band = search_graph(s, tp, ctx.margin_graph(), to_every_object);
   const auto search = [&](SearchBatch& b) {
     for (size_t k; (k = b.next++) < b.count;)
       if (!kept[b.first + k])

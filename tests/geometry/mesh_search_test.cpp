@@ -61,6 +61,19 @@ std::string coords(const Point& p) {
   return buf;
 }
 
+// The same answer to the bit: every target reached or not alike, the same path and length.
+void expect_same(const std::vector<std::optional<FoundPath>>& a,
+                 const std::vector<std::optional<FoundPath>>& b, const std::string& what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (size_t t = 0; t < a.size(); ++t) {
+    ASSERT_EQ(a[t].has_value(), b[t].has_value()) << what << " target " << t;
+    if (!a[t]) continue;
+    EXPECT_EQ(a[t]->target, b[t]->target) << what;
+    EXPECT_EQ(a[t]->path, b[t]->path) << what << " target " << t;
+    EXPECT_EQ(a[t]->length, b[t]->length) << what << " target " << t;
+  }
+}
+
 struct Tally {
   int compared = 0, reached = 0, meshes = 0, fallbacks = 0, better = 0;
 };
@@ -72,6 +85,9 @@ void compare(const Scene& s, std::mt19937_64& rng, Tally& tally, const std::stri
   tally.meshes += g.has_mesh();
   const std::vector<Point> query = query_points(s, cs, rng);
   const std::vector<Point>& all = query;
+  // The targets located once (prepare) answer every search as the targets given anew do.
+  const TargetSet located = g.prepare(all);
+  ASSERT_EQ(located.points(), all);
   for (int k = 0; k < 4 && !all.empty(); ++k) {
     const Point src = all[rng() % all.size()];
     // The last round asks for five targets: one guided search per target instead of one
@@ -81,6 +97,7 @@ void compare(const Scene& s, std::mt19937_64& rng, Tally& tally, const std::stri
               : std::vector<Point>(all.begin(), all.begin() + std::min<size_t>(5, all.size()));
     const auto fast = g.shortest_paths(src, pts);
     const auto slow = g.shortest_paths_by_graph(src, pts);
+    expect_same(fast, g.shortest_paths(src, k < 3 ? located : g.prepare(pts)), what + " prepared");
     for (size_t t = 0; t < pts.size(); ++t) {
       ++tally.compared;
       auto show = [](const std::optional<FoundPath>& p) {
@@ -109,6 +126,7 @@ void compare(const Scene& s, std::mt19937_64& rng, Tally& tally, const std::stri
   for (int k = 0; k < 2 && all.size() > 3; ++k) {
     const Point src = all[rng() % all.size()];
     const auto full = g.shortest_paths(src, all), few = g.shortest_paths(src, all, 3);
+    expect_same(few, g.shortest_paths(src, located, 3), what + " prepared, nearest 3");
     double farthest = 0, nearest_left = INFINITY;
     size_t found = 0, reached = 0;
     for (size_t t = 0; t < all.size(); ++t) {
@@ -170,6 +188,24 @@ TEST(MeshSearch, AgreesWithTheGraphOnDegenerateScenes) {
   EXPECT_GT(tally.reached, tally.compared / 3);
   EXPECT_LT(tally.fallbacks, tally.meshes * 3);  // not every search falls back
   EXPECT_LT(tally.better, tally.reached / 100);  // shorter only in rare degenerate corners
+}
+
+// Targets located by one graph answer only that graph's searches: another graph's mesh numbers
+// its faces otherwise. A default set was located by none.
+TEST(MeshSearch, PreparedTargetsBelongToTheirGraph) {
+  GenerateOptions o = default_generate_options();
+  o.layout = "uniform", o.objects = 20, o.obstacles = 6, o.seed = 4;
+  const Scene s = generate_scene(o);
+  const CSpace cs = cspace_of(s);
+  const VisibilityGraph g(cs), other(cs);
+  std::vector<Point> objects;
+  for (const auto& ob : s.objects) objects.push_back(ob.at);
+  const TargetSet mine = g.prepare(objects);
+  const Point from = s.destinations[0].at;
+  EXPECT_THROW(other.shortest_paths(from, mine), std::invalid_argument);
+  EXPECT_THROW(g.shortest_paths(from, TargetSet{}), std::invalid_argument);
+  EXPECT_TRUE(TargetSet{}.points().empty());
+  expect_same(g.shortest_paths(from, objects), g.shortest_paths(from, mine), "own graph");
 }
 
 // Degenerate seed 81647: two of its obstacles share a vertex and are offset by a subnormal

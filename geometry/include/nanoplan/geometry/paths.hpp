@@ -6,6 +6,7 @@
 #include <nanoplan/geometry/cspace.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -16,6 +17,22 @@ struct FoundPath {
   int target = -1;    ///< index into the targets given
   Polyline path;      ///< from the target to the source, every segment exactly safe
   double length = 0;  ///< Euclidean length of `path`
+};
+
+class VisibilityGraph;
+
+/// Targets located once in a graph's mesh, for many shortest_paths calls from different sources
+/// to the same targets (FindPaths searches from every destination to the same objects).
+class TargetSet {
+ public:
+  /// The targets, in the order given to VisibilityGraph::prepare (none for a default set).
+  const std::vector<Point>& points() const;
+
+  struct Impl;  ///< private
+
+ private:
+  friend class VisibilityGraph;
+  std::shared_ptr<const Impl> impl_;
 };
 
 /// Shortest paths among the regions of a C-space. Their turning points are the nodes of the
@@ -41,6 +58,14 @@ class VisibilityGraph {
   /// `std::nullopt` for a target it cannot reach. Stops once `max_targets` targets are settled.
   std::vector<std::optional<FoundPath>> shortest_paths(const Point& source,
                                                        const std::vector<Point>& targets,
+                                                       std::size_t max_targets = SIZE_MAX) const;
+
+  /// `targets` located for the shortest_paths calls below; valid while the graph lives.
+  TargetSet prepare(std::vector<Point> targets) const;
+  /// shortest_paths(source, targets.points(), max_targets), without locating the targets again.
+  /// \pre `targets` came from this graph's prepare() (std::invalid_argument otherwise).
+  std::vector<std::optional<FoundPath>> shortest_paths(const Point& source,
+                                                       const TargetSet& targets,
                                                        std::size_t max_targets = SIZE_MAX) const;
 
   /// The same answer from the lazily searched reduced visibility graph alone: the fallback, and
