@@ -319,7 +319,12 @@ class Search {
   // The path from the target back to the source, its length summed from the source.
   bool settle_target(const TargetEvent& e) {
     if (answer_.paths[e.target]) return false;
-    Polyline path{targets_[e.target]};
+    // One allocation a path, its points counted first (a search to every object makes thousands).
+    std::size_t points = 1;
+    for (int x = e.root; x >= 0; x = x == nv_ ? -1 : parent_[x]) ++points;
+    Polyline path;
+    path.reserve(points);
+    path.push_back(targets_[e.target]);
     for (int x = e.root; x >= 0; x = x == nv_ ? -1 : parent_[x]) path.push_back(pos(x));
     double length = 0;
     for (size_t k = path.size() - 1; k > 0; --k) length += dist(path[k], path[k - 1]);
