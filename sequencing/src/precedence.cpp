@@ -46,6 +46,102 @@ struct ScannedReady {
   }
 };
 
+// The cyclic strongly connected components of the nodes with `stamp` in `mark` (local
+// indices, over `succ`), each sorted; Tarjan, iterative, roots in increasing order.
+void cyclic_pieces(const std::vector<std::vector<int>>& succ, const std::vector<int>& nodes,
+                   const std::vector<int>& mark, int stamp, std::vector<std::vector<int>>& out) {
+  const std::size_t n = succ.size();
+  std::vector<int> index(n, -1), low(n, 0), stack;
+  std::vector<char> on_stack(n, 0);
+  std::vector<std::pair<int, std::size_t>> call;  // (node, its next successor's position)
+  int counter = 0;
+  for (const int root : nodes) {
+    if (index[root] >= 0) continue;
+    call.assign(1, {root, 0});
+    index[root] = low[root] = counter++;
+    stack.push_back(root), on_stack[root] = 1;
+    while (!call.empty()) {
+      auto& [v, it] = call.back();
+      if (it < succ[v].size()) {
+        const int w = succ[v][it++];
+        if (mark[w] != stamp) continue;
+        if (index[w] < 0) {
+          index[w] = low[w] = counter++;
+          stack.push_back(w), on_stack[w] = 1;
+          call.push_back({w, 0});
+        } else if (on_stack[w]) {
+          low[v] = std::min(low[v], index[w]);
+        }
+        continue;
+      }
+      if (low[v] == index[v]) {
+        const auto from = std::find(stack.rbegin(), stack.rend(), v).base() - 1;
+        for (auto w = from; w != stack.end(); ++w) on_stack[*w] = 0;
+        if (stack.end() - from > 1) {
+          out.emplace_back(from, stack.end());
+          std::sort(out.back().begin(), out.back().end());
+        }
+        stack.erase(from, stack.end());
+      }
+      const int done = v;
+      call.pop_back();
+      if (!call.empty()) low[call.back().first] = std::min(low[call.back().first], low[done]);
+    }
+  }
+}
+
+// Greedy: remove the node with the most (in x out) arcs among those still on a cycle (the
+// first in the order of cyclic_components: components by their least node, nodes increasing),
+// repeat. Degrees count every arc among the component's nodes not yet removed, as given
+// (repeated arcs and loops too). Removing a node splits only its own strongly connected
+// component, so only that one is searched again: a search of the whole graph after each
+// removal was most of the sequencing of a plan whose 5,000 pushes all lie on cycles.
+std::vector<int> greedy_feedback_vertex_set(const PrecedenceGraph& g,
+                                            const std::vector<int>& component) {
+  std::vector<int> nodes = component;  // local index order = node order
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  const int n = static_cast<int>(nodes.size());
+  std::vector<int> local(static_cast<std::size_t>(g.nodes), -1);
+  for (int i = 0; i < n; ++i) local[static_cast<std::size_t>(nodes[i])] = i;
+  std::vector<std::vector<int>> succ(n), pred(n);  // every arc as given
+  std::vector<long> in(n, 0), out(n, 0);
+  for (auto [a, b] : g.arcs) {
+    const int la = local[static_cast<std::size_t>(a)], lb = local[static_cast<std::size_t>(b)];
+    if (la < 0 || lb < 0) continue;
+    succ[la].push_back(lb), pred[lb].push_back(la);
+    ++out[la], ++in[lb];
+  }
+  std::vector<int> mark(n, -1), all(n);  // mark: the piece a node is searched in, -1 gone
+  for (int i = 0; i < n; ++i) all[i] = i, mark[i] = 0;
+  std::vector<std::vector<int>> comps;
+  cyclic_pieces(succ, all, mark, 0, comps);
+  std::vector<int> removed;
+  int stamp = 0;
+  while (!comps.empty()) {
+    std::size_t best_comp = 0;
+    int best = -1;
+    long best_score = -1;
+    for (std::size_t c = 0; c < comps.size(); ++c)
+      for (int v : comps[c])
+        if (in[v] * out[v] > best_score) best_score = in[v] * out[v], best = v, best_comp = c;
+    removed.push_back(nodes[best]);
+    mark[best] = -1;
+    for (int w : succ[best]) --in[w];
+    for (int w : pred[best]) --out[w];
+    std::vector<int> rest;
+    for (int v : comps[best_comp])
+      if (v != best) rest.push_back(v);
+    ++stamp;
+    for (int v : rest) mark[v] = stamp;
+    comps.erase(comps.begin() + static_cast<std::ptrdiff_t>(best_comp));
+    cyclic_pieces(succ, rest, mark, stamp, comps);
+    std::sort(comps.begin(), comps.end());  // disjoint: by their least node
+  }
+  std::sort(removed.begin(), removed.end());
+  return removed;
+}
+
 }  // namespace
 
 OrderResult order_nearest_next(const PrecedenceGraph& g, const TravelCost& travel,
@@ -139,27 +235,7 @@ std::vector<int> feedback_vertex_set(const PrecedenceGraph& g, const std::vector
       }
     }
   }
-  // Greedy: remove the node with the most (in x out) arcs among what remains cyclic, repeat.
-  std::vector<int> removed;
-  std::vector<char> gone(g.nodes, 0);
-  while (true) {
-    PrecedenceGraph sub{g.nodes, {}};
-    for (auto [a, b] : g.arcs)
-      if (local[a] >= 0 && local[b] >= 0 && !gone[a] && !gone[b]) sub.arcs.push_back({a, b});
-    auto comps = cyclic_components(sub);
-    if (comps.empty()) break;
-    std::vector<long> in(g.nodes, 0), out(g.nodes, 0);
-    for (auto [a, b] : sub.arcs) ++out[a], ++in[b];
-    int best = -1;
-    long best_score = -1;
-    for (const auto& c : comps)
-      for (int v : c)
-        if (in[v] * out[v] > best_score) best_score = in[v] * out[v], best = v;
-    gone[best] = 1;
-    removed.push_back(best);
-  }
-  std::sort(removed.begin(), removed.end());
-  return removed;
+  return greedy_feedback_vertex_set(g, component);
 }
 
 double order_travel(const std::vector<int>& order, const TravelCost& travel, bool has_start) {

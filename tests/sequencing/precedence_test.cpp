@@ -147,6 +147,75 @@ TEST(Sequencing, ExactFeedbackVertexSetIsMinimumByBruteForce) {
 }
 
 namespace {
+
+// The greedy as it first was: after each removal, the components of the whole graph again.
+std::vector<int> naive_greedy_fvs(const PrecedenceGraph& g, const std::vector<int>& component) {
+  std::vector<int> local(g.nodes, -1);
+  for (size_t i = 0; i < component.size(); ++i) local[component[i]] = static_cast<int>(i);
+  std::vector<int> removed;
+  std::vector<char> gone(g.nodes, 0);
+  while (true) {
+    PrecedenceGraph sub{g.nodes, {}};
+    for (auto [a, b] : g.arcs)
+      if (local[a] >= 0 && local[b] >= 0 && !gone[a] && !gone[b]) sub.arcs.push_back({a, b});
+    auto comps = cyclic_components(sub);
+    if (comps.empty()) break;
+    std::vector<long> in(g.nodes, 0), out(g.nodes, 0);
+    for (auto [a, b] : sub.arcs) ++out[a], ++in[b];
+    int best = -1;
+    long best_score = -1;
+    for (const auto& c : comps)
+      for (int v : c)
+        if (in[v] * out[v] > best_score) best_score = in[v] * out[v], best = v;
+    gone[best] = 1;
+    removed.push_back(best);
+  }
+  std::sort(removed.begin(), removed.end());
+  return removed;
+}
+
+}  // namespace
+
+// The greedy feedback vertex set searches again only the component a removal splits: the very
+// set the naive greedy (every component again after each removal) picks, ties and all, on
+// random graphs sparse and dense, with repeated arcs and loops, for each cyclic component, for
+// their union given unsorted and with a node twice, and for a set that is not a component.
+TEST(Sequencing, GreedyFeedbackVertexSetIsTheNaiveGreedys) {
+  std::mt19937_64 rng(21);
+  int compared = 0, large = 0;
+  for (int t = 0; t < 300; ++t) {
+    const int n = 2 + static_cast<int>(rng() % (t < 200 ? 40 : 400));
+    const int arcs = static_cast<int>(rng() % (4 * n)) + n / 2;
+    PrecedenceGraph g{n, {}};
+    for (int k = 0; k < arcs; ++k) {
+      const int a = static_cast<int>(rng() % n);
+      const int b = rng() % 8 == 0 ? a : static_cast<int>(rng() % n);  // some loops
+      g.arcs.push_back({a, b});
+      if (rng() % 10 == 0) g.arcs.push_back({a, b});  // and repeats
+    }
+    const auto comps = cyclic_components(g);
+    std::vector<std::vector<int>> sets(comps.begin(), comps.end());
+    std::vector<int> every;
+    for (const auto& c : comps) every.insert(every.end(), c.begin(), c.end());
+    if (!every.empty()) {
+      std::shuffle(every.begin(), every.end(), rng);
+      every.push_back(every.front());
+      sets.push_back(every);
+    }
+    std::vector<int> some;  // not a component: every other node
+    for (int v = 0; v < n; v += 2) some.push_back(v);
+    sets.push_back(some);
+    for (const auto& set : sets) {
+      const auto fast = feedback_vertex_set(g, set, 0), naive = naive_greedy_fvs(g, set);
+      ASSERT_EQ(fast, naive) << "graph " << t << ", " << set.size() << " nodes";
+      ++compared, large += fast.size() >= 10;
+    }
+  }
+  EXPECT_GT(compared, 600);
+  EXPECT_GT(large, 50);  // sets where the greedy removes many nodes one after another
+}
+
+namespace {
 // A random travel problem: sites clustered, repeated, on a line or spread over `scale`, with a
 // robot start (sometimes far outside the sites) or none, and random arcs, cycles included.
 TravelProblem random_travel_problem(std::mt19937_64& rng, int n, double scale) {
