@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <future>
+#include <optional>
 
 namespace nanoplan::pipeline {
 namespace {
@@ -191,13 +192,10 @@ void widen_answer(Context& ctx, TypeProblem& tp, const SearchJob& job, const Fou
   answer = compact_answer(edges, tp.objs.size());
 }
 
-// Row r's answer from an earlier plan of the scene, if adopt_kept_searches left one: its edges
-// costed again (the cost may have changed, the paths not).
-bool open_kept_answer(Context& ctx, TypeProblem& tp, int r) {
-  if (tp.answer_kept.empty() || !tp.answer_kept[r]) return false;
-  tp.answer_kept[r] = 0;
-  tp.searched[r] = 1;
-  ++ctx.counters().answers_read;
+// The edges of row r's answer from an earlier plan: each object's path behind its handle,
+// costed again (the cost may have changed, the paths not). Reads only the answer, the detours
+// and the scene.
+std::vector<matching::Edge> kept_answer_edges(const Context& ctx, const TypeProblem& tp, int r) {
   const Point& to = ctx.scene().destinations[tp.dests[r]].at;
   const RowAnswer& answer = tp.answers[r];
   std::vector<matching::Edge> edges;
@@ -212,7 +210,20 @@ bool open_kept_answer(Context& ctx, TypeProblem& tp, int r) {
       tp.detours.path_into(handle, from, to, path);
     edges.push_back({static_cast<int>(c), r, ctx.cost_of(path), handle});
   }
-  open_answer(tp, r, edges, answer.unsearched);
+  return edges;
+}
+
+// Row r's answer from an earlier plan of the scene, if adopt_kept_searches left one, enters the
+// graph: its edges as `ready` holds them, or as kept_answer_edges makes them.
+bool open_kept_answer(Context& ctx, TypeProblem& tp, int r,
+                      std::optional<std::vector<matching::Edge>>* ready = nullptr) {
+  if (tp.answer_kept.empty() || !tp.answer_kept[r]) return false;
+  tp.answer_kept[r] = 0;
+  tp.searched[r] = 1;
+  ++ctx.counters().answers_read;
+  const std::vector<matching::Edge> edges =
+      ready && *ready ? std::move(**ready) : kept_answer_edges(ctx, tp, r);
+  open_answer(tp, r, edges, tp.answers[r].unsearched);
   return true;
 }
 
@@ -257,21 +268,32 @@ std::vector<char> kept_answers(const TypeProblem& tp, const std::vector<SearchJo
 }
 
 // A batch of jobs, searched by whichever thread takes the next one, and what each found.
+// With `read_kept`, the jobs that read a kept answer have its edges made there too (nothing
+// that changes the answers or the detours runs meanwhile).
 struct SearchBatch {
   size_t first = 0, count = 0;
   std::vector<FoundPaths> found;
+  std::vector<std::optional<std::vector<matching::Edge>>> kept_edges;
+  bool read_kept = false;
   std::atomic<size_t> next{0};
 };
 
+// Entering `b` adds detours: one of its jobs searches (a kept answer's paths are stored).
+bool adds_detours(const SearchBatch& b, const std::vector<char>& kept) {
+  for (size_t k = 0; k < b.count; ++k)
+    if (!kept[b.first + k]) return true;
+  return false;
+}
+
 // The batch's paths (or kept answers) entering the graph in job order; the searches counted.
 size_t enter_paths(Context& ctx, TypeProblem& tp, const std::vector<SearchJob>& jobs,
-                   const SearchBatch& batch) {
+                   SearchBatch& batch) {
   size_t searches = 0;
   for (size_t k = 0; k < batch.count; ++k) {
     const SearchJob& job = jobs[batch.first + k];
     if (!job.objects.empty()) {
       widen_answer(ctx, tp, job, batch.found[k]);
-    } else if (!open_kept_answer(ctx, tp, job.row)) {
+    } else if (!open_kept_answer(ctx, tp, job.row, &batch.kept_edges[k])) {
       tp.searched[job.row] = 1;
       add_paths(ctx, tp, job, batch.found[k]);
     } else {
@@ -305,14 +327,17 @@ void run_searches(Context& ctx, TypeProblem& tp, const std::vector<SearchJob>& j
     for (size_t k; (k = b.next++) < b.count;)
       if (!kept[b.first + k])
         b.found[k] = search_visibility(s, tp, jobs[b.first + k], graph, band, margin);
+      else if (b.read_kept)
+        b.kept_edges[k] = kept_answer_edges(ctx, tp, jobs[b.first + k].row);
   };
-  const auto batch_at = [&](size_t first) {
+  const auto batch_at = [&](size_t first, bool read_kept) {
     auto b = std::make_unique<SearchBatch>();
     b->first = first, b->count = std::min(kBatch, jobs.size() - first);
-    b->found.resize(b->count);
+    b->found.resize(b->count), b->kept_edges.resize(b->count);
+    b->read_kept = read_kept;
     return b;
   };
-  std::unique_ptr<SearchBatch> batch = batch_at(0);
+  std::unique_ptr<SearchBatch> batch = batch_at(0, true);
   if (batch->count > 1) {
     auto second = std::async(std::launch::async, search, std::ref(*batch));
     search(*batch);
@@ -322,7 +347,9 @@ void run_searches(Context& ctx, TypeProblem& tp, const std::vector<SearchJob>& j
   }
   while (batch) {
     const size_t after = batch->first + batch->count;
-    std::unique_ptr<SearchBatch> ahead = after < jobs.size() ? batch_at(after) : nullptr;
+    // The next batch's kept answers are read ahead only while this one's entering stores no path.
+    std::unique_ptr<SearchBatch> ahead =
+        after < jobs.size() ? batch_at(after, !adds_detours(*batch, kept)) : nullptr;
     std::future<void> helper;
     if (ahead) helper = std::async(std::launch::async, search, std::ref(*ahead));
     const size_t searches = enter_paths(ctx, tp, jobs, *batch);
