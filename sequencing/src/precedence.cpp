@@ -46,35 +46,37 @@ struct ScannedReady {
   }
 };
 
-// The cyclic strongly connected components of the nodes with `stamp` in `mark` (local
-// indices, over `succ`), each sorted; Tarjan, iterative, roots in increasing order.
-void cyclic_pieces(const std::vector<std::vector<int>>& succ, const std::vector<int>& nodes,
-                   const std::vector<int>& mark, int stamp, std::vector<std::vector<int>>& out) {
-  const std::size_t n = succ.size();
-  std::vector<int> index(n, -1), low(n, 0), stack;
-  std::vector<char> on_stack(n, 0);
-  std::vector<std::pair<int, std::size_t>> call;  // (node, its next successor's position)
+// The strongly connected components of more than one node (each sorted) among the nodes
+// `keep` accepts, searched from `roots` in their order (Tarjan, iterative), appended to `out`.
+// `arcs_of(v)` gives v's successors as a (begin, end) pair of pointers.
+template <class ArcsOf, class Keep>
+void cyclic_sccs(std::size_t nodes, const std::vector<int>& roots, ArcsOf arcs_of, Keep keep,
+                 std::vector<std::vector<int>>& out) {
+  std::vector<int> index(nodes, -1), low(nodes, 0), stack;
+  std::vector<char> on_stack(nodes, 0);
+  std::vector<std::pair<int, const int*>> call;  // (node, its next successor)
   int counter = 0;
-  for (const int root : nodes) {
+  for (const int root : roots) {
     if (index[root] >= 0) continue;
-    call.assign(1, {root, 0});
+    call.assign(1, {root, arcs_of(root).first});
     index[root] = low[root] = counter++;
     stack.push_back(root), on_stack[root] = 1;
     while (!call.empty()) {
       auto& [v, it] = call.back();
-      if (it < succ[v].size()) {
-        const int w = succ[v][it++];
-        if (mark[w] != stamp) continue;
+      if (it != arcs_of(v).second) {
+        const int w = *it++;
+        if (!keep(w)) continue;
         if (index[w] < 0) {
           index[w] = low[w] = counter++;
           stack.push_back(w), on_stack[w] = 1;
-          call.push_back({w, 0});
+          call.push_back({w, arcs_of(w).first});
         } else if (on_stack[w]) {
           low[v] = std::min(low[v], index[w]);
         }
         continue;
       }
       if (low[v] == index[v]) {
+        // The component is the stack down to v; one node alone is no cycle.
         const auto from = std::find(stack.rbegin(), stack.rend(), v).base() - 1;
         for (auto w = from; w != stack.end(); ++w) on_stack[*w] = 0;
         if (stack.end() - from > 1) {
@@ -115,9 +117,13 @@ std::vector<int> greedy_feedback_vertex_set(const PrecedenceGraph& g,
   std::vector<int> mark(n, -1), all(n);  // mark: the piece a node is searched in, -1 gone
   for (int i = 0; i < n; ++i) all[i] = i, mark[i] = 0;
   std::vector<std::vector<int>> comps;
-  cyclic_pieces(succ, all, mark, 0, comps);
+  const auto arcs_of = [&](int v) {
+    return std::pair{succ[v].data(), succ[v].data() + succ[v].size()};
+  };
+  int stamp = 0;  // the piece searched: the nodes marked with it
+  cyclic_sccs(
+      succ.size(), all, arcs_of, [&](int w) { return mark[w] == stamp; }, comps);
   std::vector<int> removed;
-  int stamp = 0;
   while (!comps.empty()) {
     std::size_t best_comp = 0;
     int best = -1;
@@ -135,7 +141,8 @@ std::vector<int> greedy_feedback_vertex_set(const PrecedenceGraph& g,
     ++stamp;
     for (int v : rest) mark[v] = stamp;
     comps.erase(comps.begin() + static_cast<std::ptrdiff_t>(best_comp));
-    cyclic_pieces(succ, rest, mark, stamp, comps);
+    cyclic_sccs(
+        succ.size(), rest, arcs_of, [&](int w) { return mark[w] == stamp; }, comps);
     std::sort(comps.begin(), comps.end());  // disjoint: by their least node
   }
   std::sort(removed.begin(), removed.end());
@@ -153,45 +160,15 @@ OrderResult order_nearest_next(const PrecedenceGraph& g, const TravelCost& trave
 
 std::vector<std::vector<int>> cyclic_components(const PrecedenceGraph& g) {
   const Successors succ = successors(g, false);  // components do not depend on the order
-  // Iterative Tarjan; a call frame is (node, position of its next successor in succ.to).
-  std::vector<int> index(g.nodes, -1), low(g.nodes, 0), stack;
-  std::vector<char> on_stack(g.nodes, 0);
-  std::vector<std::pair<int, int>> call;
+  std::vector<int> roots(static_cast<std::size_t>(g.nodes));
+  for (int v = 0; v < g.nodes; ++v) roots[static_cast<std::size_t>(v)] = v;
   std::vector<std::vector<int>> out;
-  int counter = 0;
-  for (int root = 0; root < g.nodes; ++root) {
-    if (index[root] >= 0) continue;
-    call.assign(1, {root, succ.start[root]});
-    index[root] = low[root] = counter++;
-    stack.push_back(root), on_stack[root] = 1;
-    while (!call.empty()) {
-      auto& [v, it] = call.back();
-      if (it < succ.start[v + 1]) {
-        const int w = succ.to[it++];
-        if (index[w] < 0) {
-          index[w] = low[w] = counter++;
-          stack.push_back(w), on_stack[w] = 1;
-          call.push_back({w, succ.start[w]});
-        } else if (on_stack[w]) {
-          low[v] = std::min(low[v], index[w]);
-        }
-        continue;
-      }
-      if (low[v] == index[v]) {
-        // The component is the stack down to v; one node alone is no cycle.
-        const auto from = std::find(stack.rbegin(), stack.rend(), v).base() - 1;
-        for (auto w = from; w != stack.end(); ++w) on_stack[*w] = 0;
-        if (stack.end() - from > 1) {
-          out.emplace_back(from, stack.end());
-          std::sort(out.back().begin(), out.back().end());
-        }
-        stack.erase(from, stack.end());
-      }
-      const int done = v;
-      call.pop_back();
-      if (!call.empty()) low[call.back().first] = std::min(low[call.back().first], low[done]);
-    }
-  }
+  cyclic_sccs(
+      static_cast<std::size_t>(g.nodes), roots,
+      [&](int v) {
+        return std::pair{succ.begin(v), succ.end(v)};
+      },
+      [](int) { return true; }, out);
   std::sort(out.begin(), out.end());
   return out;
 }
