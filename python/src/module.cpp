@@ -371,6 +371,30 @@ class PyCSpace {
     return out;
   }
 
+  // The shortest safe path's length from each source to each target, an (n, m) array (inf where
+  // there is none); the targets are located once for every source's search.
+  py::array_t<double> path_lengths(const Array& sources, const Array& targets) {
+    const auto s = points_of(sources, "sources"), t = points_of(targets, "targets");
+    for (const auto* points : {&s, &t})
+      for (const Point& p : *points)
+        if (!std::isfinite(p.x) || !std::isfinite(p.y))
+          throw std::invalid_argument("path_lengths: coordinates must be finite numbers");
+    py::array_t<double> out(
+        {static_cast<py::ssize_t>(s.size()), static_cast<py::ssize_t>(t.size())});
+    double* o = out.mutable_data();
+    {
+      py::gil_scoped_release release;
+      if (!graph_) graph_.emplace(*cs_);
+      const geometry::TargetSet located = graph_->prepare(t);
+      for (size_t i = 0; i < s.size(); ++i) {
+        const auto found = graph_->shortest_paths(s[i], located, t.size());
+        for (size_t k = 0; k < t.size(); ++k)
+          o[i * t.size() + k] = found[k] ? found[k]->length : INFINITY;
+      }
+    }
+    return out;
+  }
+
   py::object shortest_path(const Array& a, const Array& b) {
     Array one({py::ssize_t{1}, py::ssize_t{2}});
     const Point p = point_of(b, "b");
@@ -607,6 +631,10 @@ PYBIND11_MODULE(_nanoplan, m) {
       .def("shortest_paths", &PyCSpace::shortest_paths,
            "The shortest safe path from source to each target (None where there is none)",
            py::arg("source"), py::arg("targets"))
+      .def("path_lengths", &PyCSpace::path_lengths,
+           "Shortest safe path lengths from each source to each target, an (n, m) array (inf where "
+           "there is none; the targets located once)",
+           py::arg("sources"), py::arg("targets"))
       .def_property_readonly("edge_count", &PyCSpace::edge_count)
       .def("_segments_loop_seconds", &PyCSpace::segments_loop_seconds, py::arg("P"), py::arg("Q"));
   m.def(

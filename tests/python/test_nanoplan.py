@@ -242,6 +242,37 @@ def test_shortest_paths_are_safe_and_no_longer_than_a_known_detour():
     assert len(cs.regions()) == 1 and cs.regions()[0]["outer"].shape[1] == 2
 
 
+def test_path_lengths_are_the_shortest_paths_lengths_from_every_source():
+    rng = np.random.default_rng(12)
+    squares = [c + np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])
+               for c in ([0.0, 0.0], [4.0, 1.0], [-3.0, 3.0])]
+    cs = nanoplan.CSpace(squares, [0.5, 0.3, 0.4], max_arc_angle_deg=10)
+    sources = rng.uniform(-6, 7, size=(12, 2))
+    targets = np.vstack([rng.uniform(-6, 7, size=(40, 2)), [[0.0, 0.0]]])  # the last inside
+    lengths = cs.path_lengths(sources, targets)
+    assert lengths.shape == (12, 41)
+    straight = np.hypot(*(sources[:, None, :] - targets[None, :, :]).transpose(2, 0, 1))
+    for i, s in enumerate(sources):
+        for k, path in enumerate(cs.shortest_paths(s, targets)):
+            if path is None:
+                assert lengths[i, k] == np.inf
+                continue
+            along = np.hypot(*np.diff(path, axis=0).T).sum()
+            np.testing.assert_allclose(lengths[i, k], along, rtol=1e-12)
+            assert lengths[i, k] >= straight[i, k] * (1 - 1e-12)
+    assert np.isinf(lengths[:, -1]).all()  # a target inside an obstacle: no path
+    free = cs.points_are_free(sources)
+    safe = cs.segments_are_safe(np.repeat(sources, 40, axis=0), np.tile(targets[:40], (12, 1)))
+    both = (safe.reshape(12, 40) & free[:, None] & cs.points_are_free(targets[:40])[None, :])
+    assert both.any() and (~both).any()  # straight pairs and detours both
+    np.testing.assert_allclose(lengths[:, :40][both], straight[:, :40][both], rtol=1e-12)
+    assert (lengths[:, :40][~both & np.isfinite(lengths[:, :40])] >
+            straight[:, :40][~both & np.isfinite(lengths[:, :40])]).all()
+    assert cs.path_lengths(np.zeros((0, 2)), targets).shape == (0, 41)
+    with pytest.raises(ValueError):
+        cs.path_lengths(sources, np.array([[np.nan, 0.0]]))
+
+
 def test_disturbs_is_the_contracts_rule_three():
     path = np.array([[0.0, 0.0], [10.0, 0.0]])
     assert nanoplan.disturbs([5, 0.9], path, 1.0)
