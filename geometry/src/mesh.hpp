@@ -76,8 +76,8 @@ struct MeshTargets {
   bool located = false;  ///< false: a target beyond the mesh or where only the graph reaches it
   std::vector<std::pair<int, int>> face_targets;  ///< (free face, target) for each face holding one
   std::vector<std::pair<int, int>> vertex_targets;  ///< (corner, target) for targets only at one
-  std::vector<int> face_start,
-      in_face;  ///< with many targets: face f's in in_face[face_start[f]..]
+  /// With many targets, face f's are in_face[face_start[f]] up to in_face[face_start[f + 1]].
+  std::vector<int> face_start, in_face;
 };
 
 /// Locates `targets` in the mesh for mesh_shortest_paths.
