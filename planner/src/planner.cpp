@@ -15,7 +15,10 @@
 #include <nanoplan/model/names.hpp>
 
 #include <algorithm>
+#include <iomanip>
 #include <map>
+#include <optional>
+#include <sstream>
 
 namespace nanoplan {
 namespace {
@@ -53,13 +56,16 @@ std::string assignment_counts(const Context& ctx) {
 // destination counts as filled where the object rests. Only the fallback, which frees objects in
 // place, assigns such pushes; a push that would disturb the resting object was in a cycle with
 // it, so none is left in the order.
+bool moves_nothing(const Scene& s, const Push& p) {
+  // The push's own path, not the object's start: a buffer move's return also ends there.
+  if (p.destination < 0) return false;
+  const Point& d = s.destinations[p.destination].at;
+  return std::all_of(p.path.begin(), p.path.end(), [&](const Point& q) { return q == d; });
+}
+
 void drop_pushes_in_place(const Scene& s, SequenceResult& seq, Eligibility& eligibility) {
   auto in_place = [&](const Push& p) {
-    // The push's own path, not the object's start: a buffer move's return also ends there.
-    if (p.destination < 0) return false;
-    const Point& d = s.destinations[p.destination].at;
-    if (!std::all_of(p.path.begin(), p.path.end(), [&](const Point& q) { return q == d; }))
-      return false;
+    if (!moves_nothing(s, p)) return false;
     eligibility.placed[p.destination] = p.object;
     return true;
   };
@@ -92,12 +98,55 @@ long moved_in_place(const std::vector<Push>& pushes, const Eligibility& in_place
   });
 }
 
+// A plan whose order may still wait for its improvement: the stages after the sequencing do not
+// depend on the order, and a first plan that the squared fallback replaces never needs it (a
+// lattice of 2,000 objects: 419 pushes improved for nothing). Whatever reads the order or the
+// travel settles the plan first.
+struct Planned {
+  PlanStages stages;
+  std::optional<OrderToImprove> later;  // with the sequence it reorders
+  SequenceResult sequence;
+};
+
+// A plan whose order is final (the chains', the trap grid's).
+Planned settled(PlanStages stages) {
+  return Planned{std::move(stages), std::nullopt, {}};
+}
+
+// "travel 1088.2, 26.3 % above its lower bound".
+std::string travel_line(const Plan& plan) {
+  std::ostringstream line;
+  line << std::fixed << std::setprecision(1) << "travel " << plan.cost.travel;
+  if (plan.stats.travel_gap)
+    line << ", " << 100 * *plan.stats.travel_gap << " % above its lower bound";
+  return line.str();
+}
+
+// The plan's order improved (when it waits), its steps, costs and order statistics again.
+void settle(Context& ctx, Planned& p, Progress& said) {
+  if (!p.later) return;
+  const auto t = Clock::now();
+  stage(said, "order", [&] { improve_order_of(ctx, *p.later, p.sequence); });
+  const Scene& scene = ctx.scene();
+  std::vector<Push>& pushes = p.sequence.pushes;
+  pushes.erase(std::remove_if(pushes.begin(), pushes.end(),
+                              [&](const Push& x) { return moves_nothing(scene, x); }),
+               pushes.end());
+  Plan& plan = p.stages.plan;
+  report_order(scene, p.sequence, plan);
+  plan.stats.sequencing_ms += ms_since(t);
+  said.end(travel_line(plan));
+  p.later.reset();
+}
+
 // Assignment to report on one eligibility; `in_place` is the first plan's, which names the
 // objects that started on a destination of their type.
-PlanStages plan_with(Context& ctx, Eligibility eligibility, const Eligibility& in_place,
-                     Progress& said, Clock::time_point start) {
+Planned plan_with(Context& ctx, Eligibility eligibility, const Eligibility& in_place,
+                  Progress& said, Clock::time_point start) {
   const Scene& scene = ctx.scene();
-  PlanStages out;
+  Planned planned_out;
+  PlanStages& out = planned_out.stages;
+  OrderToImprove& later = planned_out.later.emplace();
   // BipartiteGraph, Assignment, FindPaths for the uncovered, ExtendBipartiteGraph, Assignment:
   // one problem per object type.
   std::vector<TypeProblem> problems = stage(said, "assignment", [&] {
@@ -124,7 +173,7 @@ PlanStages plan_with(Context& ctx, Eligibility eligibility, const Eligibility& i
   // PrecedenceGraph, its cycles resolved, and the nearest-next topological sort.
   const auto t = Clock::now();
   SequenceResult sequence =
-      stage(said, "sequencing", [&] { return sequence_pushes(ctx, std::move(planned)); });
+      stage(said, "sequencing", [&] { return sequence_pushes(ctx, std::move(planned), later); });
   drop_pushes_in_place(scene, sequence, eligibility);
   const double sequencing_ms = ms_since(t);
   said.end(std::to_string(sequence.pushes.size()) + " pushes ordered, " +
@@ -139,7 +188,8 @@ PlanStages plan_with(Context& ctx, Eligibility eligibility, const Eligibility& i
   out.plan.stats.moved_in_place = moved_in_place(sequence.pushes, in_place);
   said.end(std::string("plan ") + to_string(out.plan.status));
   keep_searches(ctx, problems);  // the squared fallback plans this scene again
-  return out;
+  planned_out.sequence = std::move(sequence);
+  return planned_out;
 }
 
 // A plan's steps as pushes (scene indices), in its order.
@@ -225,8 +275,8 @@ bool wants_fallback(FallbackKind kind, const PlannerOptions& o, const Eligibilit
 
 // The squared fallback's plan: squared length, and the objects in place free to move unless a
 // placement tolerance declares them done (a re-imaged scene).
-PlanStages plan_squared(Context& ctx, const Eligibility& eligibility, Progress& said,
-                        Clock::time_point start) {
+Planned plan_squared(Context& ctx, const Eligibility& eligibility, Progress& said,
+                     Clock::time_point start) {
   ctx.set_cost(CostKind::SquaredLength);
   Eligibility released = eligibility;
   released.kept.clear();
@@ -236,23 +286,25 @@ PlanStages plan_squared(Context& ctx, const Eligibility& eligibility, Progress& 
 
 // Runs one fallback on a plan that left destinations empty; keeps its plan when it fills more
 // (level by level, see fills_more), and then says so.
-bool fall_back(FallbackKind kind, Context& ctx, const Eligibility& eligibility, PlanStages& out,
+bool fall_back(FallbackKind kind, Context& ctx, const Eligibility& eligibility, Planned& planned,
                Progress& said, Clock::time_point start) {
   const Scene& scene = ctx.scene();
+  PlanStages& out = planned.stages;
   if (!wants_fallback(kind, ctx.options(), eligibility, out.plan, scene.placement_tolerance))
     return false;
   const bool chains = kind == FallbackKind::Chains;
+  if (chains) settle(ctx, planned, said);  // the chains replay the plan in its order
   said.note(std::string("fallback: ") + std::to_string(out.plan.unreachable.size()) +
             " destinations empty; " +
             (chains ? "filling them by shifting chains"
                     : std::string("planning again with squared length") +
                           (scene.placement_tolerance > 0 ? "" : ", objects in place free")));
-  PlanStages second = chains ? complete_by_chains(ctx, eligibility, pushes_of(scene, out.plan),
-                                                  out.plan.stats, said, start)
-                             : plan_squared(ctx, eligibility, said, start);
-  const bool keep = fills_more(scene, second.plan, out.plan);
+  Planned second = chains ? settled(complete_by_chains(ctx, eligibility, pushes_of(scene, out.plan),
+                                                       out.plan.stats, said, start))
+                          : plan_squared(ctx, eligibility, said, start);
+  const bool keep = fills_more(scene, second.stages.plan, out.plan);
   const long runs = out.plan.stats.fallback_runs + 1;
-  if (keep) out = std::move(second);
+  if (keep) planned = std::move(second);
   out.plan.stats.fallback_runs = runs, out.plan.stats.fallback_kept |= keep;
   said.note(std::string("fallback: ") + (keep ? "kept" : "not kept") + ", " +
             std::to_string(out.plan.unreachable.size()) + " destinations empty");
@@ -261,24 +313,27 @@ bool fall_back(FallbackKind kind, Context& ctx, const Eligibility& eligibility, 
 
 // With kept pushes, the plan that keeps them; where it is not ok, the scene is planned afresh
 // too and the plan that fills more wins (the kept one on a tie).
-PlanStages plan_keeping(Context& ctx, const Eligibility& eligibility, Progress& said,
-                        Clock::time_point start) {
-  PlanStages out = plan_with(ctx, eligibility, eligibility, said, start);
-  if (eligibility.kept.empty() || out.plan.status == PlanStatus::Ok) return out;
-  said.note("kept pushes: the plan is " + std::string(to_string(out.plan.status)) +
+Planned plan_keeping(Context& ctx, const Eligibility& eligibility, Progress& said,
+                     Clock::time_point start) {
+  Planned out = plan_with(ctx, eligibility, eligibility, said, start);
+  const Plan& plan = out.stages.plan;
+  if (eligibility.kept.empty() || plan.status == PlanStatus::Ok) return out;
+  said.note("kept pushes: the plan is " + std::string(to_string(plan.status)) +
             "; planning afresh");
   Eligibility afresh = eligibility;
   afresh.kept.clear();
-  PlanStages second = plan_with(ctx, afresh, afresh, said, start);
-  if (fills_more(ctx.scene(), second.plan, out.plan)) out = std::move(second);
+  Planned second = plan_with(ctx, afresh, afresh, said, start);
+  if (fills_more(ctx.scene(), second.stages.plan, plan)) out = std::move(second);
   return out;
 }
 
 // The plan as `run` returns it: the whole call's time, and the C-space it worked on.
-PlanStages finish(PlanStages out, const Context& ctx, Clock::time_point start) {
+PlanStages finish(Planned planned, Context& ctx, Progress& said, Clock::time_point start) {
+  settle(ctx, planned, said);
+  PlanStages& out = planned.stages;
   out.plan.stats.planning_ms = ms_since(start);
   out.cspace = ctx.cspace().regions();
-  return out;
+  return std::move(out);
 }
 
 PlanStages run(const Scene& scene, const PlannerOptions& options, const ProgressFn& progress,
@@ -289,8 +344,10 @@ PlanStages run(const Scene& scene, const PlannerOptions& options, const Progress
 // cost) with those objects pushed aside first, and that plan, the clearing steps first, is kept
 // when it fills more, or as much at a cost (push + travel) at least 10 % lower.
 void clear_and_replan(Context& ctx, const Eligibility& eligibility, const PlannerOptions& options,
-                      const ProgressFn& progress, Progress& said, PlanStages& out) {
+                      const ProgressFn& progress, Progress& said, Planned& planned) {
   const Scene& scene = ctx.scene();
+  settle(ctx, planned, said);  // its order and cost are compared
+  PlanStages& out = planned.stages;
   const bool ok = out.plan.status == PlanStatus::Ok;
   if (options.fallback != FallbackKind::Chains || (ok && out.plan.stats.reroutes == 0)) return;
   const std::optional<Clearing> c = stage(said, "clearing", [&] {
@@ -360,10 +417,11 @@ PlanStages run(const Scene& scene, const PlannerOptions& options, const Progress
     if (grid) {
       on_grid = complete_by_chains(ctx, eligibility, grid->pushes, PlanStats{}, said, start);
       on_grid->plan.stats.lattice_pushes = static_cast<long>(grid->pushes.size());
-      if (on_grid->plan.status == PlanStatus::Ok) return finish(std::move(*on_grid), ctx, start);
+      if (on_grid->plan.status == PlanStatus::Ok)
+        return finish(settled(std::move(*on_grid)), ctx, said, start);
     }
   }
-  PlanStages out = plan_keeping(ctx, eligibility, said, start);
+  Planned out = plan_keeping(ctx, eligibility, said, start);
   // A first plan left with a few holes is completed by chains (objects in place stay unless a
   // chain needs them). Then squared length (dense arrays, many holes: each object moved once,
   // where chains would push the same atoms on for every hole behind them); where destinations
@@ -371,15 +429,17 @@ PlanStages run(const Scene& scene, const PlannerOptions& options, const Progress
   // (Chains never run twice on one plan: what they could not fill there, they cannot.)
   const bool chains = options.fallback == FallbackKind::Chains;
   bool completed = false;
-  if (chains && out.plan.unreachable.size() <= std::max<size_t>(8, scene.destinations.size() / 20))
+  if (chains &&
+      out.stages.plan.unreachable.size() <= std::max<size_t>(8, scene.destinations.size() / 20))
     fall_back(FallbackKind::Chains, ctx, eligibility, out, said, start), completed = true;
   if (options.fallback != FallbackKind::None &&
       fall_back(FallbackKind::Squared, ctx, eligibility, out, said, start))
     completed = false;
   if (chains && !completed) fall_back(FallbackKind::Chains, ctx, eligibility, out, said, start);
-  if (on_grid && fills_more(scene, on_grid->plan, out.plan)) out = std::move(*on_grid);
+  if (on_grid && fills_more(scene, on_grid->plan, out.stages.plan))
+    out = settled(std::move(*on_grid));
   if (clear && kept.empty()) clear_and_replan(ctx, eligibility, options, progress, said, out);
-  return finish(std::move(out), ctx, start);
+  return finish(std::move(out), ctx, said, start);
 }
 
 }  // namespace

@@ -157,6 +157,18 @@ std::string message(const Scene& s, const std::map<Reason, std::vector<std::stri
   return m.str();
 }
 
+// The stats that depend on the order of the plan's steps.
+void order_stats(const Scene& scene, const SequenceResult& sequence, Plan& plan) {
+  PlanStats& st = plan.stats;
+  st.order_ms = sequence.order_ms;
+  st.travel_lower_bound = sequence.travel_bound;
+  // The bound is below every order's travel; rounding alone could put it a hair above.
+  st.travel_gap.reset();
+  if (sequence.travel_bound > 0)
+    st.travel_gap = std::max(0.0, plan.cost.travel / sequence.travel_bound - 1);
+  if (scene.tip.timed()) st.execution_s = execution_time(scene, plan.steps).total_s;
+}
+
 PlanStats stats_of(const Context& ctx, const Plan& plan, const Findings& found) {
   const Scene& s = ctx.scene();
   const Counters& n = ctx.counters();
@@ -177,10 +189,6 @@ PlanStats stats_of(const Context& ctx, const Plan& plan, const Findings& found) 
   st.repair_rounds = found.repaired.rounds, st.reroutes = n.reroutes + seq.reroutes;
   st.cspace_ms = n.cspace_ms, st.direct_graph_ms = n.direct_ms, st.assignment_ms = n.assign_ms;
   st.path_finding_ms = n.paths_ms + n.graph_ms, st.sequencing_ms = found.sequencing_ms;
-  st.order_ms = seq.order_ms;
-  st.travel_lower_bound = seq.travel_bound;
-  // The bound is below every order's travel; rounding alone could put it a hair above.
-  if (seq.travel_bound > 0) st.travel_gap = std::max(0.0, plan.cost.travel / seq.travel_bound - 1);
   // What resolving cycles cost in push length; only meaningful when every push is in the plan.
   if (plan.status == PlanStatus::Ok)
     st.extra_push_length = plan.cost.push - found.assigned_push_length;
@@ -202,6 +210,12 @@ std::vector<Step> steps_of(const Scene& scene, const std::vector<Push>& pushes) 
   return steps;
 }
 
+void report_order(const Scene& scene, const SequenceResult& sequence, Plan& plan) {
+  plan.steps = steps_of(scene, sequence.pushes);
+  plan.cost = compute_cost(scene, plan.steps);
+  order_stats(scene, sequence, plan);
+}
+
 Plan report(const Context& ctx, const Findings& found, Clock::time_point start) {
   const Scene& s = ctx.scene();
   Plan plan;
@@ -221,7 +235,7 @@ Plan report(const Context& ctx, const Findings& found, Clock::time_point start) 
   if (!plan.unreachable.empty()) plan.message = message(s, by_reason, found.sequence);
   if (!plan.unreachable.empty() && !plan.stuck.empty()) plan.message += stuck_clause(plan.stuck);
   plan.stats = stats_of(ctx, plan, found);
-  if (s.tip.timed()) plan.stats.execution_s = execution_time(s, plan.steps).total_s;
+  order_stats(s, found.sequence, plan);
   plan.stats.planning_ms = ms_since(start);
   return plan;
 }

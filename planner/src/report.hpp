@@ -22,6 +22,10 @@ struct Findings {
 /// Steps of `pushes` in their order.
 std::vector<Step> steps_of(const Scene& scene, const std::vector<Push>& pushes);
 
+/// The plan's steps, costs and order statistics (travel bound and gap, order_ms, execution
+/// time) for `sequence`'s pushes in their order; the rest of the report does not depend on it.
+void report_order(const Scene& scene, const SequenceResult& sequence, Plan& plan);
+
 /// The plan: steps, reasons, message, stuck objects, status, costs and stats (planning_ms runs
 /// up to this call, from `start`).
 Plan report(const Context& ctx, const Findings& found, Clock::time_point start);

@@ -93,7 +93,7 @@ std::vector<int> improved(Context& ctx, const std::vector<Push>& pushes, std::ve
 
 }  // namespace
 
-SequenceResult sequence_pushes(Context& ctx, std::vector<Push> pushes) {
+SequenceResult sequence_pushes(Context& ctx, std::vector<Push> pushes, OrderToImprove& later) {
   const Scene& s = ctx.scene();
   const PrecedenceBuilder builder(ctx);
   SequenceResult res;
@@ -109,12 +109,18 @@ SequenceResult sequence_pushes(Context& ctx, std::vector<Push> pushes) {
   res.arcs = g.pg.arcs.size();
   res.ok = ordered.ok;
   std::vector<char> placed(pushes.size(), 0);
-  for (int i : improved(ctx, pushes, ordered.order, g.pg, res))
-    placed[i] = 1, res.pushes.push_back(pushes[i]);
+  for (int i : ordered.order) placed[i] = 1, res.pushes.push_back(pushes[i]);
   for (size_t i = 0; i < pushes.size(); ++i)
     if (!placed[i]) res.unplaced.push_back(pushes[i]);
   for (int i : ordered.cycle) res.cycle_objects.push_back(pushes[i].object);
+  later = OrderToImprove{std::move(pushes), ordered.order, std::move(g.pg)};
   return res;
+}
+
+void improve_order_of(Context& ctx, const OrderToImprove& later, SequenceResult& res) {
+  res.pushes.clear();
+  for (int i : improved(ctx, later.pushes, later.order, later.pg, res))
+    res.pushes.push_back(later.pushes[i]);
 }
 
 }  // namespace nanoplan::pipeline

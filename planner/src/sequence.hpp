@@ -5,6 +5,8 @@
 
 #include "context.hpp"
 
+#include <nanoplan/sequencing/precedence.hpp>
+
 #include <vector>
 
 namespace nanoplan::pipeline {
@@ -24,8 +26,19 @@ struct SequenceResult {
   double order_ms = 0;             ///< improving the order (the bound not included)
 };
 
+/// What improving an order needs: a plan that a fallback replaces never asks for it.
+struct OrderToImprove {
+  std::vector<Push> pushes;        ///< every push sequenced
+  std::vector<int> order;          ///< the nearest-next order of `pushes` (indices)
+  sequencing::PrecedenceGraph pg;  ///< the arcs every order keeps
+};
+
 /// Orders `pushes` (each object at most once on entry) with the nearest-next rule, resolving
-/// cycles first when the options allow, then improves the order when the options ask.
-SequenceResult sequence_pushes(Context& ctx, std::vector<Push> pushes);
+/// cycles first when the options allow; `res.pushes` in that order, its improvement in `later`.
+SequenceResult sequence_pushes(Context& ctx, std::vector<Push> pushes, OrderToImprove& later);
+
+/// `later`'s order improved when the options ask, and its travel bounded: `res.pushes` in the
+/// new order, `res.order_ms` and `res.travel_bound` set.
+void improve_order_of(Context& ctx, const OrderToImprove& later, SequenceResult& res);
 
 }  // namespace nanoplan::pipeline

@@ -291,7 +291,7 @@ TEST(Cli, ProgressNamesEveryStageAsItStartsAndEnds) {
                   plan.string() + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* stage :
-       {"c-space", "eligibility", "assignment", "repair", "sequencing", "report"}) {
+       {"c-space", "eligibility", "assignment", "repair", "sequencing", "report", "order"}) {
     EXPECT_NE(r.err.find(std::string("nanoplan: ") + stage + ": started"), std::string::npos)
         << stage;
     EXPECT_NE(r.err.find(std::string("nanoplan: ") + stage + ": done in "), std::string::npos)

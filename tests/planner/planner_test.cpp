@@ -577,6 +577,60 @@ TEST(Planner, TheRepairLoopStopsEarlyWhereMostPushesPassPlacedAtoms) {
             0);
 }
 
+// A plan's order is improved once it is kept: the first plan that the squared fallback replaces
+// (an array whose length plan leaves sites empty) is never improved, the kept one is, after the
+// fallback's verdict; a plan the chains complete (two enclosed destinations) is improved before
+// they replay it. The arrays' travel is below the nearest-next order's, and every gap is the one
+// of the plan's own travel and bound.
+TEST(Planner, AnOrderIsImprovedOnlyOnceItsPlanIsKept) {
+  std::vector<std::pair<std::string, Scene>> cases;
+  for (const std::uint64_t seed : {1, 2, 3}) {
+    GenerateOptions g = default_generate_options();
+    g.layout = "array", g.grid = 14, g.load = 0.5, g.seed = seed;
+    g.interference = 4 * g.radius;
+    cases.push_back({"array seed " + std::to_string(seed), generate_scene(g)});
+  }
+  cases.push_back({"enclosed", load("enclosed-infeasible.json")});
+  for (const auto& [what, s] : cases) {
+    PlannerOptions o = s.options;
+    o.lattice = false;
+    std::vector<std::string> lines;
+    const Plan p = plan_scene(s, o, [&](const std::string& line) { lines.push_back(line); });
+    expect_valid(s, p, what);
+    const auto at = [&](const std::string& part) {
+      return std::find_if(lines.begin(), lines.end(),
+                          [&](const std::string& l) { return l.find(part) != std::string::npos; }) -
+             lines.begin();
+    };
+    const auto none = static_cast<std::ptrdiff_t>(lines.size());
+    EXPECT_EQ(std::count(lines.begin(), lines.end(), "order: started"), 1) << what;
+    const std::ptrdiff_t order = at("order: started"), squared = at("again with squared length"),
+                         chains = at("filling them by shifting chains");
+    if (what == "enclosed") {
+      ASSERT_LT(chains, none) << what;
+      EXPECT_EQ(squared, none) << what;
+      EXPECT_LT(order, chains) << what;
+    } else {
+      ASSERT_EQ(p.status, PlanStatus::Ok) << what << ": " << p.message;
+      EXPECT_EQ(p.stats.fallback_kept, 1) << what;
+      ASSERT_LT(squared, none) << what;
+      EXPECT_LT(at("fallback: kept"), order) << what;
+    }
+    ASSERT_TRUE(p.stats.travel_lower_bound && p.stats.travel_gap) << what;
+    EXPECT_EQ(*p.stats.travel_gap, std::max(0.0, p.cost.travel / *p.stats.travel_lower_bound - 1))
+        << what;
+    PlannerOptions plain = o;
+    plain.order = OrderKind::NearestNext;
+    const Plan q = plan_scene(s, plain);
+    EXPECT_EQ(q.unreachable, p.unreachable) << what;
+    if (what == "enclosed") {
+      EXPECT_LE(p.cost.travel, q.cost.travel) << what;  // a few pushes: little to improve
+    } else {
+      EXPECT_LT(p.cost.travel, q.cost.travel) << what;
+    }
+  }
+}
+
 TEST(Planner, TheFallbackKeepsObjectsPlacedWithinATolerance) {
   GenerateOptions g = default_generate_options();
   g.layout = "array", g.grid = 14, g.load = 0.5, g.seed = 1;
